@@ -1,0 +1,517 @@
+//! `report.html`: one self-contained page with a study's inputs, summary
+//! numbers, tables and plots.
+//!
+//! Self-contained means no external resource of any kind: styles are inline,
+//! SVG plots are inlined as markup, PNG images are `data:` URIs, there is no
+//! script, and a Content-Security-Policy (`default-src 'none'`) makes the
+//! browser refuse anything else. Every text given is HTML-escaped; figures
+//! are checked to be plain images. The page holds no time stamp of its own,
+//! so the same inputs give the same bytes.
+//!
+//! Build a page block by block with [`ReportPage`], then [`ReportPage::write`]
+//! it (atomically).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::atomic::write_bytes_atomic;
+use crate::error::{Error, Result};
+use crate::polar::PolarPlot;
+use crate::render::format_number;
+use crate::table::{Table, Value};
+use crate::timeseries::TimeSeriesPlot;
+
+/// Escapes text for HTML element content and attribute values.
+pub fn escape_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + text.len() / 8);
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Standard base64 (RFC 4648, with padding), for `data:` URIs.
+pub fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            chunk.get(1).copied().unwrap_or(0),
+            chunk.get(2).copied().unwrap_or(0),
+        ];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(ALPHABET[((n >> (18 - 6 * k)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// One number or text of the summary block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryItem {
+    /// What it is, e.g. "Operability index, bridge".
+    pub label: String,
+    /// The value as shown.
+    pub value: String,
+    /// Unit, e.g. "%"; may be empty.
+    pub unit: String,
+}
+
+impl SummaryItem {
+    /// A number shown with 4 significant digits.
+    pub fn number(label: impl Into<String>, value: f64, unit: impl Into<String>) -> Self {
+        Self {
+            label: label.into(),
+            value: format_number(value, 4),
+            unit: unit.into(),
+        }
+    }
+
+    /// A text value.
+    pub fn text(label: impl Into<String>, value: impl Into<String>) -> Self {
+        Self {
+            label: label.into(),
+            value: value.into(),
+            unit: String::new(),
+        }
+    }
+}
+
+/// A report page under construction: a title, then blocks in order.
+#[derive(Debug, Clone, Default)]
+pub struct ReportPage {
+    title: String,
+    subtitle: String,
+    /// (anchor id, heading text) of each section, for the contents list.
+    sections: Vec<(String, String)>,
+    body: String,
+    figures: usize,
+}
+
+const STYLE: &str = "\
+:root{--fg:#1d2330;--muted:#5b6475;--line:#d5d9e0;--band:#f4f6f9;--accent:#1f5fa8}\
+*{box-sizing:border-box}\
+body{margin:0;font:15px/1.45 \"DejaVu Sans\",\"Segoe UI\",Helvetica,Arial,sans-serif;color:var(--fg);background:#fff}\
+header{padding:22px 32px 14px;border-bottom:3px solid var(--accent);background:var(--band)}\
+h1{margin:0;font-size:26px}\
+.subtitle{margin:4px 0 0;color:var(--muted)}\
+nav{padding:10px 32px;border-bottom:1px solid var(--line)}\
+nav ul{margin:0;padding:0;list-style:none;display:flex;flex-wrap:wrap;gap:4px 22px}\
+nav a{color:var(--accent);text-decoration:none}\
+main{padding:8px 32px 32px;max-width:1500px}\
+h2{margin:28px 0 10px;padding-bottom:4px;border-bottom:1px solid var(--line);font-size:20px}\
+h3{margin:18px 0 8px;font-size:16px}\
+p{max-width:900px}\
+table{border-collapse:collapse;margin:6px 0 4px;font-size:13.5px}\
+caption{caption-side:top;text-align:left;font-weight:bold;padding:4px 0}\
+th,td{border:1px solid var(--line);padding:3px 9px;text-align:left;vertical-align:top}\
+th{background:var(--band)}\
+tbody tr:nth-child(even){background:#fafbfc}\
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
+td.null{color:var(--muted);text-align:center}\
+td.more{color:var(--muted);font-style:italic}\
+.table-wrap{overflow:auto;max-height:640px;max-width:100%;margin-bottom:14px}\
+dl.kv{display:grid;grid-template-columns:max-content 1fr;gap:3px 18px;margin:6px 0 14px}\
+dl.kv dt{font-weight:bold}\
+dl.kv dd{margin:0;font-family:\"DejaVu Sans Mono\",monospace;white-space:pre-wrap}\
+pre{background:var(--band);border:1px solid var(--line);padding:10px 14px;overflow:auto;max-height:520px;font:13px/1.4 \"DejaVu Sans Mono\",monospace}\
+.summary{display:flex;flex-wrap:wrap;gap:12px;margin:8px 0 16px}\
+.summary>div{border:1px solid var(--line);border-radius:6px;padding:8px 14px;background:var(--band);min-width:170px}\
+.summary .label{color:var(--muted);font-size:13px}\
+.summary .value{font-size:22px;font-weight:bold}\
+.summary .unit{font-size:14px;color:var(--muted);margin-left:4px}\
+.figures{display:flex;flex-wrap:wrap;gap:18px}\
+figure{margin:8px 0;flex:0 1 580px;max-width:100%}\
+figure svg,figure img{width:100%;height:auto;border:1px solid var(--line)}\
+figcaption{color:var(--muted);font-size:13.5px;margin-top:4px}\
+footer{padding:12px 32px;color:var(--muted);font-size:12px;border-top:1px solid var(--line)}";
+
+/// Checks that an SVG document is a plain image: an `<svg` root, no script,
+/// no foreign object, no reference outside the document.
+fn check_svg(caption: &str, svg: &str) -> Result<String> {
+    let bad = |reason: &str| Error::BadFigure {
+        caption: caption.to_string(),
+        reason: reason.to_string(),
+    };
+    let mut s = svg.trim_start();
+    if s.starts_with("<?xml") {
+        s = s.find("?>").map_or("", |i| s[i + 2..].trim_start());
+    }
+    if !s.starts_with("<svg") {
+        return Err(bad("not an SVG document (no <svg root)"));
+    }
+    let lower = s.to_ascii_lowercase();
+    if lower.contains("<script") || lower.contains("<foreignobject") {
+        return Err(bad("holds a script or a foreign object"));
+    }
+    let stripped = lower
+        .replace("xmlns=\"http://www.w3.org/2000/svg\"", "")
+        .replace("xmlns:xlink=\"http://www.w3.org/1999/xlink\"", "");
+    if stripped.contains("://") {
+        return Err(bad("refers to an external resource"));
+    }
+    if has_event_handler(&lower) {
+        return Err(bad("holds an event handler attribute (on...=)"));
+    }
+    Ok(s.to_string())
+}
+
+/// Whether `markup` holds an attribute like ` onload=` (whitespace, `on`,
+/// letters, `=`).
+fn has_event_handler(markup: &str) -> bool {
+    let b = markup.as_bytes();
+    (0..b.len().saturating_sub(3)).any(|i| {
+        if !(b[i].is_ascii_whitespace() && b[i + 1] == b'o' && b[i + 2] == b'n') {
+            return false;
+        }
+        let mut j = i + 3;
+        while j < b.len() && b[j].is_ascii_alphabetic() {
+            j += 1;
+        }
+        j > i + 3 && j < b.len() && b[j] == b'='
+    })
+}
+
+impl ReportPage {
+    /// An empty page with a title (shown as the heading and in the browser's
+    /// title bar).
+    pub fn new(title: impl Into<String>) -> Self {
+        Self {
+            title: title.into(),
+            ..Self::default()
+        }
+    }
+
+    /// The line under the title (e.g. study file, `mii` version, date).
+    pub fn subtitle(&mut self, text: impl Into<String>) -> &mut Self {
+        self.subtitle = text.into();
+        self
+    }
+
+    /// Starts a section (a heading, listed in the contents).
+    pub fn section(&mut self, heading: &str) -> &mut Self {
+        let id = format!("sec-{}", self.sections.len() + 1);
+        let _ = writeln!(self.body, "<h2 id=\"{id}\">{}</h2>", escape_html(heading));
+        self.sections.push((id, heading.to_string()));
+        self
+    }
+
+    /// A sub-heading within a section.
+    pub fn subheading(&mut self, text: &str) -> &mut Self {
+        let _ = writeln!(self.body, "<h3>{}</h3>", escape_html(text));
+        self
+    }
+
+    /// A paragraph of plain text.
+    pub fn paragraph(&mut self, text: &str) -> &mut Self {
+        let _ = writeln!(self.body, "<p>{}</p>", escape_html(text));
+        self
+    }
+
+    /// A list of inputs as key / value pairs (values shown verbatim, in a
+    /// monospace font).
+    pub fn key_values<K: AsRef<str>, V: AsRef<str>>(
+        &mut self,
+        caption: &str,
+        pairs: &[(K, V)],
+    ) -> &mut Self {
+        if !caption.is_empty() {
+            self.subheading(caption);
+        }
+        self.body.push_str("<dl class=\"kv\">\n");
+        for (k, v) in pairs {
+            let _ = writeln!(
+                self.body,
+                "<dt>{}</dt><dd>{}</dd>",
+                escape_html(k.as_ref()),
+                escape_html(v.as_ref())
+            );
+        }
+        self.body.push_str("</dl>\n");
+        self
+    }
+
+    /// A pre-formatted text block, e.g. the study's TOML as read.
+    pub fn code_block(&mut self, caption: &str, text: &str) -> &mut Self {
+        if !caption.is_empty() {
+            self.subheading(caption);
+        }
+        let _ = writeln!(self.body, "<pre>{}</pre>", escape_html(text));
+        self
+    }
+
+    /// A row of headline numbers.
+    pub fn summary(&mut self, caption: &str, items: &[SummaryItem]) -> &mut Self {
+        if !caption.is_empty() {
+            self.subheading(caption);
+        }
+        self.body.push_str("<div class=\"summary\">\n");
+        for it in items {
+            let unit = if it.unit.is_empty() {
+                String::new()
+            } else {
+                format!("<span class=\"unit\">{}</span>", escape_html(&it.unit))
+            };
+            let _ = writeln!(
+                self.body,
+                "<div><div class=\"label\">{}</div><div class=\"value\">{}{unit}</div></div>",
+                escape_html(&it.label),
+                escape_html(&it.value)
+            );
+        }
+        self.body.push_str("</div>\n");
+        self
+    }
+
+    /// A table; with `max_rows`, only the first rows are shown and a last row
+    /// says how many were left out (the full table is in its CSV/Parquet).
+    pub fn table(&mut self, caption: &str, table: &Table, max_rows: Option<usize>) -> &mut Self {
+        let shown = max_rows.map_or(table.n_rows(), |m| m.min(table.n_rows()));
+        self.body.push_str("<div class=\"table-wrap\"><table>\n");
+        if !caption.is_empty() {
+            let _ = writeln!(self.body, "<caption>{}</caption>", escape_html(caption));
+        }
+        self.body.push_str("<thead><tr>");
+        for c in table.columns() {
+            let _ = write!(self.body, "<th>{}</th>", escape_html(c.name()));
+        }
+        self.body.push_str("</tr></thead>\n<tbody>\n");
+        for r in 0..shown {
+            self.body.push_str("<tr>");
+            for v in table.row(r) {
+                let (class, text) = match v {
+                    Value::Null => ("null", "—".to_string()),
+                    Value::F64(x) => ("num", format_number(x, 4)),
+                    Value::I64(x) => ("num", x.to_string()),
+                    Value::U64(x) => ("num", x.to_string()),
+                    Value::Bool(x) => ("", x.to_string()),
+                    Value::Str(s) => ("", escape_html(s)),
+                };
+                if class.is_empty() {
+                    let _ = write!(self.body, "<td>{text}</td>");
+                } else {
+                    let _ = write!(self.body, "<td class=\"{class}\">{text}</td>");
+                }
+            }
+            self.body.push_str("</tr>\n");
+        }
+        if shown < table.n_rows() {
+            let _ = writeln!(
+                self.body,
+                "<tr><td class=\"more\" colspan=\"{}\">… {} more rows not shown ({} in all)</td></tr>",
+                table.n_columns().max(1),
+                table.n_rows() - shown,
+                table.n_rows()
+            );
+        }
+        self.body.push_str("</tbody></table></div>\n");
+        self
+    }
+
+    /// Opens a row of figures (side by side when the window is wide enough);
+    /// close it with [`end_figures`](Self::end_figures).
+    pub fn begin_figures(&mut self) -> &mut Self {
+        self.body.push_str("<div class=\"figures\">\n");
+        self
+    }
+
+    /// Closes a row of figures.
+    pub fn end_figures(&mut self) -> &mut Self {
+        self.body.push_str("</div>\n");
+        self
+    }
+
+    /// An SVG figure, inlined; refused if it is not a plain image.
+    pub fn figure_svg(&mut self, caption: &str, svg: &str) -> Result<&mut Self> {
+        let svg = check_svg(caption, svg)?;
+        self.figures += 1;
+        let _ = writeln!(
+            self.body,
+            "<figure id=\"fig-{n}\">\n{svg}\n<figcaption>Figure {n}. {}</figcaption></figure>",
+            escape_html(caption),
+            n = self.figures
+        );
+        Ok(self)
+    }
+
+    /// A PNG figure, embedded as a base64 `data:` URI; refused if the bytes
+    /// are not a PNG.
+    pub fn figure_png(&mut self, caption: &str, png: &[u8]) -> Result<&mut Self> {
+        if !png.starts_with(b"\x89PNG\r\n\x1a\n") {
+            return Err(Error::BadFigure {
+                caption: caption.to_string(),
+                reason: "not a PNG image (bad signature)".into(),
+            });
+        }
+        self.figures += 1;
+        let _ = writeln!(
+            self.body,
+            "<figure id=\"fig-{n}\"><img alt=\"{alt}\" src=\"data:image/png;base64,{}\">\n<figcaption>Figure {n}. {alt}</figcaption></figure>",
+            base64(png),
+            alt = escape_html(caption),
+            n = self.figures
+        );
+        Ok(self)
+    }
+
+    /// A polar plot, inlined as SVG.
+    pub fn polar(&mut self, caption: &str, plot: &PolarPlot) -> Result<&mut Self> {
+        let svg = plot.render_svg()?;
+        self.figure_svg(caption, &svg)
+    }
+
+    /// A time-series plot, inlined as SVG.
+    pub fn time_series(&mut self, caption: &str, plot: &TimeSeriesPlot) -> Result<&mut Self> {
+        let svg = plot.render_svg()?;
+        self.figure_svg(caption, &svg)
+    }
+
+    /// The whole page.
+    pub fn render(&self) -> String {
+        let mut out = String::with_capacity(self.body.len() + 8192);
+        let title = escape_html(&self.title);
+        out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+        out.push_str(
+            "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; \
+             style-src 'unsafe-inline'; img-src data:\">\n",
+        );
+        out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+        let _ = writeln!(out, "<title>{title}</title>");
+        let _ = writeln!(out, "<style>{STYLE}</style>\n</head>\n<body>");
+        let _ = writeln!(out, "<header><h1>{title}</h1>");
+        if !self.subtitle.is_empty() {
+            let _ = writeln!(
+                out,
+                "<p class=\"subtitle\">{}</p>",
+                escape_html(&self.subtitle)
+            );
+        }
+        out.push_str("</header>\n");
+        if !self.sections.is_empty() {
+            out.push_str("<nav><ul>\n");
+            for (id, heading) in &self.sections {
+                let _ = writeln!(
+                    out,
+                    "<li><a href=\"#{id}\">{}</a></li>",
+                    escape_html(heading)
+                );
+            }
+            out.push_str("</ul></nav>\n");
+        }
+        out.push_str("<main>\n");
+        out.push_str(&self.body);
+        out.push_str("</main>\n");
+        let _ = writeln!(
+            out,
+            "<footer>Generated by mii (reports {}).</footer>\n</body>\n</html>",
+            env!("CARGO_PKG_VERSION")
+        );
+        out
+    }
+
+    /// Writes the page to `path`, atomically.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        write_bytes_atomic(path, self.render().as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::Column;
+
+    #[test]
+    fn escaping_covers_the_five_characters() {
+        assert_eq!(
+            escape_html("<a href=\"x\">Tom & 'Jerry'</a>"),
+            "&lt;a href=&quot;x&quot;&gt;Tom &amp; &#39;Jerry&#39;&lt;/a&gt;"
+        );
+        assert_eq!(escape_html("μ = 180°"), "μ = 180°");
+    }
+
+    #[test]
+    fn base64_matches_rfc4648_vectors() {
+        for (input, expected) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(input.as_bytes()), expected, "{input}");
+        }
+        assert_eq!(base64(&[0xff, 0xfe, 0xfd]), "//79");
+    }
+
+    #[test]
+    fn inputs_and_tables_are_escaped() {
+        let t = Table::new(vec![
+            Column::str("station", vec!["<bridge>", "deck & hold"]),
+            Column::f64_nullable("hs_m", vec![Some(3.25), None]),
+        ])
+        .unwrap();
+        let mut page = ReportPage::new("Study <x>");
+        page.section("Inputs")
+            .code_block("study.toml", "[ship]\nname = \"<script>alert(1)</script>\"")
+            .key_values("", &[("a<b", "c&d")])
+            .section("Operability")
+            .table("Operability & limits", &t, None);
+        let html = page.render();
+        assert!(!html.contains("<script"));
+        assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt;"));
+        assert!(html.contains("<title>Study &lt;x&gt;</title>"));
+        assert!(html.contains("<td>&lt;bridge&gt;</td>"));
+        assert!(html.contains("<td class=\"num\">3.25</td>"));
+        assert!(html.contains("<td class=\"null\">—</td>"));
+        assert!(html.contains("<dt>a&lt;b</dt><dd>c&amp;d</dd>"));
+        assert!(html.contains("<a href=\"#sec-2\">Operability</a>"));
+    }
+
+    #[test]
+    fn long_tables_are_cut_with_a_note() {
+        let t = Table::new(vec![Column::u64("case", (0..50).collect())]).unwrap();
+        let mut page = ReportPage::new("p");
+        page.table("cases", &t, Some(10));
+        let html = page.render();
+        assert_eq!(html.matches("<td class=\"num\">").count(), 10);
+        assert!(html.contains("40 more rows not shown (50 in all)"));
+    }
+
+    #[test]
+    fn figures_are_checked() {
+        let mut page = ReportPage::new("p");
+        let ok =
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10\" height=\"10\"><rect/></svg>";
+        page.figure_svg("ok", ok).unwrap();
+        for bad in [
+            "<html></html>",
+            "<svg><script>x()</script></svg>",
+            "<svg><image href=\"https://example.invalid/x.png\"/></svg>",
+            "<svg><foreignObject></foreignObject></svg>",
+            "<svg onload=\"x()\"><rect/></svg>",
+        ] {
+            assert!(page.figure_svg("bad", bad).is_err(), "{bad}");
+        }
+        assert!(page.figure_png("bad", b"GIF89a").is_err());
+        let png = crate::render::encode_png(&[0, 0, 0], 1, 1).unwrap();
+        page.figure_png("dot", &png).unwrap();
+        let html = page.render();
+        assert!(html.contains("data:image/png;base64,iVBORw0KGgo"));
+        assert!(html.contains("Figure 2. dot"));
+    }
+}

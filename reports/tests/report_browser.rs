@@ -1,0 +1,289 @@
+//! End to end: build a `report.html` with inputs, tables, summary numbers and
+//! plots, open it in headless Chromium, and check the rendered DOM holds the
+//! plots and tables and the screenshot is not blank.
+//!
+//! Needs the Debian package `chromium` (or a `CHROMIUM` environment variable
+//! naming the browser). When the browser is missing the test fails if `CI` is
+//! set, and is skipped with a notice otherwise.
+
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use reports::{
+    Colormap, Column, PolarPlot, PolarSpec, PolarValues, ReportPage, Series, SummaryItem, Table,
+    TimeSeriesPlot,
+};
+
+const WINDOW: (u32, u32) = (1280, 2200);
+
+/// The browser to use: `$CHROMIUM`, else the first of the usual names on
+/// `PATH`.
+fn find_chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    let path = std::env::var_os("PATH")?;
+    for dir in std::env::split_paths(&path) {
+        for name in [
+            "chromium",
+            "chromium-browser",
+            "google-chrome",
+            "google-chrome-stable",
+        ] {
+            let p = dir.join(name);
+            if p.is_file() {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// Runs the browser headless on `page` with `extra` arguments, stdout to a
+/// file; kills it after two minutes.
+fn run_chromium(chromium: &Path, page: &Path, extra: &[String], work: &Path) -> String {
+    let profile = tempfile::tempdir_in(work).unwrap();
+    let stdout_path = work.join(format!("stdout-{}.txt", extra.len()));
+    let stderr_path = work.join(format!("stderr-{}.txt", extra.len()));
+    let mut child = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-dev-shm-usage",
+            "--disable-extensions",
+            "--mute-audio",
+            "--hide-scrollbars",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .arg(format!("--window-size={},{}", WINDOW.0, WINDOW.1))
+        .args(extra)
+        .arg(format!("file://{}", page.display()))
+        .current_dir(work)
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&stdout_path).unwrap())
+        .stderr(std::fs::File::create(&stderr_path).unwrap())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start {}: {e}", chromium.display()));
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!(
+                "chromium did not finish in 120 s; stderr:\n{}",
+                std::fs::read_to_string(&stderr_path).unwrap_or_default()
+            );
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert!(
+        status.success(),
+        "chromium failed ({status}); stderr:\n{}",
+        std::fs::read_to_string(&stderr_path).unwrap_or_default()
+    );
+    std::fs::read_to_string(&stdout_path).unwrap()
+}
+
+/// A small but complete study report.
+fn build_report(dir: &Path) -> PathBuf {
+    let headings: Vec<f64> = (0..=12).map(|k| 15.0 * f64::from(k)).collect();
+    let speeds = vec![0.0, 10.0, 20.0];
+    let mut station = Vec::new();
+    let mut heading = Vec::new();
+    let mut speed = Vec::new();
+    let mut hs = Vec::new();
+    let mut criterion = Vec::new();
+    for &h in &headings {
+        for &u in &speeds {
+            station.push("bridge");
+            heading.push(h);
+            speed.push(u);
+            let v = 6.0 - 3.0 * h.to_radians().sin() - 0.04 * u;
+            hs.push(if h > 170.0 && u < 1.0 { None } else { Some(v) });
+            criterion.push(if h > 60.0 && h < 120.0 {
+                "MII 1/min"
+            } else {
+                "roll 4 deg"
+            });
+        }
+    }
+    let operability = Table::new(vec![
+        Column::str("station", station),
+        Column::f64("heading_deg", heading),
+        Column::f64("speed_kn", speed),
+        Column::f64_nullable("limiting_hs_m", hs.clone()),
+        Column::str("limiting_criterion", criterion),
+    ])
+    .unwrap();
+    let polar = PolarPlot::new(PolarSpec {
+        title: "Bridge: limiting Hs".into(),
+        subtitle: "criteria set stanag4154".into(),
+        headings_deg: headings,
+        speeds_kn: speeds,
+        values: PolarValues::Continuous {
+            cells: hs,
+            range: Some((0.0, 6.0)),
+            colormap: Colormap::RedYellowGreen,
+        },
+        legend_title: "Limiting Hs (m)".into(),
+        symmetric: true,
+        ..PolarSpec::default()
+    })
+    .unwrap();
+    let t: Vec<f64> = (0..2000).map(|i| f64::from(i) * 0.05).collect();
+    let fy = t.iter().map(|t| 80.0 * (0.7 * t).sin()).collect();
+    let ts = TimeSeriesPlot::new(
+        "Bridge run",
+        t,
+        vec![Series {
+            name: "Fy".into(),
+            unit: "N".into(),
+            values: fy,
+        }],
+    )
+    .unwrap();
+
+    let mut page = ReportPage::new("Operability study: default frigate");
+    page.subtitle("study.toml, mii 0.1.0")
+        .section("Summary")
+        .summary(
+            "",
+            &[
+                SummaryItem::number("Operability index, bridge", 87.25, "%"),
+                SummaryItem::number("Cases", 117.0, ""),
+                SummaryItem::text("Method", "spectral"),
+            ],
+        )
+        .section("Polars")
+        .begin_figures();
+    page.polar("Bridge, limiting Hs (m), head seas at the top", &polar)
+        .unwrap();
+    page.figure_png("Bridge, same polar as PNG", &polar.render_png().unwrap())
+        .unwrap();
+    page.end_figures();
+    page.time_series("Lateral force at the bridge", &ts)
+        .unwrap();
+    page.section("Operability")
+        .table("operability.csv (bridge)", &operability, Some(20))
+        .section("Inputs")
+        .key_values("Ship", &[("rao", "builtin:frigate"), ("symmetric", "true")])
+        .code_block(
+            "study.toml",
+            "[ship]\nrao = \"builtin:frigate\" # <frigate & co>\nspeeds_kn = [0, 10, 20]\n",
+        );
+    let path = dir.join("report.html");
+    page.write(&path).unwrap();
+    path
+}
+
+#[test]
+fn report_renders_in_headless_chromium() {
+    let Some(chromium) = find_chromium() else {
+        if std::env::var_os("CI").is_some() {
+            panic!(
+                "CI is set but no Chromium was found: install the Debian package `chromium` \
+                 (apt-get install -y chromium) or set CHROMIUM to the browser"
+            );
+        }
+        eprintln!(
+            "NOTICE: report_renders_in_headless_chromium skipped: no chromium on PATH \
+             (apt-get install -y chromium); it fails instead when CI is set"
+        );
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let page = build_report(dir.path());
+    let html = std::fs::read_to_string(&page).unwrap();
+    // Self-contained: no external reference of any kind.
+    let no_ns = html
+        .replace("xmlns=\"http://www.w3.org/2000/svg\"", "")
+        .replace("xmlns:xlink=\"http://www.w3.org/1999/xlink\"", "");
+    assert!(
+        !no_ns.contains("://"),
+        "the page refers to something outside itself"
+    );
+    assert!(!html.contains("<script") && !html.contains("<link"));
+
+    // The DOM as rendered.
+    let dom = run_chromium(&chromium, &page, &["--dump-dom".to_string()], dir.path());
+    assert!(
+        dom.contains("Operability study: default frigate"),
+        "no title in DOM"
+    );
+    assert_eq!(
+        dom.matches("<svg").count(),
+        2,
+        "inline SVG plots in the DOM"
+    );
+    assert_eq!(dom.matches("<figure").count(), 3);
+    assert!(dom.contains("data:image/png;base64,"));
+    assert!(dom.contains("Bridge: limiting Hs"), "polar title text");
+    assert!(dom.contains("Limiting Hs (m)"), "polar legend text");
+    assert_eq!(dom.matches("<table").count(), 1);
+    assert!(dom.contains("<th>limiting_hs_m</th>"));
+    assert!(
+        dom.contains("<td class=\"num\">6</td>"),
+        "a limiting Hs of 6 m"
+    );
+    assert!(dom.contains("19 more rows not shown (39 in all)"));
+    assert!(
+        dom.contains("&lt;frigate &amp; co&gt;"),
+        "escaped TOML input"
+    );
+    assert!(dom.contains("87.25"));
+
+    // The screenshot is the window's size and not blank.
+    let shot = dir.path().join("shot.png");
+    run_chromium(
+        &chromium,
+        &page,
+        &[format!("--screenshot={}", shot.display())],
+        dir.path(),
+    );
+    let bytes = std::fs::read(&shot).expect("no screenshot written");
+    let mut reader = png::Decoder::new(Cursor::new(bytes)).read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), WINDOW);
+    let channels = match info.color_type {
+        png::ColorType::Rgb => 3,
+        png::ColorType::Rgba => 4,
+        other => panic!("unexpected colour type {other:?}"),
+    };
+    let n = (info.width * info.height) as usize;
+    let mut colours = std::collections::HashSet::new();
+    let mut inked = 0usize;
+    for k in 0..n {
+        let p = &buf[k * channels..k * channels + 3];
+        colours.insert([p[0], p[1], p[2]]);
+        if p.iter().any(|&c| c < 240) {
+            inked += 1;
+        }
+    }
+    let ink = inked as f64 / n as f64;
+    assert!(ink > 0.05, "screenshot nearly blank: {ink:.3} inked");
+    assert!(colours.len() > 100, "only {} colours", colours.len());
+    // The polar's colours made it to the screen: some strongly green pixels
+    // (head seas cells of RedYellowGreen).
+    let green = (0..n)
+        .filter(|&k| {
+            let p = &buf[k * channels..k * channels + 3];
+            p[1] > 120 && p[0] < 90 && p[2] < 120
+        })
+        .count();
+    assert!(
+        green > 1000,
+        "no polar cells on screen ({green} green pixels)"
+    );
+}

@@ -1,0 +1,131 @@
+//! The error type of the `shipmotion` crate.
+//!
+//! One enum for the crate, with structured fields so a caller (the CLI, the
+//! sweep engine) can report exactly what was wrong and where. Modules add their
+//! own variants here.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in `shipmotion`.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A text file has a malformed line.
+    #[error("{path}:{line}: {message}")]
+    Parse {
+        /// The file (or a label such as `<string>`).
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// A parameter is outside its valid range.
+    #[error("invalid {name} = {value}: {expected}")]
+    InvalidParameter {
+        /// Parameter name as the user wrote it.
+        name: String,
+        /// The offending value.
+        value: f64,
+        /// What was expected.
+        expected: String,
+    },
+    /// Any other invalid input, described.
+    #[error("{0}")]
+    Invalid(String),
+    /// A motion record or interpolation table is unusable: too few samples,
+    /// times not strictly increasing, or a non-finite value.
+    #[error("invalid motion record at sample {index}: {message}")]
+    InvalidRecord {
+        /// 0-based index of the offending sample (the sample count when
+        /// there are too few).
+        index: usize,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// A sea state was asked for that its table does not hold.
+    #[error("sea state {requested} not in table {table} ({available})")]
+    SeaStateNotInTable {
+        /// The number or label asked for.
+        requested: String,
+        /// The table (area name).
+        table: String,
+        /// The labels the table holds, summarised.
+        available: String,
+    },
+    /// An unknown sea area name.
+    #[error("unknown sea area '{name}' (expected {expected})")]
+    UnknownArea {
+        /// The name given.
+        name: String,
+        /// The accepted names.
+        expected: String,
+    },
+    /// The cell probabilities of a scatter diagram do not sum to 1.
+    #[error("{path}: scatter diagram probabilities sum to {sum}, expected 1 within {tolerance}")]
+    ProbabilitySum {
+        /// The file (or a label such as `<string>`).
+        path: PathBuf,
+        /// The sum found.
+        sum: f64,
+        /// The accepted deviation from 1.
+        tolerance: f64,
+    },
+    /// An RAO was asked for at a wave frequency outside the range of its set
+    /// (RAO sets never extrapolate in frequency).
+    #[error(
+        "RAO asked at wave frequency {omega} rad/s, outside the set's range {min}..{max} rad/s (no extrapolation)"
+    )]
+    RaoFrequencyOutOfRange {
+        /// The requested wave frequency, rad/s.
+        omega: f64,
+        /// Lowest frequency of the set, rad/s.
+        min: f64,
+        /// Highest frequency of the set, rad/s.
+        max: f64,
+    },
+    /// An RAO was asked for at a wave heading its set does not cover.
+    #[error("RAO asked at wave heading {heading_deg} deg, not covered by the set ({covered})")]
+    RaoHeadingOutOfRange {
+        /// The requested heading, degrees (DESIGN.md convention).
+        heading_deg: f64,
+        /// Which headings the set covers, described.
+        covered: String,
+    },
+}
+
+/// Result alias of the crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// An [`Error::InvalidParameter`].
+    pub fn param(name: impl Into<String>, value: f64, expected: impl Into<String>) -> Self {
+        Self::InvalidParameter {
+            name: name.into(),
+            value,
+            expected: expected.into(),
+        }
+    }
+    /// An [`Error::Parse`].
+    pub fn parse(path: impl Into<PathBuf>, line: usize, message: impl Into<String>) -> Self {
+        Self::Parse {
+            path: path.into(),
+            line,
+            message: message.into(),
+        }
+    }
+    /// An [`Error::Io`].
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Self::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

@@ -1,0 +1,490 @@
+//! Capytaine's NetCDF datasets (`capytaine.export_dataset(..., "x.nc")`, or
+//! xarray's `to_netcdf` of its dataset), read with the pure-Rust
+//! `netcdf-reader` crate: NetCDF-4 (HDF5) as Capytaine writes it, and NetCDF-3
+//! classic / 64-bit offset.
+//!
+//! What is read, by variable name (dimensions matched by name, in any
+//! order; extra dimensions of size 1 are allowed):
+//! - `RAO` (`complex, omega, wave_direction, radiating_dof`): the motion RAOs,
+//!   as `capytaine.post_pro.rao` computes them and a user stores them in the
+//!   dataset ([`CapytaineDataset::rao_set`]);
+//! - `added_mass`, `radiation_damping` (`omega, influenced_dof,
+//!   radiating_dof`), `excitation_force` (`complex, omega, wave_direction,
+//!   influenced_dof`), `hydrostatic_stiffness`, `inertia_matrix`
+//!   (`influenced_dof, radiating_dof`): the coefficients, solved by
+//!   [`super::equations`] ([`CapytaineDataset::coefficients`],
+//!   [`CapytaineDataset::mass_properties`]);
+//! - `omega` (rad/s, along whichever frequency dimension the dataset uses:
+//!   `omega`, `period`, `freq`, `wavenumber` or `wavelength`), `wave_direction`
+//!   (rad), `rotation_center`, `center_of_mass` (m), `rho`, `g`,
+//!   `water_depth`, `forward_speed` (must be 0), and the `complex` coordinate
+//!   (`re`, `im`) of Capytaine's split complex values.
+//!
+//! Conventions of Capytaine, converted here:
+//! - time dependence `exp(-i w t)`: every complex value is conjugated to the
+//!   toolkit's `exp(+i w t)` (phase lead);
+//! - `wave_direction` is the direction of propagation from +x: the toolkit's
+//!   heading, taken as is;
+//! - phases relative to the incident wave at `x = y = 0`; rotations about
+//!   `rotation_center`, translations of that point: the RAOs are moved to
+//!   `center_of_mass` (G) and re-phased on a crest at G;
+//! - DOFs named `Surge, Sway, Heave, Roll, Pitch, Yaw` in any order (other
+//!   DOFs are refused: one rigid body).
+
+use super::equations::{
+    HydroCoefficients, MassProperties, ReferenceGeometry, to_motions_at_g, wavenumber,
+};
+use super::{Complex64, Dof, Fidelity, RaoProvenance, RaoSet};
+use crate::error::{Error, Result};
+use nalgebra::Matrix6;
+use netcdf_reader::NcFile;
+use std::path::{Path, PathBuf};
+
+/// Names Capytaine may use for the frequency dimension.
+const FREQ_DIMS: [&str; 5] = ["omega", "period", "freq", "wavenumber", "wavelength"];
+
+/// An opened Capytaine dataset.
+pub struct CapytaineDataset {
+    path: PathBuf,
+    file: NcFile,
+}
+
+impl std::fmt::Debug for CapytaineDataset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CapytaineDataset")
+            .field("path", &self.path)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A variable read densely with its dimension names and shape.
+struct Dense {
+    dims: Vec<String>,
+    shape: Vec<usize>,
+    data: Vec<f64>,
+}
+
+impl Dense {
+    /// Value at named indices; dimensions not named must have size 1.
+    fn at(&self, idx: &[(&str, usize)]) -> f64 {
+        let mut flat = 0;
+        for (d, n) in self.dims.iter().zip(&self.shape) {
+            let i = idx.iter().find(|(name, _)| name == d).map_or(0, |p| p.1);
+            flat = flat * n + i;
+        }
+        self.data[flat]
+    }
+
+    fn size(&self, dim: &str) -> Option<usize> {
+        self.dims
+            .iter()
+            .position(|d| d == dim)
+            .map(|i| self.shape[i])
+    }
+}
+
+impl CapytaineDataset {
+    /// Open a dataset file.
+    pub fn open(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref().to_path_buf();
+        let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+        Self::from_bytes(bytes, path)
+    }
+
+    /// A dataset from bytes in memory (`label` names it in errors).
+    pub fn from_bytes(bytes: Vec<u8>, label: impl Into<PathBuf>) -> Result<Self> {
+        let path = label.into();
+        let file = NcFile::from_vec(bytes).map_err(|e| {
+            Error::Invalid(format!(
+                "{}: not a readable NetCDF file: {e}",
+                path.display()
+            ))
+        })?;
+        Ok(Self { path, file })
+    }
+
+    fn err(&self, msg: impl std::fmt::Display) -> Error {
+        Error::Invalid(format!("{}: {msg}", self.path.display()))
+    }
+
+    fn has(&self, name: &str) -> bool {
+        self.file.variable(name).is_ok()
+    }
+
+    fn dense(&self, name: &str) -> Result<Dense> {
+        let v = self
+            .file
+            .variable(name)
+            .map_err(|_| self.err(format!("no variable `{name}`")))?;
+        let dims: Vec<String> = v.dimensions().iter().map(|d| d.name.clone()).collect();
+        let shape: Vec<usize> = v.shape().iter().map(|&s| s as usize).collect();
+        let arr = self
+            .file
+            .read_variable_as_f64(name)
+            .map_err(|e| self.err(format!("cannot read `{name}` as numbers: {e}")))?;
+        let data: Vec<f64> = arr.iter().copied().collect();
+        // Infinite water depth is Capytaine's deep water; anything else must
+        // be finite.
+        if data
+            .iter()
+            .any(|x| x.is_nan() || (x.is_infinite() && name != "water_depth"))
+        {
+            return Err(self.err(format!("`{name}` has non-finite values")));
+        }
+        Ok(Dense { dims, shape, data })
+    }
+
+    /// Check a variable has exactly the wanted dimensions plus size-1 extras.
+    fn expect_dims(&self, name: &str, d: &Dense, wanted: &[&str]) -> Result<()> {
+        for w in wanted {
+            if !d.dims.iter().any(|x| x == w) {
+                return Err(self.err(format!(
+                    "`{name}` has dimensions ({}), expected ({})",
+                    d.dims.join(", "),
+                    wanted.join(", ")
+                )));
+            }
+        }
+        for (x, n) in d.dims.iter().zip(&d.shape) {
+            if !wanted.contains(&x.as_str()) && *n != 1 {
+                return Err(self.err(format!(
+                    "`{name}` has extra dimension `{x}` of size {n} (several {x} values are not supported: select one)"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn scalar(&self, name: &str) -> Result<Option<f64>> {
+        if !self.has(name) {
+            return Ok(None);
+        }
+        let d = self.dense(name)?;
+        if d.data.len() != 1 {
+            return Err(self.err(format!(
+                "`{name}` has {} values, expected one",
+                d.data.len()
+            )));
+        }
+        Ok(Some(d.data[0]))
+    }
+
+    fn vec3(&self, name: &str) -> Result<[f64; 3]> {
+        let d = self.dense(name)?;
+        if d.data.len() != 3 {
+            return Err(self.err(format!("`{name}` has {} values, expected 3", d.data.len())));
+        }
+        Ok([d.data[0], d.data[1], d.data[2]])
+    }
+
+    /// A global attribute as a number, if present (e.g. a value a script
+    /// stored beside the data).
+    pub fn attribute_f64(&self, name: &str) -> Option<f64> {
+        self.file
+            .global_attribute(name)
+            .ok()
+            .and_then(|a| a.value.as_f64())
+    }
+
+    /// Gravity (m/s^2) of the dataset (`g`, default 9.81).
+    pub fn g(&self) -> Result<f64> {
+        Ok(self.scalar("g")?.unwrap_or(9.81))
+    }
+
+    /// Water depth (m), `None` for deep water (`water_depth` infinite or absent).
+    pub fn water_depth(&self) -> Result<Option<f64>> {
+        Ok(self.scalar("water_depth")?.filter(|h| h.is_finite()))
+    }
+
+    /// Map from the dataset's DOF coordinate order to toolkit DOF indices.
+    fn dof_map(&self, coord: &str) -> Result<Vec<usize>> {
+        let names = self
+            .file
+            .read_variable_as_strings(coord)
+            .map_err(|e| self.err(format!("cannot read DOF names `{coord}`: {e}")))?;
+        let mut map = Vec::with_capacity(names.len());
+        for n in &names {
+            let n = n.trim_matches(char::from(0)).trim();
+            let d = Dof::ALL
+                .iter()
+                .find(|d| d.name().eq_ignore_ascii_case(n))
+                .ok_or_else(|| {
+                    self.err(format!(
+                        "DOF `{n}` in `{coord}`: only the six rigid-body DOFs Surge..Yaw are supported"
+                    ))
+                })?;
+            map.push(d.index());
+        }
+        let mut sorted = map.clone();
+        sorted.sort_unstable();
+        if sorted != [0, 1, 2, 3, 4, 5] {
+            return Err(self.err(format!(
+                "`{coord}` must name each of Surge, Sway, Heave, Roll, Pitch, Yaw once, found [{}]",
+                names.join(", ")
+            )));
+        }
+        Ok(map)
+    }
+
+    /// Index of `re` and `im` along the `complex` dimension.
+    fn complex_parts(&self) -> Result<(usize, usize)> {
+        let names = self
+            .file
+            .read_variable_as_strings("complex")
+            .map_err(|e| self.err(format!("cannot read the `complex` coordinate: {e}")))?;
+        let pos = |w: &str| {
+            names
+                .iter()
+                .position(|n| n.trim_matches(char::from(0)).trim() == w)
+                .ok_or_else(|| self.err(format!("`complex` coordinate lacks `{w}`")))
+        };
+        Ok((pos("re")?, pos("im")?))
+    }
+
+    /// The frequency dimension used by `d`, and the wave frequencies along
+    /// it (rad/s), from the `omega` variable (or the dimension's own
+    /// coordinate).
+    fn frequencies(&self, name: &str, d: &Dense) -> Result<(String, Vec<f64>)> {
+        let dim = d
+            .dims
+            .iter()
+            .find(|x| FREQ_DIMS.contains(&x.as_str()))
+            .ok_or_else(|| {
+                self.err(format!(
+                    "`{name}` has no frequency dimension (one of {})",
+                    FREQ_DIMS.join(", ")
+                ))
+            })?
+            .clone();
+        let n = d.size(&dim).unwrap_or(0);
+        let omegas = if self.has("omega") {
+            let o = self.dense("omega")?;
+            if o.dims.len() != 1 || o.dims[0] != dim || o.data.len() != n {
+                return Err(self.err(format!("`omega` does not run along `{dim}` of `{name}`")));
+            }
+            o.data
+        } else {
+            let c = self.dense(&dim)?.data;
+            let g = self.g()?;
+            let h = self.water_depth()?;
+            c.iter()
+                .map(|&v| match dim.as_str() {
+                    "period" => std::f64::consts::TAU / v,
+                    "freq" => std::f64::consts::TAU * v,
+                    "wavenumber" => super::equations::omega_of_wavenumber(v, g, h),
+                    _ => super::equations::omega_of_wavenumber(std::f64::consts::TAU / v, g, h),
+                })
+                .collect()
+        };
+        for &w in &omegas {
+            if !w.is_finite() || w <= 0.0 {
+                return Err(self.err(format!(
+                    "wave frequency {w} rad/s: zero and infinite frequencies are not usable for RAOs"
+                )));
+            }
+        }
+        Ok((dim, omegas))
+    }
+
+    fn check_speed(&self) -> Result<()> {
+        if let Some(u) = self.scalar("forward_speed")?
+            && u.abs() > 1e-12
+        {
+            return Err(self.err(format!(
+                "forward_speed = {u} m/s: only zero-speed datasets are supported"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Ascending order of frequencies (permutation).
+    fn ascending(&self, omegas: &[f64]) -> Result<Vec<usize>> {
+        let mut order: Vec<usize> = (0..omegas.len()).collect();
+        order.sort_by(|&a, &b| omegas[a].total_cmp(&omegas[b]));
+        for p in order.windows(2) {
+            if (omegas[p[1]] - omegas[p[0]]).abs() <= 1e-12 * omegas[p[1]].abs() {
+                return Err(self.err(format!("duplicate wave frequency {} rad/s", omegas[p[0]])));
+            }
+        }
+        Ok(order)
+    }
+
+    fn geometry(&self) -> Result<ReferenceGeometry> {
+        let rc = if self.has("rotation_center") {
+            self.vec3("rotation_center")?
+        } else {
+            return Err(
+                self.err("no `rotation_center`: the reference point of the rotations is needed")
+            );
+        };
+        Ok(ReferenceGeometry {
+            reference_point: rc,
+            phase_origin: [0.0, 0.0],
+        })
+    }
+
+    /// Read a complex (split) 6-vector field over (frequency, heading, dof).
+    #[allow(clippy::type_complexity)]
+    fn complex_field(
+        &self,
+        name: &str,
+        dof_dim: &str,
+    ) -> Result<(Vec<f64>, Vec<f64>, Vec<[Complex64; 6]>)> {
+        let d = self.dense(name)?;
+        let (fdim, omegas_raw) = self.frequencies(name, &d)?;
+        self.expect_dims(name, &d, &["complex", &fdim, "wave_direction", dof_dim])?;
+        let (ire, iim) = self.complex_parts()?;
+        let dofs = self.dof_map(dof_dim)?;
+        let heads = self.dense("wave_direction")?.data;
+        if Some(heads.len()) != d.size("wave_direction") {
+            return Err(self.err("`wave_direction` length does not match the data"));
+        }
+        let order = self.ascending(&omegas_raw)?;
+        let omegas: Vec<f64> = order.iter().map(|&i| omegas_raw[i]).collect();
+        let nw = omegas.len();
+        let mut values = vec![[Complex64::new(0.0, 0.0); 6]; nw * heads.len()];
+        for ih in 0..heads.len() {
+            for (iw, &src_w) in order.iter().enumerate() {
+                for (src_d, &dst_d) in dofs.iter().enumerate() {
+                    let idx = |c| {
+                        [
+                            ("complex", c),
+                            (fdim.as_str(), src_w),
+                            ("wave_direction", ih),
+                            (dof_dim, src_d),
+                        ]
+                    };
+                    let re = d.at(&idx(ire));
+                    let im = d.at(&idx(iim));
+                    // exp(-i w t) -> exp(+i w t): conjugate.
+                    values[ih * nw + iw][dst_d] = Complex64::new(re, -im);
+                }
+            }
+        }
+        Ok((omegas, heads, values))
+    }
+
+    /// A real 6x6 matrix variable over (influenced, radiating) DOFs, possibly
+    /// per frequency.
+    fn matrix_field(
+        &self,
+        name: &str,
+        per_frequency: bool,
+    ) -> Result<(Vec<f64>, Vec<Matrix6<f64>>)> {
+        let d = self.dense(name)?;
+        let (fdim, omegas_raw) = if per_frequency {
+            self.frequencies(name, &d)?
+        } else {
+            (String::new(), vec![0.0])
+        };
+        if per_frequency {
+            self.expect_dims(name, &d, &[&fdim, "influenced_dof", "radiating_dof"])?;
+        } else {
+            self.expect_dims(name, &d, &["influenced_dof", "radiating_dof"])?;
+        }
+        let inf = self.dof_map("influenced_dof")?;
+        let rad = self.dof_map("radiating_dof")?;
+        let order = if per_frequency {
+            self.ascending(&omegas_raw)?
+        } else {
+            vec![0]
+        };
+        let mut out = Vec::with_capacity(order.len());
+        for &src_w in &order {
+            let mut m = Matrix6::zeros();
+            for (si, &di) in inf.iter().enumerate() {
+                for (sj, &dj) in rad.iter().enumerate() {
+                    m[(di, dj)] = d.at(&[
+                        (fdim.as_str(), src_w),
+                        ("influenced_dof", si),
+                        ("radiating_dof", sj),
+                    ]);
+                }
+            }
+            out.push(m);
+        }
+        Ok((order.iter().map(|&i| omegas_raw[i]).collect(), out))
+    }
+
+    fn convention_text(&self) -> String {
+        "Capytaine: exp(-i w t) (conjugated), wave_direction = propagation direction from +x (rad), phases on the crest at x = y = 0, rotations about rotation_center; moved to center_of_mass (G)".into()
+    }
+
+    /// The dataset's `RAO` variable as an [`RaoSet`] at G (`center_of_mass`),
+    /// in the toolkit's convention.
+    pub fn rao_set(&self) -> Result<RaoSet> {
+        self.check_speed()?;
+        let dof_dim = {
+            let d = self.dense("RAO")?;
+            if d.dims.iter().any(|x| x == "radiating_dof") {
+                "radiating_dof"
+            } else {
+                "influenced_dof"
+            }
+        };
+        let (omegas, heads, mut values) = self.complex_field("RAO", dof_dim)?;
+        let geometry = self.geometry()?;
+        let cg = self.vec3("center_of_mass")?;
+        let (g, h) = (self.g()?, self.water_depth()?);
+        let nw = omegas.len();
+        for (ih, &mu) in heads.iter().enumerate() {
+            for (iw, &w) in omegas.iter().enumerate() {
+                let v = &mut values[ih * nw + iw];
+                *v = to_motions_at_g(v, mu, wavenumber(w, g, h), &geometry, cg);
+            }
+        }
+        let provenance = RaoProvenance {
+            fidelity: Fidelity::PanelCode,
+            source: format!("Capytaine dataset {} (variable RAO)", self.path.display()),
+            convention: self.convention_text(),
+        };
+        RaoSet::new(omegas, heads, values, provenance)
+    }
+
+    /// The hydrodynamic coefficients (`added_mass`, `radiation_damping`,
+    /// `excitation_force`, `hydrostatic_stiffness`), about `rotation_center`.
+    pub fn coefficients(&self) -> Result<HydroCoefficients> {
+        self.check_speed()?;
+        let (w_a, am) = self.matrix_field("added_mass", true)?;
+        let (w_b, bm) = self.matrix_field("radiation_damping", true)?;
+        let (w_f, heads, f) = self.complex_field("excitation_force", "influenced_dof")?;
+        if w_a != w_b || w_a != w_f {
+            return Err(
+                self.err("added_mass, radiation_damping and excitation_force frequencies differ")
+            );
+        }
+        let (_, c) = self.matrix_field("hydrostatic_stiffness", false)?;
+        HydroCoefficients::new(
+            w_a,
+            heads,
+            am,
+            bm,
+            f,
+            c[0],
+            self.geometry()?,
+            self.g()?,
+            self.water_depth()?,
+            format!("Capytaine dataset {} (coefficients)", self.path.display()),
+            self.convention_text(),
+        )
+    }
+
+    /// Mass properties from `inertia_matrix` (about `rotation_center`); its
+    /// CG must agree with `center_of_mass` when both are present (1 mm).
+    pub fn mass_properties(&self) -> Result<MassProperties> {
+        let (_, m) = self.matrix_field("inertia_matrix", false)?;
+        let rc = self.geometry()?.reference_point;
+        let p = MassProperties::from_mass_matrix(&m[0], rc)?;
+        if self.has("center_of_mass") {
+            let cg = self.vec3("center_of_mass")?;
+            let d = (0..3).map(|i| (cg[i] - p.cg[i]).abs()).fold(0.0, f64::max);
+            if d > 1e-3 {
+                return Err(self.err(format!(
+                    "inertia_matrix implies G at ({:.4}, {:.4}, {:.4}) m but center_of_mass is ({:.4}, {:.4}, {:.4}) m",
+                    p.cg[0], p.cg[1], p.cg[2], cg[0], cg[1], cg[2]
+                )));
+            }
+        }
+        Ok(p)
+    }
+}

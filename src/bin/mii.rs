@@ -1,0 +1,15 @@
+//! `mii`: one coupled run, ship-motion records, sea-state tables and sweeps.
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = mii::cli::Cli::parse();
+    match mii::cli::run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,11 @@
+//! The postural-stability and load models of the seed report, derived as
+//! `MODELS.md` describes.
+
+pub mod cart;
+pub mod coupled;
+pub mod graham;
+pub mod legacy;
+pub mod link;
+pub mod pendulum;
+pub mod slung;
+pub mod stepper;

@@ -1,0 +1,1014 @@
+//! PSM3D: the spatial inverted pendulum (two joint DOFs, integrated in time),
+//! derived as `MODELS.md` does, not from the seed's printed equations.
+//!
+//! # Model
+//!
+//! A rigid segment of mass `m`, inertia `I` about its CG (LO axes) and CG at
+//! `c` (LO, from the joint centre A) is joined to the deck at A by a
+//! universal joint: roll `qi` about the MO x axis, then pitch `qj` about the
+//! segment's y axis, so `S = Rx(qi) Ry(qj)` maps LO to MO and `Q S` maps LO to
+//! IN (`Q = R Rz(beta)`, MO to IN).
+//!
+//! Kinematics (LO components unless said otherwise; `w_m`, `a_m` are the
+//! deck's angular velocity and acceleration in MO):
+//!
+//! ```text
+//! w_r   = J q'            J = [[cos qj, 0], [0, 1], [sin qj, 0]]
+//! J' q' = (-qi' qj' sin qj, 0, qi' qj' cos qj)
+//! w     = S^T w_m + w_r
+//! alpha = S^T a_m + (S^T w_m) x w_r + J q'' + J' q'
+//! a_B   = S^T Q^T a_A + am x c + wm x (wm x c) + 2 wm x (w_r x c)
+//!         + (J q'' + J' q') x c + w_r x (w_r x c)        (am = S^T a_m, wm = S^T w_m)
+//! ```
+//!
+//! (`a_B` is `MODELS.md`'s CG acceleration with every term taken to LO;
+//! `S^T (u x S c) = (S^T u) x c`.)
+//!
+//! Dynamics: Newton `m a_B = Q F + F_ext - m g Z` gives the deck force
+//! explicitly, `F = m (a_B + g S^T Q^T Z) - F_ext` (LO); Euler about the CG,
+//! `I alpha + w x (I w) = M - c x F + sum (e - c) x F_ext`. Substituting `F`
+//! (its `q''` part is `m (J q'') x c`) leaves three equations in LO,
+//!
+//! ```text
+//! I_A J q'' - (unknown part of M) = M_known - c x F_0 + sum (e - c) x F_ext
+//!                                  - I alpha_0 - w x (I w)
+//! ```
+//!
+//! with `I_A = I + m (|c|^2 1 - c c^T)` the inertia about A and `F_0`,
+//! `alpha_0` the values at `q'' = 0`. The moment the deck exerts at A is
+//! `M = mu_1 a_1 + mu_2 a_2 + mu_3 a_3` on three axes:
+//!
+//! * `joint = ideal` (default): `a_1` = MO x, `a_2` = LO y (the joint axes,
+//!   always perpendicular, so the Cardan joint never locks), `a_3 = n = a_1 x
+//!   a_2 = (-sin qj, 0, cos qj)` in LO, along which the constraint moment does
+//!   no work. The ankle torques `mu_1 = tau_i`, `mu_2 = tau_j` are the
+//!   generalized forces of `qi`, `qj`.
+//! * `joint = seed`: `a_1, a_2, a_3` = MO x, y, z: the commanded torques are
+//!   the MO x and y components of the moment and the unknown third component
+//!   is about MO z (the seed's eq. 35). This joint does work at second order
+//!   in the angles; it is kept to compare with the original program.
+//!
+//! For a free DOF `k` the unknown is `q''_k` and `mu_k = tau_k` is known; for a
+//! locked DOF (`locked[k]`) `q''_k = 0` and `mu_k` is the unknown reaction;
+//! `mu_3` is always unknown. So every evaluation solves one 3 x 3 linear
+//! system (the seed's six equations with Newton's three eliminated
+//! explicitly), then `F = F_0 + m (J q'') x c`, and reports `(F, M)` in MO.
+//! With both DOFs locked the model is the Graham block (GRM3D) exactly.
+//!
+//! # Ankle torque
+//!
+//! Per axis (seed eq. 36-43), with passive joint stiffness `k`, damping `c`
+//! and controller gains `Ak`, `Ac`:
+//!
+//! ```text
+//! tau_cmd = -(k q_rel + c q_rel' + Ak q_tot + Ac q_tot')
+//! tau     = clamp(tau_cmd, torque_limits) + tau_stop
+//! ```
+//!
+//! `q_rel` are the joint angles. `q_tot` measures the segment from the
+//! gravity vertical in joint coordinates: with `z` the unit vertical Z of IN
+//! in MO components, the joint angles that make LO z vertical are
+//! `q_vert = (atan2(-z_y, z_z), asin(z_x))` (because
+//! `Rx(a) Ry(b) e_z = (sin b, -sin a cos b, cos a cos b)`), and
+//! `q_tot = q_rel - q_vert`. Its exact rate follows from `z' = -w_m x z`:
+//! `q_vert_i' = (z_y z_z' - z_z z_y') / (z_y^2 + z_z^2)`,
+//! `q_vert_j' = z_x' / sqrt(z_y^2 + z_z^2)`. On a level deck `q_tot = q_rel`.
+//! The saturation applies to the whole ankle command (passive and active
+//! parts are both transmitted through the foot); the range-limit stop torque
+//! `tau_stop` ([`StopParams`]) is structural and not saturated.
+//!
+//! # Falls
+//!
+//! A fall is declared (once, until the condition clears) when a free joint is
+//! against its range limit while the ankle command exceeds its torque limit,
+//! or when the A-to-CG line leans more than `fall_inclination` from the
+//! gravity vertical.
+
+use crate::error::{Error, Result};
+use crate::models::graham::validate_inertia;
+use crate::models::stepper::{
+    Attachment, Channels, Event, EventKind, FallReason, Model, ModelOutput, StopParams, StopSide,
+    stop_side, validate_range,
+};
+use criteria::indices::Reaction;
+use nalgebra::{Matrix3, Vector3};
+use shipmotion::frames::{InVec, LoVec, MoVec, ShVec};
+use shipmotion::kinematics::{STANDARD_GRAVITY, StationFrame, StationState};
+
+/// How the universal joint transmits the moment at A.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum JointModel {
+    /// An ideal universal joint: ankle torques about the two joint axes, a
+    /// workless constraint moment along their common normal.
+    #[default]
+    Ideal,
+    /// The seed's form: commanded MO x and y moment components, unknown MO z
+    /// component (does work at second order; for comparison with PSM3D).
+    Seed,
+}
+
+/// Ankle-controller gains on the total angles (seed eq. 40, 43), per axis
+/// `[qi, qj]`.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct AnkleController {
+    /// Stiffness gains `Ak` on `q_tot`, N m/rad; default the seed sample's
+    /// 2472.22.
+    pub ak: [f64; 2],
+    /// Damping gains `Ac` on `q_tot'`, N m s/rad; default the seed sample's
+    /// 1972.22.
+    pub ac: [f64; 2],
+}
+
+impl Default for AnkleController {
+    fn default() -> Self {
+        Self {
+            ak: [2472.22; 2],
+            ac: [1972.22; 2],
+        }
+    }
+}
+
+/// A constant force on the segment: `force` (IN components, N) at `point`
+/// (LO components from A, m).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct SegmentForce {
+    /// The force, IN, N.
+    pub force: InVec,
+    /// Its point of application, LO from A, m.
+    pub point: LoVec,
+}
+
+/// Parameters of a spatial pendulum (plain data; validated by
+/// [`Pendulum::new`]). Defaults are the seed's sample `psm3d.inp`
+/// (Annex C, Figure C.2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PendulumConfig {
+    /// The station: joint centre A (SH, m, from G) and model heading `beta`
+    /// (rad). Default `(-50, 2, 6.44)` m, `beta = 0`.
+    pub station: StationFrame,
+    /// Mass, kg (> 0). Default 78.
+    pub mass: f64,
+    /// Inertia about the CG, LO axes, kg m^2 (symmetric, positive
+    /// semi-definite, a real body). Default `diag(47.2, 47.2, 1)`.
+    pub inertia: Matrix3<f64>,
+    /// CG from A, LO components, m. Default `(0, 0, 0.9)`.
+    pub cg: LoVec,
+    /// Gravitational acceleration, m/s^2 (> 0). Default standard gravity.
+    pub gravity: f64,
+    /// Joint model. Default [`JointModel::Ideal`].
+    pub joint: JointModel,
+    /// Passive joint stiffness per axis `[qi, qj]`, N m/rad (>= 0). Default 0.
+    pub stiffness: [f64; 2],
+    /// Passive joint damping per axis, N m s/rad (>= 0). Default 0.
+    pub damping: [f64; 2],
+    /// The ankle controller; `None` for an uncontrolled (passive) segment.
+    /// Default the seed sample's gains.
+    pub controller: Option<AnkleController>,
+    /// Joint range per axis, `[[min, max]; 2]`, rad (infinite ends allowed).
+    /// Default `+-pi/2`.
+    pub limits: [[f64; 2]; 2],
+    /// Ankle torque range per axis, `[[min, max]; 2]`, N m (must contain 0;
+    /// infinite ends allowed). Default `+-1e6` (the seed's sample).
+    pub torque_limits: [[f64; 2]; 2],
+    /// Penalty parameters of the range-limit stops.
+    pub stop: StopParams,
+    /// Per-DOF lock flags `[qi, qj]` (the seed's "dof constraint flags"); a
+    /// locked DOF keeps its initial angle. Default unlocked.
+    pub locked: [bool; 2],
+    /// Initial joint angles `[qi, qj]`, rad. Default 0.
+    pub initial: [f64; 2],
+    /// Initial joint rates, rad/s (0 for a locked DOF). Default 0.
+    pub initial_rate: [f64; 2],
+    /// A constant external force on the segment (besides the link). Default none.
+    pub external_force: Option<SegmentForce>,
+    /// Where a link attaches, LO from A, m. Default `(0, 0, 0.9)`.
+    pub link_point: LoVec,
+    /// Inclination of the A-to-CG line from the vertical beyond which the
+    /// segment has fallen, rad (`None`: only the limit-and-saturation
+    /// criterion). Default 45 degrees.
+    pub fall_inclination: Option<f64>,
+}
+
+impl Default for PendulumConfig {
+    fn default() -> Self {
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        Self {
+            station: StationFrame::new(ShVec::new(-50.0, 2.0, 6.44), 0.0),
+            mass: 78.0,
+            inertia: Matrix3::from_diagonal(&Vector3::new(47.2, 47.2, 1.0)),
+            cg: LoVec::new(0.0, 0.0, 0.9),
+            gravity: STANDARD_GRAVITY,
+            joint: JointModel::Ideal,
+            stiffness: [0.0; 2],
+            damping: [0.0; 2],
+            controller: Some(AnkleController::default()),
+            limits: [[-half_pi, half_pi]; 2],
+            torque_limits: [[-1e6, 1e6]; 2],
+            stop: StopParams::default(),
+            locked: [false; 2],
+            initial: [0.0; 2],
+            initial_rate: [0.0; 2],
+            external_force: None,
+            link_point: LoVec::new(0.0, 0.0, 0.9),
+            fall_inclination: Some(std::f64::consts::FRAC_PI_4),
+        }
+    }
+}
+
+/// The solution of the pendulum's equations at one state.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct PendulumSolution {
+    /// Joint accelerations `[qi'', qj'']`, rad/s^2 (0 for locked DOFs).
+    pub qdd: [f64; 2],
+    /// Force of the deck on the segment at A, MO, N.
+    pub force: MoVec,
+    /// Total moment of the deck on the segment at A, MO, N m.
+    pub moment: MoVec,
+    /// Moment components on the joint's torque axes `[mu_1, mu_2]` (see the
+    /// module docs), N m: the applied torques for free DOFs, the reaction for
+    /// locked ones.
+    pub joint_torque: [f64; 2],
+    /// Constraint moment on the third axis (`n` for the ideal joint, MO z for
+    /// the seed's), N m.
+    pub constraint_moment: f64,
+    /// Ankle command before saturation, N m (0 for locked DOFs).
+    pub ankle_command: [f64; 2],
+    /// Ankle torque after saturation (without the stop torque), N m.
+    pub ankle_torque: [f64; 2],
+}
+
+/// The joint angles that would make the segment's LO z axis vertical, and
+/// their exact rates (module docs), for the station kinematics `st`:
+/// `(q_vert, q_vert')`, rad and rad/s.
+pub fn vertical_angles(st: &StationState) -> ([f64; 2], [f64; 2]) {
+    let z = st.up().into_raw();
+    let zd = -st.omega.into_raw().cross(&z);
+    let rho2 = (z.y * z.y + z.z * z.z).max(f64::MIN_POSITIVE);
+    let qv = [(-z.y).atan2(z.z), z.x.clamp(-1.0, 1.0).asin()];
+    let qvd = [(z.y * zd.z - z.z * zd.y) / rho2, zd.x / rho2.sqrt()];
+    (qv, qvd)
+}
+
+/// `S = Rx(qi) Ry(qj)` from the sines and cosines.
+#[inline]
+fn s_matrix(si: f64, ci: f64, sj: f64, cj: f64) -> Matrix3<f64> {
+    Matrix3::new(cj, 0.0, sj, si * sj, ci, -si * cj, -ci * sj, si, ci * cj)
+}
+
+/// The spatial inverted pendulum (PSM3D), or, without controller and hanging,
+/// the slung load (PND3D, see [`crate::models::slung`]).
+#[derive(Clone, Debug)]
+pub struct Pendulum {
+    station: StationFrame,
+    mass: f64,
+    gravity: f64,
+    inertia: Matrix3<f64>,
+    inertia_a: Matrix3<f64>,
+    c: Vector3<f64>,
+    joint: JointModel,
+    stiffness: [f64; 2],
+    damping: [f64; 2],
+    controller: Option<AnkleController>,
+    limits: [[f64; 2]; 2],
+    torque_limits: [[f64; 2]; 2],
+    stop: StopParams,
+    locked: [bool; 2],
+    initial: [f64; 2],
+    initial_rate: [f64; 2],
+    external: Option<(Vector3<f64>, Vector3<f64>)>,
+    link_point: Vector3<f64>,
+    fall_inclination: Option<f64>,
+    names: &'static [&'static str],
+    label: &'static str,
+    source: &'static str,
+    engaged: [Option<StopSide>; 2],
+    fallen: bool,
+}
+
+/// Channel names of a pendulum person.
+pub const PERSON_CHANNELS: &[&str] = &["qi", "qj", "qi_dot", "qj_dot", "tau_i", "tau_j"];
+
+fn check_finite(v: f64, field: &str, what: &str) -> Result<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::model(
+            field,
+            format!("{v}; expected a finite {what}"),
+        ))
+    }
+}
+
+fn check_non_negative(v: f64, field: &str, unit: &str) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::model(
+            field,
+            format!("{v} {unit}; expected a non-negative finite value"),
+        ))
+    }
+}
+
+impl Pendulum {
+    /// A validated pendulum person; `field` prefixes names in error messages
+    /// (e.g. `stability`).
+    pub fn new(cfg: &PendulumConfig, field: &str) -> Result<Self> {
+        Self::build(cfg, field, PERSON_CHANNELS, "pendulum", "person")
+    }
+
+    /// Shared constructor (the slung load uses its own channel names).
+    pub(crate) fn build(
+        cfg: &PendulumConfig,
+        field: &str,
+        names: &'static [&'static str],
+        label: &'static str,
+        source: &'static str,
+    ) -> Result<Self> {
+        let f = |s: &str| format!("{field}.{s}");
+        if !(cfg.mass.is_finite() && cfg.mass > 0.0) {
+            return Err(Error::model(
+                f("mass"),
+                format!("{} kg; expected a positive finite mass", cfg.mass),
+            ));
+        }
+        if !(cfg.gravity.is_finite() && cfg.gravity > 0.0) {
+            return Err(Error::model(
+                f("gravity"),
+                format!("{} m/s^2; expected a positive finite value", cfg.gravity),
+            ));
+        }
+        if !cfg.cg.is_finite() {
+            return Err(Error::model(
+                f("cg"),
+                "expected finite components (m, LO from A)",
+            ));
+        }
+        if !cfg.station.position.is_finite() || !cfg.station.beta.is_finite() {
+            return Err(Error::model(
+                f("position"),
+                "expected a finite station position and beta",
+            ));
+        }
+        validate_inertia(&cfg.inertia, &f("inertia"))?;
+        let c = cfg.cg.into_raw();
+        let inertia_a =
+            cfg.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * cfg.mass;
+        let eig = inertia_a.symmetric_eigenvalues();
+        let scale = inertia_a.abs().max().max(f64::MIN_POSITIVE);
+        if eig.min() <= 1e-9 * scale {
+            return Err(Error::model(
+                f("inertia"),
+                format!(
+                    "the inertia about the joint A has principal moments {eig:?} kg m^2; expected \
+                     all positive (give the segment a non-zero inertia about its own axis)"
+                ),
+            ));
+        }
+        for k in 0..2 {
+            check_non_negative(cfg.stiffness[k], &f("joint_stiffness"), "N m/rad")?;
+            check_non_negative(cfg.damping[k], &f("joint_damping"), "N m s/rad")?;
+            validate_range(cfg.limits[k], &f("joint_limits"), "rad")?;
+            validate_range(cfg.torque_limits[k], &f("torque_limits"), "N m")?;
+            if cfg.torque_limits[k][0] > 0.0 || cfg.torque_limits[k][1] < 0.0 {
+                return Err(Error::model(
+                    f("torque_limits"),
+                    format!(
+                        "[{}, {}] N m; expected a range containing 0",
+                        cfg.torque_limits[k][0], cfg.torque_limits[k][1]
+                    ),
+                ));
+            }
+            check_finite(cfg.initial[k], &f("initial"), "angle (rad)")?;
+            check_finite(cfg.initial_rate[k], &f("initial_rate"), "rate (rad/s)")?;
+            let [lo, hi] = cfg.limits[k];
+            if cfg.initial[k] < lo || cfg.initial[k] > hi {
+                return Err(Error::model(
+                    f("initial"),
+                    format!(
+                        "angle {} rad of joint {} is outside its limits [{lo}, {hi}] rad",
+                        cfg.initial[k],
+                        ["qi", "qj"][k]
+                    ),
+                ));
+            }
+            if cfg.locked[k] && cfg.initial_rate[k] != 0.0 {
+                return Err(Error::model(
+                    f("initial_rate"),
+                    format!(
+                        "{} rad/s for the locked joint {}; a locked joint cannot move (expected 0)",
+                        cfg.initial_rate[k],
+                        ["qi", "qj"][k]
+                    ),
+                ));
+            }
+        }
+        cfg.stop.validate(&f("stop"))?;
+        if let Some(ctl) = &cfg.controller {
+            // Upright (q = 0) linear stability per axis: the gravity potential
+            // m g e_z . (S c) has Hessian -m g c_z I at q = 0 (module docs), so
+            // each free axis needs k + Ak > m g c_z and positive damping.
+            let destab = cfg.mass * cfg.gravity * c.z;
+            for k in 0..2 {
+                check_finite(ctl.ak[k], &f("controller_gains.ak"), "gain (N m/rad)")?;
+                check_finite(ctl.ac[k], &f("controller_gains.ac"), "gain (N m s/rad)")?;
+                if cfg.locked[k] {
+                    continue;
+                }
+                let stiff = cfg.stiffness[k] + ctl.ak[k];
+                if stiff <= destab {
+                    return Err(Error::model(
+                        f("controller_gains.ak"),
+                        format!(
+                            "axis {}: joint stiffness + Ak = {stiff} N m/rad does not exceed the \
+                             gravitational destabilising stiffness m g c_z = {destab} N m/rad; \
+                             the upright stance is unstable (raise ak, or use no controller for \
+                             a passive segment)",
+                            ["qi", "qj"][k]
+                        ),
+                    ));
+                }
+                let damp = cfg.damping[k] + ctl.ac[k];
+                if damp <= 0.0 {
+                    return Err(Error::model(
+                        f("controller_gains.ac"),
+                        format!(
+                            "axis {}: joint damping + Ac = {damp} N m s/rad; expected positive \
+                             damping for a stable stance",
+                            ["qi", "qj"][k]
+                        ),
+                    ));
+                }
+            }
+        }
+        let external = match &cfg.external_force {
+            Some(e) if !(e.force.is_finite() && e.point.is_finite()) => {
+                return Err(Error::model(
+                    f("external_force"),
+                    "expected a finite force (N, IN) and point (m, LO)",
+                ));
+            }
+            Some(e) => Some((e.force.into_raw(), e.point.into_raw())),
+            None => None,
+        };
+        if !cfg.link_point.is_finite() {
+            return Err(Error::model(
+                f("link_point"),
+                "expected finite components (m, LO from A)",
+            ));
+        }
+        if let Some(a) = cfg.fall_inclination
+            && !(a.is_finite() && a > 0.0 && a <= std::f64::consts::PI)
+        {
+            return Err(Error::model(
+                f("fall_inclination"),
+                format!("{a} rad; expected an angle in (0, pi]"),
+            ));
+        }
+        Ok(Self {
+            station: cfg.station,
+            mass: cfg.mass,
+            gravity: cfg.gravity,
+            inertia: cfg.inertia,
+            inertia_a,
+            c,
+            joint: cfg.joint,
+            stiffness: cfg.stiffness,
+            damping: cfg.damping,
+            controller: cfg.controller,
+            limits: cfg.limits,
+            torque_limits: cfg.torque_limits,
+            stop: cfg.stop,
+            locked: cfg.locked,
+            initial: cfg.initial,
+            initial_rate: cfg.initial_rate,
+            external,
+            link_point: cfg.link_point.into_raw(),
+            fall_inclination: cfg.fall_inclination,
+            names,
+            label,
+            source,
+            engaged: [None; 2],
+            fallen: false,
+        })
+    }
+
+    /// Mass, kg.
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// Inertia about A, LO axes, kg m^2.
+    pub fn inertia_about_joint(&self) -> &Matrix3<f64> {
+        &self.inertia_a
+    }
+
+    /// The ankle command before saturation, per axis, N m.
+    #[inline]
+    fn command(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        vert: Option<&([f64; 2], [f64; 2])>,
+    ) -> [f64; 2] {
+        let mut cmd = [0.0; 2];
+        for k in 0..2 {
+            if self.locked[k] {
+                continue;
+            }
+            let mut t = self.stiffness[k] * q[k] + self.damping[k] * qd[k];
+            if let (Some(ctl), Some((qv, qvd))) = (&self.controller, vert) {
+                t += ctl.ak[k] * (q[k] - qv[k]) + ctl.ac[k] * (qd[k] - qvd[k]);
+            }
+            cmd[k] = -t;
+        }
+        cmd
+    }
+
+    /// Solve the equations of motion at joint angles `q`, rates `qd`, for the
+    /// station kinematics `st` and the link force `link` (IN, N) at the link
+    /// point.
+    pub fn solve(
+        &self,
+        q: [f64; 2],
+        qd: [f64; 2],
+        st: &StationState,
+        link: &InVec,
+    ) -> PendulumSolution {
+        let vert = self.controller.as_ref().map(|_| vertical_angles(st));
+        let cmd = self.command(&q, &qd, vert.as_ref());
+        let (si, ci) = q[0].sin_cos();
+        let (sj, cj) = q[1].sin_cos();
+        let s = s_matrix(si, ci, sj, cj);
+        let c = &self.c;
+        let m = self.mass;
+        let j1 = Vector3::new(cj, 0.0, sj);
+        let j2 = Vector3::new(0.0, 1.0, 0.0);
+        // Diagonal of the joint mass matrix J^T I_A J at this configuration:
+        // the inertia each limit stop acts on.
+        let joint_inertia = [j1.dot(&(self.inertia_a * j1)), self.inertia_a[(1, 1)]];
+        let mut ankle = [0.0; 2];
+        let mut tau = [0.0; 2];
+        for k in 0..2 {
+            if self.locked[k] {
+                continue;
+            }
+            let [lo, hi] = self.torque_limits[k];
+            ankle[k] = cmd[k].clamp(lo, hi);
+            let [qlo, qhi] = self.limits[k];
+            tau[k] = ankle[k] + self.stop.force(q[k], qd[k], qlo, qhi, joint_inertia[k]);
+        }
+
+        // Deck kinematics in LO.
+        let q_mo = st.q.matrix();
+        let g_acc = st.origin.acceleration.into_raw() + Vector3::new(0.0, 0.0, self.gravity);
+        let a_a = s.tr_mul(&q_mo.tr_mul(&g_acc));
+        let wm = s.tr_mul(st.omega.raw());
+        let am = s.tr_mul(st.alpha.raw());
+
+        let w_r = j1 * qd[0] + j2 * qd[1];
+        let jdq = Vector3::new(-qd[0] * qd[1] * sj, 0.0, qd[0] * qd[1] * cj);
+        let w = wm + w_r;
+        let alpha0 = am + wm.cross(&w_r) + jdq;
+        let wrc = w_r.cross(c);
+        let a0 = a_a
+            + am.cross(c)
+            + wm.cross(&wm.cross(c))
+            + 2.0 * wm.cross(&wrc)
+            + jdq.cross(c)
+            + w_r.cross(&wrc);
+
+        // External forces in LO and their moments about the CG.
+        let mut f_ext = Vector3::zeros();
+        let mut m_ext = Vector3::zeros();
+        let link_lo = s.tr_mul(&q_mo.tr_mul(link.raw()));
+        f_ext += link_lo;
+        m_ext += (self.link_point - c).cross(&link_lo);
+        if let Some((fe, pe)) = &self.external {
+            let fl = s.tr_mul(&q_mo.tr_mul(fe));
+            f_ext += fl;
+            m_ext += (pe - c).cross(&fl);
+        }
+        let f0 = a0 * m - f_ext;
+
+        // The three moment axes (LO).
+        let axes = match self.joint {
+            JointModel::Ideal => [j1, j2, Vector3::new(-sj, 0.0, cj)],
+            JointModel::Seed => [
+                j1,
+                Vector3::new(s[(1, 0)], s[(1, 1)], s[(1, 2)]),
+                Vector3::new(s[(2, 0)], s[(2, 1)], s[(2, 2)]),
+            ],
+        };
+        let mut m_known = Vector3::zeros();
+        for k in 0..2 {
+            if !self.locked[k] {
+                m_known += axes[k] * tau[k];
+            }
+        }
+        let iw = self.inertia * w;
+        let rhs = m_known - c.cross(&f0) + m_ext - self.inertia * alpha0 - w.cross(&iw);
+        let jcols = [j1, j2];
+        let cols = [
+            if self.locked[0] {
+                -axes[0]
+            } else {
+                self.inertia_a * jcols[0]
+            },
+            if self.locked[1] {
+                -axes[1]
+            } else {
+                self.inertia_a * jcols[1]
+            },
+            -axes[2],
+        ];
+        let x = solve3(&cols, &rhs);
+        let mut qdd = [0.0; 2];
+        let mut mu = [tau[0], tau[1], x[2]];
+        for k in 0..2 {
+            if self.locked[k] {
+                mu[k] = x[k];
+            } else {
+                qdd[k] = x[k];
+            }
+        }
+        let jq = j1 * qdd[0] + j2 * qdd[1];
+        let f_lo = f0 + jq.cross(c) * m;
+        let m_lo = axes[0] * mu[0] + axes[1] * mu[1] + axes[2] * mu[2];
+        PendulumSolution {
+            qdd,
+            force: MoVec::from_raw(s * f_lo),
+            moment: MoVec::from_raw(s * m_lo),
+            joint_torque: [mu[0], mu[1]],
+            constraint_moment: mu[2],
+            ankle_command: cmd,
+            ankle_torque: ankle,
+        }
+    }
+
+    /// Inclination of the A-to-CG line from the gravity vertical, rad (0 when
+    /// the CG is at A). For a hanging body (CG below A) it is measured from
+    /// the downward vertical.
+    pub fn inclination(&self, q: [f64; 2], st: &StationState) -> f64 {
+        let n = self.c.norm();
+        if n == 0.0 {
+            return 0.0;
+        }
+        let (si, ci) = q[0].sin_cos();
+        let (sj, cj) = q[1].sin_cos();
+        let r = s_matrix(si, ci, sj, cj) * self.c / n;
+        let up = st.up().into_raw();
+        let cos = if self.c.z >= 0.0 {
+            r.dot(&up)
+        } else {
+            -r.dot(&up)
+        };
+        cos.clamp(-1.0, 1.0).acos()
+    }
+
+    fn fall_condition(&self, q: [f64; 2], qd: [f64; 2], st: &StationState) -> Option<FallReason> {
+        if self.controller.is_some() {
+            let vert = vertical_angles(st);
+            let cmd = self.command(&q, &qd, Some(&vert));
+            for k in 0..2 {
+                if self.locked[k] {
+                    continue;
+                }
+                let [lo, hi] = self.limits[k];
+                let [tlo, thi] = self.torque_limits[k];
+                if let Some(side) = stop_side(q[k], lo, hi)
+                    && (cmd[k] > thi || cmd[k] < tlo)
+                {
+                    return Some(FallReason::LimitSaturated { dof: k, side });
+                }
+            }
+        }
+        if let Some(limit) = self.fall_inclination {
+            let angle = self.inclination(q, st);
+            if angle > limit {
+                return Some(FallReason::Inclination { angle });
+            }
+        }
+        None
+    }
+
+    /// True while the fall latch is set.
+    pub fn has_fallen(&self) -> bool {
+        self.fallen
+    }
+}
+
+/// Solve `[c0 c1 c2] x = r` by Cramer's rule; NaN when singular (quarantined
+/// by the integrators).
+#[inline]
+fn solve3(cols: &[Vector3<f64>; 3], r: &Vector3<f64>) -> [f64; 3] {
+    let c12 = cols[1].cross(&cols[2]);
+    let det = cols[0].dot(&c12);
+    let scale = cols[0].norm() * cols[1].norm() * cols[2].norm();
+    if det.is_nan() || det.abs() <= 1e-13 * scale {
+        return [f64::NAN; 3];
+    }
+    let inv = 1.0 / det;
+    [
+        r.dot(&c12) * inv,
+        cols[0].dot(&r.cross(&cols[2])) * inv,
+        cols[0].dot(&cols[1].cross(r)) * inv,
+    ]
+}
+
+impl Model for Pendulum {
+    fn name(&self) -> &'static str {
+        self.label
+    }
+
+    fn station(&self) -> &StationFrame {
+        &self.station
+    }
+
+    fn dim(&self) -> usize {
+        4
+    }
+
+    fn initial_state(&self, y: &mut [f64]) {
+        y[0] = self.initial[0];
+        y[1] = self.initial[1];
+        y[2] = if self.locked[0] {
+            0.0
+        } else {
+            self.initial_rate[0]
+        };
+        y[3] = if self.locked[1] {
+            0.0
+        } else {
+            self.initial_rate[1]
+        };
+    }
+
+    #[inline]
+    fn derivative(&self, y: &[f64], st: &StationState, link: &InVec, dy: &mut [f64]) {
+        let sol = self.solve([y[0], y[1]], [y[2], y[3]], st, link);
+        dy[0] = if self.locked[0] { 0.0 } else { y[2] };
+        dy[1] = if self.locked[1] { 0.0 } else { y[3] };
+        dy[2] = sol.qdd[0];
+        dy[3] = sol.qdd[1];
+    }
+
+    fn attachment(&self, y: &[f64], st: &StationState) -> Attachment {
+        let (si, ci) = y[0].sin_cos();
+        let (sj, cj) = y[1].sin_cos();
+        let s = s_matrix(si, ci, sj, cj);
+        let e = &self.link_point;
+        let w_r = Vector3::new(cj * y[2], y[3], sj * y[2]);
+        let r = s * e;
+        let v_mo = st.omega.into_raw().cross(&r) + s * w_r.cross(e);
+        Attachment {
+            position: st.origin.position + st.q * MoVec::from_raw(r),
+            velocity: st.origin.velocity + st.q * MoVec::from_raw(v_mo),
+        }
+    }
+
+    fn output(&self, y: &[f64], st: &StationState, link: &InVec) -> ModelOutput {
+        let sol = self.solve([y[0], y[1]], [y[2], y[3]], st, link);
+        let values: [f64; 6] = [
+            y[0],
+            y[1],
+            y[2],
+            y[3],
+            sol.joint_torque[0],
+            sol.joint_torque[1],
+        ];
+        ModelOutput {
+            reaction: Reaction {
+                force: sol.force,
+                moment: sol.moment,
+            },
+            channels: Channels::new(self.names, &values),
+        }
+    }
+
+    fn channel_names(&self) -> &'static [&'static str] {
+        self.names
+    }
+
+    fn check(&mut self, t: f64, y: &[f64], st: &StationState, _link: &InVec) -> Vec<Event> {
+        let mut events = Vec::new();
+        let source = self.source;
+        for k in 0..2 {
+            if self.locked[k] {
+                continue;
+            }
+            let [lo, hi] = self.limits[k];
+            let now = stop_side(y[k], lo, hi);
+            if now != self.engaged[k] {
+                let coordinate = self.names[k];
+                if let Some(side) = self.engaged[k] {
+                    events.push(Event {
+                        t,
+                        source,
+                        kind: EventKind::Stop {
+                            coordinate,
+                            side,
+                            entering: false,
+                        },
+                    });
+                }
+                if let Some(side) = now {
+                    events.push(Event {
+                        t,
+                        source,
+                        kind: EventKind::Stop {
+                            coordinate,
+                            side,
+                            entering: true,
+                        },
+                    });
+                }
+                self.engaged[k] = now;
+            }
+        }
+        match (
+            self.fall_condition([y[0], y[1]], [y[2], y[3]], st),
+            self.fallen,
+        ) {
+            (Some(reason), false) => {
+                self.fallen = true;
+                events.push(Event {
+                    t,
+                    source,
+                    kind: EventKind::Fell(reason),
+                });
+            }
+            (None, true) => {
+                self.fallen = false;
+                events.push(Event {
+                    t,
+                    source,
+                    kind: EventKind::Recovered,
+                });
+            }
+            _ => {}
+        }
+        events
+    }
+
+    fn stiff_frequency(&self) -> Option<f64> {
+        let finite = (0..2).any(|k| {
+            !self.locked[k] && (self.limits[k][0].is_finite() || self.limits[k][1].is_finite())
+        });
+        finite.then_some(self.stop.frequency)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use shipmotion::frames::{rot_x, rot_y};
+    use shipmotion::kinematics::{AngleSequence, Euler, ShipMotionSample, ShipState};
+
+    fn station_state(t: f64) -> StationState {
+        let f = |a: f64, w: f64, p: f64| {
+            (
+                a * (w * t + p).sin(),
+                a * w * (w * t + p).cos(),
+                -a * w * w * (w * t + p).sin(),
+            )
+        };
+        let (x, dx, ddx) = f(0.7, 0.6, 0.1);
+        let (y, dy, ddy) = f(1.1, 0.45, 0.5);
+        let (z, dz, ddz) = f(0.9, 0.8, 1.2);
+        let (r, dr, ddr) = f(0.25, 0.55, 0.3);
+        let (p, dp, ddp) = f(0.12, 0.9, 2.0);
+        let (w, dw, ddw) = f(0.2, 0.3, -0.4);
+        let s = ShipMotionSample {
+            t,
+            position: InVec::new(x, y, z),
+            velocity: InVec::new(dx, dy, dz),
+            acceleration: InVec::new(ddx, ddy, ddz),
+            angles: Euler::new(r, p, w),
+            angle_rates: Euler::new(dr, dp, dw),
+            angle_accelerations: Euler::new(ddr, ddp, ddw),
+        };
+        ShipState::from_sample(&s, AngleSequence::Xyz)
+            .station(&StationFrame::new(ShVec::new(-20.0, 3.0, 5.0), 0.4))
+    }
+
+    #[test]
+    fn s_matrix_is_rx_ry() {
+        let (a, b) = (0.37f64, -1.1f64);
+        let s = s_matrix(a.sin(), a.cos(), b.sin(), b.cos());
+        assert_relative_eq!(s, rot_x(a) * rot_y(b), epsilon = 1e-15);
+    }
+
+    /// `q_vert` makes LO z vertical, and its rate is the time derivative.
+    #[test]
+    fn vertical_angles_and_rates() {
+        let t = 2.3;
+        let st = station_state(t);
+        let (qv, qvd) = vertical_angles(&st);
+        let s = rot_x(qv[0]) * rot_y(qv[1]);
+        assert_relative_eq!(s * Vector3::z(), st.up().into_raw(), epsilon = 1e-14);
+        let h = 1e-5;
+        let (qp, _) = vertical_angles(&station_state(t + h));
+        let (qm, _) = vertical_angles(&station_state(t - h));
+        for k in 0..2 {
+            assert_relative_eq!((qp[k] - qm[k]) / (2.0 * h), qvd[k], epsilon = 1e-8);
+        }
+    }
+
+    /// The seed's joint commands the MO x and y moment components; its axes
+    /// coincide with the ideal joint's at `qi = 0` (same results for any
+    /// `qj`) and differ otherwise.
+    #[test]
+    fn seed_joint_commands_mo_components() {
+        let st = station_state(3.1);
+        let link = InVec::new(20.0, -10.0, 5.0);
+        let mk = |joint| {
+            Pendulum::new(
+                &PendulumConfig {
+                    joint,
+                    stiffness: [100.0, 50.0],
+                    ..Default::default()
+                },
+                "s",
+            )
+            .unwrap()
+        };
+        let (ideal, seed) = (mk(JointModel::Ideal), mk(JointModel::Seed));
+        let s = seed.solve([0.2, -0.3], [0.4, 0.1], &st, &link);
+        assert_relative_eq!(s.moment.x(), s.joint_torque[0], epsilon = 1e-12);
+        assert_relative_eq!(s.moment.y(), s.joint_torque[1], epsilon = 1e-12);
+        assert_relative_eq!(s.moment.z(), s.constraint_moment, epsilon = 1e-12);
+        let a = ideal.solve([0.0, -0.3], [0.4, 0.1], &st, &link);
+        let b = seed.solve([0.0, -0.3], [0.4, 0.1], &st, &link);
+        assert_relative_eq!(a.qdd[0], b.qdd[0], epsilon = 1e-12);
+        assert_relative_eq!(a.qdd[1], b.qdd[1], epsilon = 1e-12);
+        assert_relative_eq!(a.moment.into_raw(), b.moment.into_raw(), epsilon = 1e-9);
+        let a = ideal.solve([0.2, -0.3], [0.4, 0.1], &st, &link);
+        assert!((a.qdd[1] - s.qdd[1]).abs() > 1e-3);
+    }
+
+    #[test]
+    fn bad_inputs_name_fields() {
+        let bad = |cfg: PendulumConfig, needle: &str| {
+            let e = Pendulum::new(&cfg, "stability").unwrap_err().to_string();
+            assert!(e.contains(needle), "{e} lacks {needle}");
+        };
+        bad(
+            PendulumConfig {
+                mass: 0.0,
+                ..Default::default()
+            },
+            "stability.mass",
+        );
+        bad(
+            PendulumConfig {
+                limits: [[1.0, -1.0], [-1.0, 1.0]],
+                ..Default::default()
+            },
+            "stability.joint_limits",
+        );
+        bad(
+            PendulumConfig {
+                controller: Some(AnkleController {
+                    ak: [500.0; 2],
+                    ac: [100.0; 2],
+                }),
+                ..Default::default()
+            },
+            "stability.controller_gains.ak",
+        );
+        bad(
+            PendulumConfig {
+                controller: Some(AnkleController {
+                    ak: [2000.0; 2],
+                    ac: [0.0; 2],
+                }),
+                ..Default::default()
+            },
+            "stability.controller_gains.ac",
+        );
+        bad(
+            PendulumConfig {
+                locked: [true, false],
+                initial_rate: [0.1, 0.0],
+                ..Default::default()
+            },
+            "stability.initial_rate",
+        );
+        bad(
+            PendulumConfig {
+                initial: [2.0, 0.0],
+                ..Default::default()
+            },
+            "stability.initial",
+        );
+        bad(
+            PendulumConfig {
+                inertia: Matrix3::zeros(),
+                ..Default::default()
+            },
+            "stability.inertia",
+        );
+    }
+}

@@ -1,0 +1,198 @@
+//! The study's `[ship] rao` table forms: an RAO file
+//! (`{ file, format = "wamit4" | "csv" | "capytaine", length_scale, cg }`).
+
+use crate::error::{Error, Result};
+use shipmotion::rao::RaoSet;
+use shipmotion::rao::estimate::{EstimateOptions, ShipParticulars, estimate_raos};
+use shipmotion::rao::wamit::WamitOptions;
+use std::path::Path;
+use std::sync::Arc;
+
+fn cfg(path: &Path, message: impl Into<String>) -> Error {
+    Error::Config {
+        path: path.to_owned(),
+        message: message.into(),
+    }
+}
+
+fn num(t: &toml::Table, key: &str, path: &Path) -> Result<Option<f64>> {
+    match t.get(key) {
+        None => Ok(None),
+        Some(toml::Value::Float(f)) => Ok(Some(*f)),
+        Some(toml::Value::Integer(i)) => Ok(Some(*i as f64)),
+        Some(v) => Err(cfg(
+            path,
+            format!("ship.rao.{key}: expected a number, got {}", v.type_str()),
+        )),
+    }
+}
+
+/// The main particulars of `{ particulars = { ... } }` (m, -, s, fraction).
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawParticulars {
+    lpp: f64,
+    beam: f64,
+    draft: f64,
+    cb: f64,
+    cwp: f64,
+    gm: f64,
+    #[serde(default)]
+    roll_period: Option<f64>,
+    roll_damping: f64,
+}
+
+/// The closed-form estimate from main particulars, one RAO set per speed
+/// (the estimate depends on the Froude number), labelled low fidelity.
+fn particulars(
+    v: &toml::Value,
+    speeds_kn: &[f64],
+    path: &Path,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    let p: RawParticulars = v
+        .clone()
+        .try_into()
+        .map_err(|e| cfg(path, format!("ship.rao.particulars: {e}")))?;
+    let sp = ShipParticulars {
+        lpp: p.lpp,
+        beam: p.beam,
+        draft: p.draft,
+        cb: p.cb,
+        cwp: p.cwp,
+        gm: p.gm,
+        roll_period: p.roll_period,
+        roll_damping: p.roll_damping,
+    };
+    let mut sets = Vec::new();
+    for v in speeds_kn {
+        let opts = EstimateOptions {
+            speed: v * crate::case::KNOT,
+            ..EstimateOptions::default()
+        };
+        sets.push(Arc::new(
+            estimate_raos(&sp, &opts)
+                .map_err(|e| cfg(path, format!("ship.rao.particulars: {e}")))?,
+        ));
+    }
+    Ok((
+        sets,
+        format!(
+            "closed-form estimate from main particulars (Lpp {} m, B {} m, T {} m; LOW FIDELITY)",
+            p.lpp, p.beam, p.draft
+        ),
+    ))
+}
+
+/// Resolve `{ file, format, ... }` or `{ particulars = { ... } }`. RAOs read from a file are the same for
+/// every speed (zero-speed panel-code results used at the encounter
+/// frequency).
+pub fn resolve_rao_table(
+    t: &toml::Table,
+    speeds_kn: &[f64],
+    path: &Path,
+    base: &Path,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    if let Some(v) = t.get("particulars") {
+        if t.len() > 1 {
+            return Err(cfg(
+                path,
+                "ship.rao: give particulars alone, without file or format",
+            ));
+        }
+        return particulars(v, speeds_kn, path);
+    }
+    for k in t.keys() {
+        if !["file", "format", "length_scale", "cg", "convention"].contains(&k.as_str()) {
+            return Err(cfg(
+                path,
+                format!(
+                    "ship.rao.{k}: unknown field; expected file, format, length_scale, cg, convention"
+                ),
+            ));
+        }
+    }
+    let file = match t.get("file") {
+        Some(toml::Value::String(s)) => base.join(s),
+        _ => {
+            return Err(cfg(
+                path,
+                "ship.rao: expected file = \"...\" (or rao = \"builtin:frigate\")",
+            ));
+        }
+    };
+    let format = match t.get("format") {
+        Some(toml::Value::String(s)) => s.clone(),
+        None => match file.extension().and_then(|e| e.to_str()) {
+            Some("4") => "wamit4".into(),
+            Some("csv") => "csv".into(),
+            Some("nc") => "capytaine".into(),
+            _ => {
+                return Err(cfg(
+                    path,
+                    "ship.rao.format: expected \"wamit4\", \"csv\" or \"capytaine\"",
+                ));
+            }
+        },
+        Some(v) => {
+            return Err(cfg(
+                path,
+                format!("ship.rao.format: expected a string, got {}", v.type_str()),
+            ));
+        }
+    };
+    if let Some(conv) = t.get("convention").and_then(|v| v.as_str())
+        && conv != "wamit"
+        && conv != "mii"
+    {
+        return Err(cfg(
+            path,
+            format!(
+                "ship.rao.convention = {conv:?}: expected \"wamit\" (the formats' own conventions are converted on import)"
+            ),
+        ));
+    }
+    let set = match format.as_str() {
+        "wamit4" => {
+            let opts = WamitOptions {
+                length_scale: num(t, "length_scale", path)?.unwrap_or(1.0),
+                ..WamitOptions::default()
+            };
+            let cg = match t.get("cg") {
+                None => [0.0; 3],
+                Some(v) => v
+                    .clone()
+                    .try_into::<[f64; 3]>()
+                    .map_err(|e| cfg(path, format!("ship.rao.cg: expected [x, y, z] in m: {e}")))?,
+            };
+            shipmotion::rao::wamit::read_4(&file, &opts, cg)?
+        }
+        "csv" => shipmotion::rao::csv::read_csv(&file)?,
+        "capytaine" => shipmotion::rao::capytaine::CapytaineDataset::open(&file)?.rao_set()?,
+        other => {
+            return Err(cfg(
+                path,
+                format!(
+                    "ship.rao.format = {other:?}: expected \"wamit4\", \"csv\" or \"capytaine\""
+                ),
+            ));
+        }
+    };
+    let label = format!("{} ({format}, {})", file.display(), set.fidelity().label());
+    Ok((vec![Arc::new(set)], label))
+}
+
+/// The built-in frigate (TEMPORARY while the panel-code data set is built:
+/// the closed-form estimate at zero speed for Halifax-like particulars).
+pub fn builtin_frigate() -> Result<RaoSet> {
+    let sp = ShipParticulars {
+        lpp: 124.5,
+        beam: 14.8,
+        draft: 4.98,
+        cb: 0.5,
+        cwp: 0.75,
+        gm: 1.8,
+        roll_period: Some(10.5),
+        roll_damping: 0.1,
+    };
+    Ok(estimate_raos(&sp, &EstimateOptions::default())?)
+}

@@ -1,0 +1,157 @@
+//! The case matrix of a study: sea conditions x headings x speeds (the
+//! *conditions*, each one ship-motion record per seed) x stations x their
+//! persons x footprints (the cases of a condition).
+//!
+//! Cases are numbered condition-major, so the cases of one condition are
+//! contiguous and share its motion. Every case has a stable text id built
+//! from its keys, and every condition a seed derived from the study's base
+//! seed and the condition's keys (not from its position in the matrix), so
+//! adding a station or a heading does not change the records of the others,
+//! and `mii run` with `[motion] generate` reproduces a sweep case exactly.
+
+use crate::study::Study;
+
+/// One (sea condition, heading, speed) of a study.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Condition {
+    /// Position in the condition list (sea-major, then heading, then speed).
+    pub index: usize,
+    /// Index into `Study::conditions`.
+    pub sea: usize,
+    /// Index into `Study::headings`.
+    pub heading: usize,
+    /// Index into `Study::speeds`.
+    pub speed: usize,
+}
+
+/// One case within a condition.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct CaseKey {
+    /// Index into `Study::stations`.
+    pub station: usize,
+    /// Index into `Study::persons`.
+    pub person: usize,
+    /// Index into `Study::footprints`.
+    pub footprint: usize,
+}
+
+/// The condition at `index` (`0..study.conditions_count()`).
+pub fn condition(study: &Study, index: usize) -> Condition {
+    let nh = study.headings.len();
+    let nv = study.speeds.len();
+    Condition {
+        index,
+        sea: index / (nh * nv),
+        heading: (index / nv) % nh,
+        speed: index % nv,
+    }
+}
+
+/// The cases of one condition, in output order.
+pub fn cases_of(study: &Study) -> Vec<CaseKey> {
+    let mut out = Vec::with_capacity(study.cases_per_condition());
+    for (s, st) in study.stations.iter().enumerate() {
+        for &p in &st.persons {
+            for f in 0..study.footprints.len() {
+                out.push(CaseKey {
+                    station: s,
+                    person: p,
+                    footprint: f,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The stable id of a case, e.g. `ss5/h150/v15/bridge/table1/none`.
+pub fn case_id(study: &Study, c: &Condition, k: &CaseKey) -> String {
+    format!(
+        "{}/{}/{}",
+        condition_id(study, c),
+        study.stations[k.station].name,
+        format_args!(
+            "{}/{}",
+            study.persons[k.person].name, study.footprints[k.footprint].name
+        )
+    )
+}
+
+/// The stable id of a condition, e.g. `ss5/h150/v15`.
+pub fn condition_id(study: &Study, c: &Condition) -> String {
+    let sea = &study.conditions[c.sea];
+    format!(
+        "ss{}/h{}/v{}",
+        sea.label,
+        fmt_num(study.headings_deg[c.heading]),
+        fmt_num(study.speeds_kn[c.speed])
+    )
+}
+
+fn fmt_num(x: f64) -> String {
+    // Shortest round-trip form: 150 -> "150", 7.5 -> "7.5".
+    format!("{x}")
+}
+
+/// FNV-1a, 64 bit: a stable hash of text (independent of platform and Rust
+/// version, unlike `std`'s hasher).
+pub fn fnv1a(text: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.as_bytes() {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// SplitMix64 finaliser: spreads the bits of a hash.
+pub fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The random-phase seed of record `k` (0-based) of a condition with the
+/// given keys, from the study's base seed.
+pub fn record_seed(base: u64, sea_label: &str, heading_deg: f64, speed_kn: f64, k: u32) -> u64 {
+    mix(base
+        ^ fnv1a(&format!(
+            "{sea_label}|{}|{}|{k}",
+            fmt_num(heading_deg),
+            fmt_num(speed_kn)
+        )))
+}
+
+/// The seed of record `k` of condition `c`.
+pub fn condition_seed(study: &Study, c: &Condition, k: u32) -> u64 {
+    record_seed(
+        study.seed,
+        &study.conditions[c.sea].label,
+        study.headings_deg[c.heading],
+        study.speeds_kn[c.speed],
+        k,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_known_values() {
+        // Published FNV-1a 64 test vectors.
+        assert_eq!(fnv1a(""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a("a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a("foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn seeds_depend_on_keys_not_positions() {
+        let a = record_seed(1, "5", 150.0, 15.0, 0);
+        assert_eq!(a, record_seed(1, "5", 150.0, 15.0, 0));
+        assert_ne!(a, record_seed(1, "5", 165.0, 15.0, 0));
+        assert_ne!(a, record_seed(2, "5", 150.0, 15.0, 0));
+        assert_ne!(a, record_seed(1, "5", 150.0, 15.0, 1));
+    }
+}

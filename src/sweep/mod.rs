@@ -1,0 +1,365 @@
+//! The batch engine behind `mii-sweep`.
+//!
+//! A study's conditions (sea condition x heading x speed) are processed in
+//! blocks: each block is one `par_iter` over its conditions (rayon), each
+//! condition builds its wave components once, synthesizes its records once
+//! (time-domain method) and evaluates every station, person and footprint of
+//! the condition from them. Blocks are written to `cases.csv` in condition
+//! order as they finish, so memory does not grow with the number of cases
+//! (only a compact verdict per case is kept for the operability tables), and
+//! the output is the same, byte for byte, for any number of threads.
+//! A failing case becomes a row with its reason; the sweep goes on.
+
+pub mod matrix;
+pub mod output;
+pub mod spectral;
+pub mod time;
+
+use crate::error::{Error, Result};
+use crate::models::graham::GrahamBatch;
+use crate::study::Study;
+use criteria::events::Mode;
+use criteria::indices::IndexScale;
+use criteria::rate::{SpectralConfig, spectral_mii_rates};
+use criteria::sets::{CaseStatistics, Evaluation, ShipContext};
+use matrix::{CaseKey, Condition};
+use rayon::prelude::*;
+use shipmotion::response::EncounterGrid;
+use shipmotion::synthesis::{MotionBuffers, SynthesisWorkspace, Synthesizer};
+use spectral::{LinearStation, ShipMoments, point_statistics};
+
+/// The MII modes reported per case, in column order.
+pub const CASE_MODES: [Mode; 6] = [
+    Mode::Slide,
+    Mode::TipFrontal,
+    Mode::TipSagittal,
+    Mode::Yaw,
+    Mode::Footprint,
+    Mode::LiftOff,
+];
+
+/// Encounter-frequency spacing of the spectral method's wave components,
+/// rad/s (fine enough that roll resonance peaks are resolved).
+pub const SPECTRAL_D_OMEGA_E: f64 = 0.004;
+/// Highest encounter frequency kept by the spectral method, rad/s.
+pub const SPECTRAL_OMEGA_E_MAX: f64 = 6.0;
+
+/// MII rates of one case by one method (per minute).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MethodRates {
+    /// By mode, in [`CASE_MODES`] order (`None`: the mode does not apply,
+    /// e.g. footprint without a polygon).
+    pub by_mode: [Option<f64>; 6],
+    /// Total.
+    pub total: f64,
+    /// 95% interval of the total (time domain only).
+    pub ci95: Option<(f64, f64)>,
+    /// Events counted (time domain only).
+    pub events: Option<u64>,
+}
+
+/// Everything computed for one case.
+#[derive(Clone, Debug, Default)]
+pub struct CaseResult {
+    /// Condition index.
+    pub condition: usize,
+    /// Station, person, footprint.
+    pub key: Option<CaseKey>,
+    /// Spectral rates.
+    pub spectral: Option<MethodRates>,
+    /// Time-domain rates.
+    pub time: Option<MethodRates>,
+    /// Statistics the criteria see.
+    pub stats: CaseStatistics,
+    /// Longitudinal felt acceleration RMS, m/s^2.
+    pub longitudinal_acc_rms: f64,
+    /// Criteria verdicts.
+    pub evaluation: Evaluation,
+    /// Why the case failed, when it did.
+    pub error: Option<String>,
+}
+
+impl CaseResult {
+    /// The rates the criteria use: time domain when computed, else spectral.
+    pub fn primary(&self) -> Option<&MethodRates> {
+        self.time.as_ref().or(self.spectral.as_ref())
+    }
+}
+
+/// Evaluate every case of one condition.
+pub fn evaluate_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Vec<CaseResult> {
+    match try_condition(study, c, cases) {
+        Ok(v) => v,
+        Err(e) => cases
+            .iter()
+            .map(|k| CaseResult {
+                condition: c.index,
+                key: Some(*k),
+                error: Some(e.to_string()),
+                ..CaseResult::default()
+            })
+            .collect(),
+    }
+}
+
+/// The (station, person) pairs of a condition's cases and, per case, the index of its pair.
+fn pairs(cases: &[CaseKey]) -> (Vec<(usize, usize)>, Vec<usize>) {
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    let mut of_case = Vec::with_capacity(cases.len());
+    for k in cases {
+        let p = (k.station, k.person);
+        let i = match pairs.iter().position(|q| *q == p) {
+            Some(i) => i,
+            None => {
+                pairs.push(p);
+                pairs.len() - 1
+            }
+        };
+        of_case.push(i);
+    }
+    (pairs, of_case)
+}
+
+fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<CaseResult>> {
+    let (pairs, of_case) = pairs(cases);
+    let items: Vec<_> = pairs
+        .iter()
+        .map(|&(s, p)| {
+            (
+                study.persons[p].spec.model.block().clone(),
+                study.stations[s].frame,
+            )
+        })
+        .collect();
+    let batch = GrahamBatch::new(&items)?;
+    let g = batch.gravity();
+    let mut out: Vec<CaseResult> = cases
+        .iter()
+        .map(|k| CaseResult {
+            condition: c.index,
+            key: Some(*k),
+            ..CaseResult::default()
+        })
+        .collect();
+    // Spectral method and the linear statistics (always: cheap, and the
+    // criteria need the RMS values).
+    let comps = crate::seaway::condition_components(
+        study,
+        c.sea,
+        c.heading,
+        c.speed,
+        EncounterGrid::new(SPECTRAL_D_OMEGA_E, SPECTRAL_OMEGA_E_MAX)?,
+    )?;
+    let moments = ShipMoments::from_components(comps.components(), g);
+    for (i, k) in cases.iter().enumerate() {
+        let person = &study.persons[k.person].spec;
+        let fp = study.footprints[k.footprint].polygon.as_ref();
+        let st = &study.stations[k.station];
+        let ps = point_statistics(&moments, st.frame.position.to_array());
+        let r = &mut out[i];
+        r.stats.roll_rms = ps.roll_rms;
+        r.stats.pitch_rms = ps.pitch_rms;
+        r.stats.vertical_acc_rms = ps.vertical_acc_rms;
+        r.stats.lateral_acc_rms = ps.lateral_acc_rms;
+        r.longitudinal_acc_rms = ps.longitudinal_acc_rms;
+        r.stats.msi_percent = if ps.vertical_acc_rms > 0.0 && ps.vertical_acc_omega > 0.0 {
+            criteria::msi::msi_from_rms(ps.vertical_acc_rms, ps.vertical_acc_omega).ok()
+        } else {
+            Some(0.0)
+        };
+        if study.method.spectral() {
+            let lin = LinearStation::new(&batch, of_case[i]);
+            let rm = lin.reaction_moments(&moments);
+            let rates = spectral_rates(&rm, person.thresholds, fp);
+            match rates {
+                Ok(rates) => {
+                    let by_mode = CASE_MODES.map(|m| rates.get(m));
+                    r.spectral = Some(MethodRates {
+                        by_mode,
+                        total: rates.total_upper_bound,
+                        ci95: None,
+                        events: None,
+                    });
+                }
+                Err(e) => r.error = Some(format!("spectral rates: {e}")),
+            }
+        }
+    }
+    if study.method.time() {
+        time_method(study, c, cases, &pairs, &of_case, &batch, &mut out)?;
+    }
+    for (k, r) in cases.iter().zip(out.iter_mut()) {
+        if r.error.is_some() {
+            continue;
+        }
+        r.stats.mii_per_min = r.primary().map(|m| m.total);
+        let st = &study.stations[k.station];
+        let roles: Vec<&str> = st.roles.iter().map(String::as_str).collect();
+        match study.criteria.evaluate(
+            &st.name,
+            &roles,
+            &r.stats,
+            &ShipContext {
+                length_m: study.lpp,
+            },
+        ) {
+            Ok(ev) => r.evaluation = ev,
+            Err(e) => r.error = Some(format!("criteria: {e}")),
+        }
+    }
+    Ok(out)
+}
+
+fn time_method(
+    study: &Study,
+    c: &Condition,
+    cases: &[CaseKey],
+    pairs: &[(usize, usize)],
+    of_case: &[usize],
+    batch: &GrahamBatch,
+    out: &mut [CaseResult],
+) -> Result<()> {
+    let synth = Synthesizer::new(study.record_s, study.dt)?;
+    let comps =
+        crate::seaway::condition_components(study, c.sea, c.heading, c.speed, synth.grid())?;
+    let stations: Vec<_> = pairs
+        .iter()
+        .map(|&(s, _)| study.stations[s].frame.position)
+        .collect();
+    let tcases: Vec<time::TimeCase<'_>> = cases
+        .iter()
+        .zip(of_case)
+        .map(|(k, &b)| time::TimeCase {
+            batch_index: b,
+            footprint: study.footprints[k.footprint].polygon.as_ref(),
+            thresholds: study.persons[k.person].spec.thresholds,
+        })
+        .collect();
+    let mut ws = SynthesisWorkspace::new();
+    let mut buf = MotionBuffers::new();
+    let mut counts = vec![([0u64; 6], 0u64); cases.len()];
+    let mut duration = 0.0;
+    for k in 0..study.seeds {
+        let seed = matrix::condition_seed(study, c, k);
+        synth.motions_into(&comps, seed, &mut ws, &mut buf)?;
+        let record: Vec<_> = (0..buf.len()).map(|i| buf.sample(i, synth.dt())).collect();
+        let (logs, _stats) = time::run_record(
+            batch,
+            &stations,
+            &tcases,
+            &record,
+            shipmotion::kinematics::AngleSequence::Xyz,
+        )?;
+        duration += logs.first().map_or(0.0, |l| l.log.duration());
+        for (acc, l) in counts.iter_mut().zip(&logs) {
+            for (m, mode) in CASE_MODES.iter().enumerate() {
+                acc.0[m] += l.log.count(*mode);
+            }
+            acc.1 += l.log.total.len() as u64;
+        }
+    }
+    for ((r, (by, total)), k) in out.iter_mut().zip(counts).zip(cases) {
+        let per = |n: u64| n as f64 / duration * 60.0;
+        let has_fp = study.footprints[k.footprint].polygon.is_some();
+        let by_mode = std::array::from_fn(|m| {
+            if CASE_MODES[m] == Mode::Footprint && !has_fp {
+                None
+            } else {
+                Some(per(by[m]))
+            }
+        });
+        let est =
+            criteria::events::RateEstimate::from_count(total, duration).map_err(Error::from)?;
+        r.time = Some(MethodRates {
+            by_mode,
+            total: est.per_min,
+            ci95: Some((est.ci95_low, est.ci95_high)),
+            events: Some(total),
+        });
+    }
+    Ok(())
+}
+
+/// Slide rates (per minute) below which the cheap half-plane estimate of
+/// the friction circle is kept instead of the exact outcrossing rate.
+pub const SLIDE_SCREEN_PER_MIN: f64 = 1e-6;
+
+/// Spectral MII rates of a case. The exact friction-circle outcrossing
+/// (64-gon, [`criteria::rate::SlideMethod::Circle`]) costs most of the
+/// time, so it is computed only when the half-plane estimate of a
+/// circumscribed 16-gon ([`criteria::rate::SlideMethod::HalfPlanes`]) says
+/// the slide rate can matter (at least [`SLIDE_SCREEN_PER_MIN`]); far in the
+/// tail both are governed by the tangent line at the most likely exit point
+/// and agree, and such rates are far below any criterion.
+pub fn spectral_rates(
+    rm: &criteria::rate::ReactionMoments,
+    thresholds: criteria::thresholds::Thresholds,
+    footprint: Option<&criteria::footprint::Footprint>,
+) -> criteria::Result<criteria::rate::SpectralRates> {
+    let cfg = SpectralConfig {
+        thresholds,
+        scale: IndexScale::raw(),
+        footprint,
+        slide_method: criteria::rate::SlideMethod::HalfPlanes { edges: 16 },
+        ..SpectralConfig::default()
+    };
+    let screened = spectral_mii_rates(rm, &cfg)?;
+    if screened.slide < SLIDE_SCREEN_PER_MIN {
+        return Ok(screened);
+    }
+    spectral_mii_rates(
+        rm,
+        &SpectralConfig {
+            slide_method: criteria::rate::SlideMethod::default(),
+            ..cfg
+        },
+    )
+}
+
+/// Options of one sweep.
+#[derive(Clone, Debug, Default)]
+pub struct SweepOptions {
+    /// Run shard `k` of `n` (1-based) only.
+    pub shard: Option<(usize, usize)>,
+    /// Conditions per block (default: 8 per thread).
+    pub block: Option<usize>,
+}
+
+/// The conditions of a (shard of a) study, in order.
+pub fn conditions(study: &Study, shard: Option<(usize, usize)>) -> Vec<Condition> {
+    (0..study.conditions_count())
+        .filter(|i| shard.is_none_or(|(k, n)| i % n == k - 1))
+        .map(|i| matrix::condition(study, i))
+        .collect()
+}
+
+/// Run a study: `sink` receives each block's results in condition order.
+pub fn run_blocks(
+    study: &Study,
+    opts: &SweepOptions,
+    mut sink: impl FnMut(&[CaseResult]) -> Result<()>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<()> {
+    let conds = conditions(study, opts.shard);
+    let cases = matrix::cases_of(study);
+    let block = opts
+        .block
+        .unwrap_or(8 * rayon::current_num_threads())
+        .max(1);
+    for chunk in conds.chunks(block) {
+        let results: Vec<Vec<CaseResult>> = chunk
+            .par_iter()
+            .map(|c| {
+                let r = evaluate_condition(study, c, &cases);
+                progress(1);
+                r
+            })
+            .collect();
+        for r in &results {
+            sink(r)?;
+        }
+    }
+    Ok(())
+}
+
+pub use output::cli_sweep;

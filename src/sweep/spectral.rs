@@ -1,0 +1,199 @@
+//! The spectral MII method: rates from spectral moments of the linearised
+//! indices of the very block that the time-domain method simulates.
+//!
+//! # Linearisation
+//!
+//! Without an external force the Graham reaction at a station is linear in
+//! twelve ship quantities shared by every station (see
+//! [`crate::models::graham`]): `u = (R^T (a_G + g Z), a_s, w_s w_s^T)`. To
+//! first order in the motions, with `theta = (roll, pitch, yaw)` small,
+//! `R^T (a_G + g Z) = (g + ...) = (a_Gx - g pitch, a_Gy + g roll, g + a_Gz)`,
+//! `a_s = theta''` and `w_s w_s^T = 0`. So the reaction's fluctuation is
+//! `C6 v'` with `v' = (a_Gx - g pitch, a_Gy + g roll, a_Gz, roll'', pitch'', yaw'')`
+//! and `C6` the first six columns of the station's batch matrix, and its
+//! static part is `C u0`, `u0 = (0, 0, g, 0, ...)`.
+//!
+//! # From ship moments to MII rates
+//!
+//! The moment matrices of `v` over the wave components,
+//! `S_n = sum_k E_k we_k^n Re(v_k v_k^*)` (and `S_1` from the imaginary
+//! parts), are computed once per condition ([`ShipMoments`]); a case's
+//! reaction moments are then `C6 S_n C6^T` ([`LinearStation::reaction_moments`])
+//! and the MII conditions, written as linear functionals of the reaction, are
+//! turned into rates by [`criteria::rate::spectral_mii_rates`] (Rice for the
+//! tipping, yaw and lift-off functionals; the exact Belyaev outcrossing of the
+//! linearised centre of pressure for polygon footprints and of the slide
+//! vector for the friction circle). The cost per case is a few 6 x 9 matrix
+//! products, independent of the number of wave components.
+
+use crate::models::graham::GrahamBatch;
+use criteria::indices::Reaction;
+use criteria::rate::ReactionMoments;
+use nalgebra::{Matrix6, SMatrix, SVector};
+use shipmotion::frames::MoVec;
+use shipmotion::rao::Complex64;
+use shipmotion::response::WaveComponent;
+
+/// The nine linear ship quantities the spectral method tracks per wave
+/// component: `v = (a_Gx - g pitch, a_Gy + g roll, a_Gz, roll'', pitch'', yaw'', roll, pitch, yaw)`.
+pub type ShipVector = SVector<Complex64, 9>;
+
+/// Moment matrices `S_n = sum_k E_k we_k^n Re(v_k v_k^*)`, n = 0, 2, 4, and
+/// `S_1 = sum_k E_k we_k Im(v_k v_k^*)` (antisymmetric: `E[v_i v_j']`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShipMoments {
+    /// Zeroth moments (variances and covariances).
+    pub s0: SMatrix<f64, 9, 9>,
+    /// First moments, `E[v_i v_j']`.
+    pub s1: SMatrix<f64, 9, 9>,
+    /// Second moments.
+    pub s2: SMatrix<f64, 9, 9>,
+    /// Fourth moments.
+    pub s4: SMatrix<f64, 9, 9>,
+}
+
+impl ShipMoments {
+    /// Accumulate the moment matrices over a condition's wave components
+    /// (stored folded, `omega_e >= 0`), gravity `g` (m/s^2).
+    pub fn from_components(components: &[WaveComponent], g: f64) -> Self {
+        let mut s0 = SMatrix::<f64, 9, 9>::zeros();
+        let mut s1 = s0;
+        let mut s2 = s0;
+        let mut s4 = s0;
+        for c in components {
+            let w2 = c.omega_e * c.omega_e;
+            let x = &c.rao;
+            let acc = |m: Complex64| m * (-w2);
+            let v = ShipVector::from_column_slice(&[
+                acc(x[0]) - x[4] * g,
+                acc(x[1]) + x[3] * g,
+                acc(x[2]),
+                acc(x[3]),
+                acc(x[4]),
+                acc(x[5]),
+                x[3],
+                x[4],
+                x[5],
+            ]);
+            // Re(v v^*) for a component of amplitude a carries a^2/2 = E.
+            for i in 0..9 {
+                for j in i..9 {
+                    let z = v[i] * v[j].conj() * c.energy;
+                    s0[(i, j)] += z.re;
+                    s1[(i, j)] += z.im * c.omega_e;
+                    s2[(i, j)] += z.re * w2;
+                    s4[(i, j)] += z.re * w2 * w2;
+                }
+            }
+        }
+        for i in 0..9 {
+            for j in 0..i {
+                s0[(i, j)] = s0[(j, i)];
+                s1[(i, j)] = -s1[(j, i)];
+                s2[(i, j)] = s2[(j, i)];
+                s4[(i, j)] = s4[(j, i)];
+            }
+            s1[(i, i)] = 0.0;
+        }
+        Self { s0, s1, s2, s4 }
+    }
+}
+
+/// Spectral moments `(m0, m2)` of the functional `c . v` (c over the nine ship quantities).
+#[inline]
+pub fn moments_of(m: &ShipMoments, c: &SVector<f64, 9>) -> (f64, f64) {
+    ((c.transpose() * m.s0 * c)[0], (c.transpose() * m.s2 * c)[0])
+}
+
+/// The linearised reaction of one batch station: `(F, M)' = C6 v'[0..6]`,
+/// static `(F0, M0)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearStation {
+    /// Fluctuation map from the nine ship quantities to `(F, M)`.
+    pub map: SMatrix<f64, 6, 9>,
+    /// Static reaction `(F0, M0)`.
+    pub mean: SVector<f64, 6>,
+}
+
+impl LinearStation {
+    /// From station `i` of a batch.
+    pub fn new(batch: &GrahamBatch, i: usize) -> Self {
+        let c = batch.coefficients(i);
+        let mut map = SMatrix::<f64, 6, 9>::zeros();
+        for r in 0..6 {
+            for k in 0..6 {
+                map[(r, k)] = c[r][k];
+            }
+        }
+        let mut mean = SVector::<f64, 6>::zeros();
+        for r in 0..6 {
+            mean[r] = c[r][2] * batch.gravity();
+        }
+        Self { map, mean }
+    }
+
+    /// The reaction's mean and spectral-moment matrices in a condition.
+    pub fn reaction_moments(&self, m: &ShipMoments) -> ReactionMoments {
+        let to6 = |s: &SMatrix<f64, 9, 9>| -> Matrix6<f64> { self.map * s * self.map.transpose() };
+        let mean = Reaction::new(
+            MoVec::new(self.mean[0], self.mean[1], self.mean[2]),
+            MoVec::new(self.mean[3], self.mean[4], self.mean[5]),
+        );
+        let mut r = ReactionMoments::new(mean);
+        r.m0 = to6(&m.s0);
+        r.m1 = to6(&m.s1);
+        r.m2 = to6(&m.s2);
+        // Symmetrise against rounding so validation sees exact (anti)symmetry.
+        r.m0 = (r.m0 + r.m0.transpose()) * 0.5;
+        r.m1 = (r.m1 - r.m1.transpose()) * 0.5;
+        r.m2 = (r.m2 + r.m2.transpose()) * 0.5;
+        r
+    }
+
+    /// RMS of `(F, M)` components (N, N m).
+    pub fn reaction_rms(&self, m: &ShipMoments) -> [f64; 6] {
+        let cov = self.map * m.s0 * self.map.transpose();
+        std::array::from_fn(|i| cov[(i, i)].max(0.0).sqrt())
+    }
+}
+
+/// Linearised motion statistics at a deck point `p` (SH, from G).
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct PointStatistics {
+    /// RMS roll, rad.
+    pub roll_rms: f64,
+    /// RMS pitch, rad.
+    pub pitch_rms: f64,
+    /// RMS vertical acceleration at the point, m/s^2.
+    pub vertical_acc_rms: f64,
+    /// RMS felt lateral acceleration (includes `g roll`), m/s^2.
+    pub lateral_acc_rms: f64,
+    /// RMS felt longitudinal acceleration (includes `-g pitch`), m/s^2.
+    pub longitudinal_acc_rms: f64,
+    /// Mean zero-crossing frequency of the vertical acceleration, rad/s.
+    pub vertical_acc_omega: f64,
+}
+
+/// Motion statistics at deck point `p` (m, SH from G).
+pub fn point_statistics(m: &ShipMoments, p: [f64; 3]) -> PointStatistics {
+    // felt acceleration at p: v[0..3] + alpha x p, alpha = v[3..6].
+    let row = |axis: usize| {
+        let mut c = SVector::<f64, 9>::zeros();
+        c[axis] = 1.0;
+        // (alpha x p)_axis
+        let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+        c[3 + i] += p[j];
+        c[3 + j] -= p[i];
+        c
+    };
+    let rms = |c: &SVector<f64, 9>| moments_of(m, c).0.max(0.0).sqrt();
+    let (vz0, vz2) = moments_of(m, &row(2));
+    PointStatistics {
+        roll_rms: m.s0[(6, 6)].max(0.0).sqrt(),
+        pitch_rms: m.s0[(7, 7)].max(0.0).sqrt(),
+        vertical_acc_rms: rms(&row(2)),
+        lateral_acc_rms: rms(&row(1)),
+        longitudinal_acc_rms: rms(&row(0)),
+        vertical_acc_omega: if vz0 > 0.0 { (vz2 / vz0).sqrt() } else { 0.0 },
+    }
+}
