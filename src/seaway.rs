@@ -39,7 +39,7 @@ pub fn resolve_rao(
 ) -> Result<(Vec<Arc<RaoSet>>, String)> {
     match value {
         toml::Value::String(s) if s == "builtin:frigate" => {
-            let set = crate::seaway_rao::builtin_frigate()?;
+            let set = RaoSet::builtin_frigate();
             let label = format!("built-in generic frigate ({})", set.fidelity().label());
             Ok((vec![Arc::new(set)], label))
         }

@@ -180,19 +180,3 @@ pub fn resolve_rao_table(
     let label = format!("{} ({format}, {})", file.display(), set.fidelity().label());
     Ok((vec![Arc::new(set)], label))
 }
-
-/// The built-in frigate (TEMPORARY while the panel-code data set is built:
-/// the closed-form estimate at zero speed for Halifax-like particulars).
-pub fn builtin_frigate() -> Result<RaoSet> {
-    let sp = ShipParticulars {
-        lpp: 124.5,
-        beam: 14.8,
-        draft: 4.98,
-        cb: 0.5,
-        cwp: 0.75,
-        gm: 1.8,
-        roll_period: Some(10.5),
-        roll_damping: 0.1,
-    };
-    Ok(estimate_raos(&sp, &EstimateOptions::default())?)
-}

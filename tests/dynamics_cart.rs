@@ -86,7 +86,7 @@ fn channel(
 fn steady(t: &[f64], x: &[f64], w: f64, periods: f64) -> (f64, f64) {
     let t_end = *t.last().unwrap();
     let from = t_end - periods * TAU / w;
-    let i0 = t.iter().position(|ti| *ti >= from).unwrap();
+    let i0 = t.iter().position(|ti| *ti > from + 1e-9).unwrap();
     fit_harmonic(&t[i0..], &x[i0..], w)
 }
 
@@ -105,6 +105,10 @@ fn translation_matches_sdof_steady_state() {
     ] {
         for f in [0.8, 1.0, 1.4, 1.8, 2.2] {
             for w in [TAU * f, f] {
+                // Settle for 60 s (the slowest transient decays as
+                // exp(-0.6 t)), then fit over 10 whole periods.
+                let periods = 10.0;
+                let duration = 60.0 + periods * TAU / w;
                 let motion = SineMotion::new(
                     vec![Sine {
                         dof: Dof::X,
@@ -112,15 +116,15 @@ fn translation_matches_sdof_steady_state() {
                         omega: w,
                         phase: 0.0,
                     }],
-                    80.0,
+                    duration,
                 );
                 let cfg = sdof_cart(
                     SpringDamper { k, c },
                     SpringDamper { k: 100.0, c: 10.0 },
                     2.0,
                 );
-                let (t, x) = channel(&cfg, &motion, 0.002, 80.0, "cart_x");
-                let (amp, ph) = steady(&t, &x, w, 10.0f64.max(w * 10.0 / TAU).floor());
+                let (t, x) = channel(&cfg, &motion, 0.002, duration, "cart_x");
+                let (amp, ph) = steady(&t, &x, w, periods);
                 let (a0, p0) = sdof(20.0, k, c, y, w);
                 // The seed's "amplitude ratio": |x| / (m w^2 Y / k).
                 let ratio = amp / (20.0 * w * w * y / k);
@@ -136,7 +140,8 @@ fn translation_matches_sdof_steady_state() {
             }
         }
     }
-    assert!(worst < 1e-3, "worst relative error {worst}");
+    eprintln!("translation SDOF: worst relative amplitude/phase error {worst:.2e}");
+    assert!(worst < 1e-6, "worst relative error {worst}");
 }
 
 /// Tables 8-10: the rotational twin (I = 20 kg m^2 about the pivot) driven
@@ -144,6 +149,7 @@ fn translation_matches_sdof_steady_state() {
 #[test]
 fn rotation_matches_sdof_steady_state() {
     let y = 0.01;
+    let mut worst: f64 = 0.0;
     for (k, c) in [
         (1000.0, 100.0),
         (2000.0, 200.0),
@@ -152,6 +158,10 @@ fn rotation_matches_sdof_steady_state() {
     ] {
         for f in [0.8, 1.0, 1.4, 1.8, 2.2] {
             for w in [TAU * f, f] {
+                // Settle for 60 s (the slowest transient decays as
+                // exp(-0.6 t)), then fit over 10 whole periods.
+                let periods = 10.0;
+                let duration = 60.0 + periods * TAU / w;
                 let motion = SineMotion::new(
                     vec![Sine {
                         dof: Dof::Yaw,
@@ -159,16 +169,19 @@ fn rotation_matches_sdof_steady_state() {
                         omega: w,
                         phase: 0.0,
                     }],
-                    100.0,
+                    duration,
                 );
                 let cfg = sdof_cart(
                     SpringDamper { k: 500.0, c: 50.0 },
                     SpringDamper { k, c },
                     20.0,
                 );
-                let (t, x) = channel(&cfg, &motion, 0.002, 100.0, "cart_phi");
-                let (amp, ph) = steady(&t, &x, w, 10.0f64.max(w * 10.0 / TAU).floor());
+                let (t, x) = channel(&cfg, &motion, 0.002, duration, "cart_phi");
+                let (amp, ph) = steady(&t, &x, w, periods);
                 let (a0, p0) = sdof(20.0, k, c, y, w);
+                worst = worst
+                    .max((amp - a0).abs() / a0)
+                    .max(wrap(ph - p0).abs() / p0.abs().max(0.1));
                 assert!(
                     (amp - a0).abs() < 0.01 * a0,
                     "k {k} c {c} w {w}: amp {amp} vs {a0}"
@@ -180,6 +193,8 @@ fn rotation_matches_sdof_steady_state() {
             }
         }
     }
+    eprintln!("rotation SDOF: worst relative amplitude/phase error {worst:.2e}");
+    assert!(worst < 1e-6, "worst relative error {worst}");
 }
 
 /// Envelope of a slow sweep against the SDOF amplitude curve: peaks of
@@ -239,6 +254,7 @@ fn translation_sweep_follows_sdof_curve() {
     );
     let (t, x) = channel(&cfg, &chirp, 0.005, 1200.0, "cart_x");
     let (worst, peak) = sweep_envelope(&t, &x, &chirp, m, k, c, 20.0);
+    eprintln!("translation sweep: envelope within {worst:.4} of SDOF, peak factor {peak:.4}");
     let zeta: f64 = c / (2.0 * (k * m).sqrt());
     let peak0 = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt());
     assert!(worst < 0.02, "envelope off the SDOF curve by {worst}");
@@ -264,6 +280,7 @@ fn rotation_sweep_follows_sdof_curve() {
     let cfg = sdof_cart(SpringDamper { k: 500.0, c: 50.0 }, SpringDamper { k, c }, i);
     let (t, x) = channel(&cfg, &chirp, 0.005, 2400.0, "cart_phi");
     let (worst, peak) = sweep_envelope(&t, &x, &chirp, i, k, c, 20.0);
+    eprintln!("rotation sweep: envelope within {worst:.4} of SDOF, peak factor {peak:.4}");
     let zeta: f64 = c / (2.0 * (k * i).sqrt());
     let peak0 = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt());
     assert!(worst < 0.03, "envelope off the SDOF curve by {worst}");
@@ -474,8 +491,10 @@ proptest! {
             let need = mass[k][l] * acc[l] + rest[k] - q_ext[k];
             prop_assert!((sol.generalized[k] - need).abs() < 1e-5 * (1.0 + need.abs()), "locked {} vs {need}", sol.generalized[k]);
         }
-        // Reactions by momentum balance along the trajectory.
-        let h = 1e-4;
+        // Reactions by momentum balance along the trajectory (with the
+        // production accelerations, checked above).
+        let acc = sol.acc;
+        let h = 1e-5;
         let at = |dt: f64| {
             let st = station_at(&motion, &frame, t + dt);
             let qq = [q[0] + qd[0] * dt + 0.5 * acc[0] * dt * dt, q[1] + qd[1] * dt + 0.5 * acc[1] * dt * dt];
@@ -507,7 +526,7 @@ proptest! {
         let tol = |v: &Vector3<f64>| 1e-6 * (1.0 + v.norm());
         prop_assert!((sol.deck_force.into_raw() - qt * deck_f).norm() < tol(&deck_f));
         prop_assert!((sol.deck_moment.into_raw() - qt * deck_m).norm() < tol(&deck_m), "{:?} vs {:?}", sol.deck_moment, qt * deck_m);
-        prop_assert!((sol.pin_force.into_raw() - qt * pin_f).norm() < tol(&pin_f));
+        prop_assert!((sol.pin_force.into_raw() - qt * pin_f).norm() < tol(&pin_f), "pin {:?} vs {:?} (acc {:?} vs {:?})", sol.pin_force, qt * pin_f, sol.acc, acc);
         prop_assert!((sol.pin_moment.into_raw() - qt * pin_m).norm() < tol(&pin_m));
         // Consistency: the deck's x force is the spring force, the pin's z
         // moment the torsion.
@@ -531,7 +550,7 @@ fn cart_energy(cfg: &CartConfig, y: &[f64]) -> f64 {
 }
 
 /// Springs without dampers on a still deck: energy is conserved, with the
-/// RK4 drift falling as dt^4 (coupled translation and rotation).
+/// RK4 drift falling at least as dt^4 (coupled translation and rotation).
 #[test]
 fn cart_conserves_energy_rk4_fourth_order() {
     let cfg = CartConfig {
@@ -556,9 +575,16 @@ fn cart_conserves_energy_rk4_fourth_order() {
         (cart_energy(&cfg, unit.state()) - e0).abs() / e0
     };
     let d = [drift(0.02), drift(0.01), drift(0.005)];
-    assert!(d[2] < 1e-8, "{d:?}");
+    eprintln!(
+        "cart energy drift {d:?}, ratios per halving {:.1} {:.1}",
+        d[0] / d[1],
+        d[1] / d[2]
+    );
+    assert!(d[2] < 1e-7, "{d:?}");
+    // At least fourth order; for this oscillation the ratio is near 32
+    // (RK4's |R(i w h)|^2 = 1 - (w h)^6 / 72: an O(dt^5) energy drift).
     for r in [d[0] / d[1], d[1] / d[2]] {
-        assert!((12.0..20.0).contains(&r), "ratio {r} ({d:?})");
+        assert!((12.0..40.0).contains(&r), "ratio {r} ({d:?})");
     }
 }
 

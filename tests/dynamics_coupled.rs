@@ -94,28 +94,21 @@ fn coupling_schemes_converge_at_their_order() {
     let motion = SineMotion::rough(10.0);
     let t = 4.0;
     let reference = final_state(&coupled(0.0005, t, CouplingScheme::StageForce), &motion);
-    let dts = [0.02, 0.01, 0.005];
-    let stage: Vec<f64> = dts
-        .iter()
-        .map(|dt| {
-            error(
-                &final_state(&coupled(*dt, t, CouplingScheme::StageForce), &motion),
-                &reference,
-            )
-        })
-        .collect();
-    let held: Vec<f64> = dts
-        .iter()
-        .map(|dt| {
-            error(
-                &final_state(&coupled(*dt, t, CouplingScheme::HeldForce), &motion),
-                &reference,
-            )
-        })
-        .collect();
+    let errors = |dts: &[f64], scheme| -> Vec<f64> {
+        dts.iter()
+            .map(|dt| error(&final_state(&coupled(*dt, t, scheme), &motion), &reference))
+            .collect()
+    };
+    let stage = errors(&[0.02, 0.01, 0.005], CouplingScheme::StageForce);
+    // The held force reaches its asymptotic first-order regime at smaller
+    // steps (at dt = 0.02 s the hold still acts like a delay of the stiff
+    // link and the error falls faster than dt).
+    let held = errors(&[0.005, 0.0025, 0.00125], CouplingScheme::HeldForce);
     let order = |e: &[f64]| [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()];
     let os = order(&stage);
     let oh = order(&held);
+    eprintln!("stage-force: errors {stage:?} at dt 0.02/0.01/0.005, orders {os:?}");
+    eprintln!("held-force: errors {held:?} at dt 0.005/0.0025/0.00125, orders {oh:?}");
     assert!(
         os.iter().all(|o| (3.6..4.4).contains(o)),
         "stage-force orders {os:?} (errors {stage:?})"
@@ -124,7 +117,8 @@ fn coupling_schemes_converge_at_their_order() {
         oh.iter().all(|o| (0.8..1.25).contains(o)),
         "held-force orders {oh:?} (errors {held:?})"
     );
-    assert!(stage[2] < held[2] * 1e-3);
+    // Same step (0.005 s): the stage scheme is far more accurate.
+    assert!(stage[2] < held[0] * 1e-3);
 }
 
 /// The adaptive Dormand-Prince integrator agrees with the fine RK4
@@ -187,7 +181,7 @@ fn graham_with_slung_load_on_a_rope() {
         })),
         link: Some(LinkConfig {
             mode: LinkMode::Tension,
-            rest_length: Some(1.6),
+            rest_length: Some(1.25),
             ..Default::default()
         }),
         ..Default::default()

@@ -1,36 +1,48 @@
-//! The spectral and time-domain MII methods describe the same block: the
-//! reaction variances of a synthesized record equal the spectral moments, and
-//! counted rates fall inside the confidence intervals of the spectral rates.
+//! The spectral and time-domain MII methods describe the same block: in a
+//! linear (small-amplitude) sea the reaction variances of synthesized records
+//! equal the spectral moments, and counted MII rates agree with the spectral
+//! rates within their confidence intervals, over a range of rates.
 
-use criteria::events::Mode;
+use criteria::events::{Mode, RateEstimate};
 use mii::models::graham::GrahamBatch;
-use mii::study::Study;
+use mii::study::{Method, SeaCondition, Study};
+use mii::sweep::matrix::{cases_of, condition};
 use mii::sweep::spectral::{LinearStation, ShipMoments};
+use mii::sweep::{CASE_MODES, evaluate_condition};
 use shipmotion::kinematics::ShipState;
+use shipmotion::spectrum::Spectrum;
 use shipmotion::synthesis::Synthesizer;
 
-fn study() -> Study {
-    Study::builtin_default().expect("default study")
+/// The default study reduced to one small sea (Hs 0.5 m, Tp 9 s), where the
+/// motions are small and the block's reaction is linear in them.
+fn linear_study() -> Study {
+    let mut s = Study::builtin_default().expect("default study");
+    s.conditions = vec![SeaCondition {
+        label: "linear".into(),
+        number: None,
+        hs: 0.5,
+        tp: 9.0,
+        probability: 1.0,
+        spectrum: Spectrum::bretschneider(0.5, 9.0).unwrap(),
+    }];
+    s
 }
 
-/// Sample variance of each reaction component over a record against the
+/// Sample variance of each reaction component over records against the
 /// spectral `m0` of the linearised reaction (same wave components).
 #[test]
 fn record_variance_matches_spectral_moments() {
-    let s = study();
+    let s = linear_study();
     let synth = Synthesizer::new(3600.0, 0.1).unwrap();
-    // Sea state 5, bow quartering, 15 kn.
-    let (sea, heading, speed) = (2, 9, 2);
-    let comps = mii::seaway::condition_components(&s, sea, heading, speed, synth.grid()).unwrap();
+    let (heading, speed) = (9, 2); // 135 deg (bow quartering from starboard), 15 kn
+    let comps = mii::seaway::condition_components(&s, 0, heading, speed, synth.grid()).unwrap();
     let station = &s.stations[15];
     let block = s.persons[0].spec.model.block().clone();
     let batch = GrahamBatch::new(&[(block, station.frame)]).unwrap();
     let moments = ShipMoments::from_components(comps.components(), batch.gravity());
     let rm = LinearStation::new(&batch, 0).reaction_moments(&moments);
-    let mut sum = [0.0; 6];
-    let mut sum2 = [0.0; 6];
-    let mut n = 0.0;
-    for seed in 0..4u64 {
+    let (mut sum, mut sum2, mut n) = ([0.0; 6], [0.0; 6], 0.0);
+    for seed in 0..2u64 {
         let rec = synth.motion_record(&comps, seed).unwrap();
         for smp in &rec.samples {
             let ship = ShipState::from_sample(smp, rec.sequence);
@@ -45,10 +57,85 @@ fn record_variance_matches_spectral_moments() {
     for k in 0..6 {
         let var = sum2[k] / n - (sum[k] / n).powi(2);
         let m0 = rm.m0[(k, k)];
-        eprintln!(
-            "component {k}: record variance {var:.6e}, spectral m0 {m0:.6e}, ratio {:.4}",
-            var / m0
+        // Records have exactly the components' variance (deterministic
+        // amplitudes); what is left is the block's non-linearity.
+        assert!(
+            (var / m0 - 1.0).abs() < 0.01,
+            "reaction component {k}: record variance {var:.6e} vs spectral m0 {m0:.6e}"
+        );
+        let mean = sum[k] / n;
+        let m_lin = [
+            rm.mean.force.x(),
+            rm.mean.force.y(),
+            rm.mean.force.z(),
+            rm.mean.moment.x(),
+            rm.mean.moment.y(),
+            rm.mean.moment.z(),
+        ][k];
+        assert!(
+            (mean - m_lin).abs() < 0.01 * m0.sqrt() + 1e-9 * m_lin.abs(),
+            "component {k}: mean {mean} vs {m_lin}"
         );
     }
-    let _ = Mode::Slide;
+}
+
+/// Counted rates against spectral rates over many cases spanning rates from
+/// about 0.05 to 20 per minute: the spectral rate lies inside the count's
+/// exact 99% Poisson interval in at least 95% of the cases, and the pooled
+/// count agrees with the pooled spectral expectation within 3%.
+#[test]
+fn spectral_and_time_rates_agree_in_linear_seas() {
+    let mut s = linear_study();
+    s.method = Method::Both;
+    s.record_s = 3600.0;
+    s.dt = 0.1;
+    s.seeds = 2;
+    // Thresholds scaled to the small sea so that rates span a useful range.
+    for p in &mut s.persons {
+        p.spec.thresholds.slide = 0.012;
+        p.spec.thresholds.tip_frontal = 0.010;
+        p.spec.thresholds.tip_sagittal = 0.006;
+        p.spec.thresholds.yaw = 0.0004;
+    }
+    let cases = cases_of(&s);
+    let (mut tested, mut inside, mut pooled_count, mut pooled_expected) = (0, 0, 0.0, 0.0);
+    for heading in [0, 3, 6, 9, 12] {
+        for speed in [0, 2, 4] {
+            let c = condition(&s, heading * s.speeds.len() + speed);
+            for r in evaluate_condition(&s, &c, &cases) {
+                assert!(r.error.is_none(), "{:?}", r.error);
+                let (sp, tm) = (r.spectral.as_ref().unwrap(), r.time.as_ref().unwrap());
+                let minutes = s.record_s * f64::from(s.seeds) / 60.0;
+                for (m, mode) in CASE_MODES.iter().enumerate() {
+                    if *mode == Mode::Footprint || *mode == Mode::LiftOff {
+                        continue;
+                    }
+                    let (Some(rs), Some(rt)) = (sp.by_mode[m], tm.by_mode[m]) else {
+                        continue;
+                    };
+                    if !(0.05..=20.0).contains(&rs) {
+                        continue;
+                    }
+                    let count = (rt * minutes).round() as u64;
+                    let ci = RateEstimate::from_count_with(count, minutes * 60.0, 0.99).unwrap();
+                    tested += 1;
+                    inside += usize::from(ci.interval_contains(rs));
+                    pooled_count += count as f64;
+                    pooled_expected += rs * minutes;
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{inside}/{tested} inside; pooled count {pooled_count} vs expected {pooled_expected:.1}"
+    );
+    assert!(tested >= 100, "only {tested} (case, mode) pairs in range");
+    assert!(
+        inside as f64 >= 0.95 * tested as f64,
+        "{inside}/{tested} inside the 99% intervals"
+    );
+    assert!(
+        (pooled_count / pooled_expected - 1.0).abs() < 0.03,
+        "pooled {pooled_count} vs {pooled_expected}"
+    );
 }

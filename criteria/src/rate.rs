@@ -781,6 +781,9 @@ fn gauss_weighted_integral(za: f64, zb: f64, g: &dyn Fn(f64) -> f64) -> f64 {
     }
 }
 
+/// An integration panel `[a, b]` with its integrand.
+type Panel<'a> = (f64, f64, &'a dyn Fn(f64) -> f64);
+
 /// Adaptive Gauss-Legendre: bisect until the 10-point rule on the whole and
 /// on the two halves agree to `tol` (absolute), at most `depth` levels.
 fn adaptive_gl(a: f64, b: f64, whole: f64, f: &dyn Fn(f64) -> f64, tol: f64, depth: u32) -> f64 {
@@ -793,14 +796,15 @@ fn adaptive_gl(a: f64, b: f64, whole: f64, f: &dyn Fn(f64) -> f64, tol: f64, dep
 }
 
 /// `int_p^q exp(-z^2/2) h(z) dz`, `0 <= p < q`: adaptive Gauss-Legendre on
-/// `[p, 3]`, then in `v = (z^2 - z0^2)/2` beyond (panels up to v = 45),
-/// relative tolerance 1e-10; nothing beyond `z = 38` (weight below 1e-300).
+/// `[p, 3]`, then in `v = (z^2 - z0^2)/2` beyond (panels up to v = 32, where
+/// the weight has fallen by 1e-14),
+/// relative tolerance 1e-9; nothing beyond `z = 38` (weight below 1e-300).
 fn half_line_integral(p: f64, q: f64, h: &dyn Fn(f64) -> f64) -> f64 {
     const CORE: f64 = 3.0;
     if p > 38.0 {
         return 0.0;
     }
-    let mut panels: Vec<(f64, f64, &dyn Fn(f64) -> f64)> = Vec::with_capacity(6);
+    let mut panels: Vec<Panel<'_>> = Vec::with_capacity(6);
     let core = |z: f64| (-0.5 * z * z).exp() * h(z);
     if p < CORE {
         panels.push((p, q.min(CORE), &core));
@@ -812,9 +816,9 @@ fn half_line_integral(p: f64, q: f64, h: &dyn Fn(f64) -> f64) -> f64 {
         scale0 * (-v).exp() * h(z) / z
     };
     if q > CORE {
-        let vmax = (0.5 * (q * q - z0 * z0)).min(45.0);
+        let vmax = (0.5 * (q * q - z0 * z0)).min(32.0);
         let mut lo = 0.0;
-        for hi in [2.0_f64, 8.0, 20.0, 45.0] {
+        for hi in [2.0_f64, 8.0, 32.0] {
             let hi = hi.min(vmax);
             if hi > lo {
                 panels.push((lo, hi, &tail));
@@ -826,11 +830,11 @@ fn half_line_integral(p: f64, q: f64, h: &dyn Fn(f64) -> f64) -> f64 {
         }
     }
     let coarse: Vec<f64> = panels.iter().map(|(a, b, f)| gl10(*a, *b, *f)).collect();
-    let tol = 1e-10 * coarse.iter().map(|c| c.abs()).sum::<f64>();
+    let tol = 1e-9 * coarse.iter().map(|c| c.abs()).sum::<f64>();
     panels
         .iter()
         .zip(&coarse)
-        .map(|((a, b, f), c)| adaptive_gl(*a, *b, *c, *f, tol, 12))
+        .map(|((a, b, f), c)| adaptive_gl(*a, *b, *c, *f, tol, 10))
         .sum()
 }
 
@@ -1701,55 +1705,5 @@ mod tests {
         );
         assert_relative_eq!(a.slide, b.slide, max_relative = 1e-3);
         assert_relative_eq!(a.lift_off, b.lift_off, max_relative = 1e-12);
-    }
-}
-
-#[cfg(test)]
-mod timing_scratch {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn scratch_timing() {
-        let mut rm =
-            ReactionMoments::new(Reaction::from_array([5.0, -8.0, 765.0, 12.0, -6.0, 0.5]));
-        for k in 0..40 {
-            let w = 0.4 + 0.03 * k as f64;
-            let s = (-((w - 0.8) / 0.2).powi(2)).exp() * 0.03;
-            let c = |a: f64, b: f64| Complex::new(a, b);
-            rm.add_component(
-                w,
-                s,
-                &[
-                    c(20.0, 5.0),
-                    c(60.0 * w, -10.0),
-                    c(30.0, 10.0 * w),
-                    c(-70.0, 25.0),
-                    c(15.0, 40.0 * w),
-                    c(3.0, 0.0),
-                ],
-            );
-        }
-        let fp = Footprint::rectangle(0.17, 0.25).unwrap();
-        let cfg = SpectralConfig {
-            footprint: Some(&fp),
-            ..SpectralConfig::default()
-        };
-        let t = std::time::Instant::now();
-        let n = 200;
-        let mut acc = 0.0;
-        for _ in 0..n {
-            acc += spectral_mii_rates(&rm, &cfg).unwrap().slide;
-        }
-        eprintln!("full {:?} per case ({acc})", t.elapsed() / n);
-        let t = std::time::Instant::now();
-        for _ in 0..n {
-            acc += footprint_exit_rate(&rm, &fp).unwrap();
-        }
-        eprintln!("footprint {:?} per case", t.elapsed() / n);
-        let t = std::time::Instant::now();
-        for i in 0..100000 {
-            acc += crate::special::normal_cdf(-3.0 + 1e-5 * i as f64);
-        }
-        eprintln!("normal_cdf {:?} per call {acc}", t.elapsed() / 100000);
     }
 }

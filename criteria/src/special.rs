@@ -332,9 +332,11 @@ pub fn erfcx_reference(x: f64) -> f64 {
 
 const ERFCX_DEGREE: usize = 24;
 const ERFCX_BREAKS: [f64; 8] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0];
-static ERFCX_TABLES: std::sync::OnceLock<Vec<[f64; ERFCX_DEGREE]>> = std::sync::OnceLock::new();
+static ERFCX_TABLES: std::sync::OnceLock<Vec<Vec<f64>>> = std::sync::OnceLock::new();
 
-fn build_erfcx_tables() -> Vec<[f64; ERFCX_DEGREE]> {
+/// Chebyshev coefficients per interval, trailing ones below 2e-17 of the
+/// leading one dropped (they are below the reference's own accuracy).
+fn build_erfcx_tables() -> Vec<Vec<f64>> {
     let n = ERFCX_DEGREE;
     ERFCX_BREAKS
         .windows(2)
@@ -354,7 +356,11 @@ fn build_erfcx_tables() -> Vec<[f64; ERFCX_DEGREE]> {
                 *cj = 2.0 * s / n as f64;
             }
             c[0] *= 0.5;
-            c
+            let keep = c
+                .iter()
+                .rposition(|v| v.abs() > 2e-17 * c[0].abs())
+                .map_or(1, |k| k + 1);
+            c[..keep].to_vec()
         })
         .collect()
 }

@@ -138,6 +138,23 @@ impl EncounterGrid {
         })
     }
 
+    /// A grid of spacing `d_omega_e` (rad/s) reaching the highest encounter
+    /// frequency the wave band can produce at `speed_m_s` on any heading,
+    /// `hi + hi^2 |U|/g`: for spectral moments without a record, so that no
+    /// energy is lost beyond the last bin.
+    pub fn covering(d_omega_e: f64, band: &WaveBand, speed_m_s: f64) -> Result<Self> {
+        if !speed_m_s.is_finite() {
+            return Err(Error::param(
+                "speed",
+                speed_m_s,
+                "a finite ship speed in m/s",
+            ));
+        }
+        let hi = band.hi;
+        let top = hi + hi * hi * speed_m_s.abs() / STANDARD_GRAVITY;
+        Self::new(d_omega_e, top + d_omega_e)
+    }
+
     /// The grid of a record of `samples` samples at `dt` s: spacing
     /// `2 pi / (samples dt)` (the record's fundamental), bins up to
     /// `(samples - 1) / 2`, below the Nyquist frequency `pi/dt`.
@@ -963,6 +980,30 @@ mod tests {
             let gp = c.graham(&StationFrame::new(p, PI / 2.0), h);
             assert_relative_eq!((gp.lateral + gr.longitudinal).norm(), 0.0, epsilon = 1e-9);
             assert_relative_eq!((gp.longitudinal - gr.lateral).norm(), 0.0, epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn covering_grid_loses_no_energy() {
+        let rao = rao_set();
+        let s = Spectrum::bretschneider(3.0, 9.0).unwrap();
+        let band = WaveBand::of_rao(&rao).unwrap();
+        let grid = EncounterGrid::covering(0.005, &band, 15.0).unwrap();
+        for mu in [PI, 2.0, 0.5, 0.0] {
+            let b = build(&s, None, &rao, mu, 15.0, grid).budget();
+            assert_relative_eq!(b.above_grid, 0.0);
+            // Bin 0 holds the waves met at |we| < d/2: in following seas
+            // those near w = 1/a, where |dwe/dw| = 1, about S(1/a) d.
+            let a = crate::encounter::doppler_parameter(15.0, mu);
+            let expect = if a > 0.0 {
+                s.density(1.0 / a) * 0.005
+            } else {
+                0.0
+            };
+            assert!(
+                b.below_grid <= 1.1 * expect + 1e-12 * b.band,
+                "mu {mu}: {b:?}"
+            );
         }
     }
 

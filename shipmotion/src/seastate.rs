@@ -154,8 +154,16 @@ impl fmt::Display for SeaStateNumber {
     }
 }
 
-/// One row of a sea-state table, in SI units.
-#[derive(Clone, Debug, PartialEq)]
+impl Serialize for SeaStateNumber {
+    /// As its label (`"0-1"`, `"5"`, `">8"`).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+/// One row of a sea-state table, in SI units (serialises with these field
+/// names, the number as its label).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SeaState {
     /// The sea-state number(s) of the row.
     pub number: SeaStateNumber,
@@ -534,7 +542,7 @@ fn validate_row(r: &SeaState, prev: Option<&SeaState>) -> std::result::Result<()
 }
 
 /// One cell of a scatter diagram.
-#[derive(Copy, Clone, Debug, PartialEq)]
+#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
 pub struct ScatterCell {
     /// Significant wave height of the cell, m.
     pub hs_m: f64,
@@ -839,6 +847,16 @@ mod tests {
         assert!(SeaStateTable::from_csv_str(Area::NorthAtlantic, &broken, "na.csv").is_err());
         let broken = text.replace("15.5,", "35.5,");
         assert!(SeaStateTable::from_csv_str(Area::NorthAtlantic, &broken, "na.csv").is_err());
+    }
+
+    #[test]
+    fn sea_states_serialise_with_labels() {
+        let t = Area::NorthAtlantic.table().unwrap();
+        let v = serde_json::to_value(t.by_label(">8").unwrap()).unwrap();
+        assert_eq!(v["number"], ">8");
+        assert!(v["hs_max_m"].is_null());
+        let v = serde_json::to_value(t.sea_state(0).unwrap()).unwrap();
+        assert_eq!(v["number"], "0-1");
     }
 
     #[test]

@@ -37,11 +37,14 @@
 //! the RAOs'. Velocities and accelerations are the same harmonics multiplied
 //! by `i we` and `-we^2`: exact, not differenced. Synthesis is serial and its
 //! sums run in a fixed order, so a (condition, seed) gives a bit-identical
-//! record whatever the number of rayon threads; the FFT is rustfft's
-//! portable scalar implementation, so the result does not depend on which
-//! SIMD instructions the CPU offers either (`sin`, `cos`, `exp` and `powf`
-//! are the platform's: bit-identity across machines also needs the same
-//! math library).
+//! record whatever the number of rayon threads. The default FFT
+//! ([`FftBackend::Native`]) is rustfft's planner, which picks AVX, SSE or NEON
+//! code at run time: records are bit-identical on one machine and across
+//! machines with the same instruction sets, and may differ in the last bits
+//! between CPUs of different families. [`FftBackend::Portable`] uses rustfft's
+//! scalar code on every CPU (about twice as slow) for clusters of mixed
+//! machines. (`sin`, `cos`, `exp` and `powf` are the platform's: bit-identity
+//! across machines also needs the same math library.)
 //!
 //! # Angles
 //!
@@ -191,6 +194,17 @@ impl SynthesisWorkspace {
     }
 }
 
+/// Which FFT implementation a [`Synthesizer`] uses (module docs).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum FftBackend {
+    /// rustfft's planner: the fastest code the CPU supports.
+    #[default]
+    Native,
+    /// rustfft's scalar code on every CPU: identical bits on any machine
+    /// with the same math library.
+    Portable,
+}
+
 /// Synthesizes records of one length and time step (planned once, shared
 /// read-only by any number of threads).
 #[derive(Clone)]
@@ -260,8 +274,14 @@ impl Synthesizer {
         Self::with_samples(n as usize, dt_s)
     }
 
-    /// Records of exactly `samples` samples at `dt_s` s.
+    /// Records of exactly `samples` samples at `dt_s` s, native FFT.
     pub fn with_samples(samples: usize, dt_s: f64) -> Result<Self> {
+        Self::with_backend(samples, dt_s, FftBackend::Native)
+    }
+
+    /// Records of exactly `samples` samples at `dt_s` s with the chosen FFT
+    /// implementation.
+    pub fn with_backend(samples: usize, dt_s: f64, backend: FftBackend) -> Result<Self> {
         EncounterGrid::for_record(samples, dt_s)?;
         if samples > MAX_SAMPLES {
             return Err(Error::param(
@@ -270,7 +290,10 @@ impl Synthesizer {
                 format!("at most {MAX_SAMPLES} samples"),
             ));
         }
-        let fft = FftPlanner::new().plan_fft_inverse(samples);
+        let fft = match backend {
+            FftBackend::Native => FftPlanner::new().plan_fft_inverse(samples),
+            FftBackend::Portable => FftPlannerScalar::new().plan_fft_inverse(samples),
+        };
         Ok(Self {
             samples,
             dt: dt_s,
@@ -1023,6 +1046,28 @@ mod tests {
     }
 
     #[test]
+    fn portable_and_native_ffts_agree() {
+        let rao = rao_set();
+        let native = Synthesizer::new(300.0, 0.1).unwrap();
+        let portable = Synthesizer::with_backend(3000, 0.1, FftBackend::Portable).unwrap();
+        let s = Spectrum::bretschneider(2.0, 8.0).unwrap();
+        let set = components(&native, &s, None, &rao, 2.5, 5.0);
+        let (a, b) = (
+            native.motion_record(&set, 4).unwrap(),
+            portable.motion_record(&set, 4).unwrap(),
+        );
+        for (x, y) in a.samples.iter().zip(&b.samples) {
+            assert_relative_eq!(x.position.z(), y.position.z(), epsilon = 1e-12);
+            assert_relative_eq!(
+                x.angle_accelerations.roll,
+                y.angle_accelerations.roll,
+                epsilon = 1e-12
+            );
+        }
+        assert_eq!(bits(&b), bits(&portable.motion_record(&set, 4).unwrap()));
+    }
+
+    #[test]
     fn bad_records_are_refused() {
         assert!(
             Synthesizer::new(0.0, 0.1)
@@ -1054,73 +1099,6 @@ mod tests {
         assert!(
             a.transfers_into(&set, 1, &[&heave], &mut SynthesisWorkspace::new(), &mut out)
                 .is_err()
-        );
-    }
-}
-
-#[cfg(test)]
-mod tmp_timing {
-    use super::*;
-    use crate::response::test_support::rao_set;
-    use crate::response::{SeawayCondition, WaveBand};
-    use crate::spectrum::Spectrum;
-    use crate::spreading::Spreading;
-    #[test]
-    #[ignore]
-    fn tmp_timing() {
-        let rao = rao_set();
-        let synth = Synthesizer::new(1800.0, 0.05).unwrap();
-        let s = Spectrum::bretschneider(3.25, 9.7).unwrap();
-        let sp = Spreading::new(2.0, 9).unwrap();
-        let cond = SeawayCondition {
-            spectrum: &s,
-            spreading: Some(&sp),
-            rao: &rao,
-            heading: 2.618,
-            speed: 7.7,
-            band: WaveBand::of_rao(&rao).unwrap(),
-            grid: synth.grid(),
-        };
-        let set = SeawayComponents::build(&cond).unwrap();
-        let mut ws = SynthesisWorkspace::new();
-        let mut out = MotionBuffers::new();
-        synth.motions_into(&set, 0, &mut ws, &mut out).unwrap();
-        let mut best = std::time::Duration::from_secs(1);
-        for seed in 0..30 {
-            let t0 = std::time::Instant::now();
-            synth.motions_into(&set, seed, &mut ws, &mut out).unwrap();
-            best = best.min(t0.elapsed());
-        }
-        let mut bestr = std::time::Duration::from_secs(1);
-        for seed in 0..30 {
-            let t0 = std::time::Instant::now();
-            std::hint::black_box(synth.motion_record(&set, seed).unwrap());
-            bestr = bestr.min(t0.elapsed());
-        }
-        let _ = FftPlannerScalar::<f64>::new();
-        let mut bf = std::time::Duration::from_secs(1);
-        let mut buf = vec![Complex64::new(0.1, 0.2); 36000];
-        let mut scratch = vec![Complex64::new(0.0, 0.0); synth.fft.get_inplace_scratch_len()];
-        for _ in 0..30 {
-            let t0 = std::time::Instant::now();
-            for _ in 0..9 {
-                synth.fft.process_with_scratch(&mut buf, &mut scratch);
-            }
-            bf = bf.min(t0.elapsed());
-        }
-        let mut bp = std::time::Duration::from_secs(1);
-        for seed in 0..30 {
-            let t0 = std::time::Instant::now();
-            random_phases(seed, set.len(), &mut ws.phases);
-            ws.prepare(9, 36000, 10);
-            bp = bp.min(t0.elapsed());
-        }
-        eprintln!("ffts {bf:?} phases+zero {bp:?}");
-        panic!(
-            "components {} best into {:?} best record {:?}",
-            set.len(),
-            best,
-            bestr
         );
     }
 }

@@ -41,8 +41,16 @@ pub const CASE_MODES: [Mode; 6] = [
 /// Encounter-frequency spacing of the spectral method's wave components,
 /// rad/s (fine enough that roll resonance peaks are resolved).
 pub const SPECTRAL_D_OMEGA_E: f64 = 0.004;
-/// Highest encounter frequency kept by the spectral method, rad/s.
-pub const SPECTRAL_OMEGA_E_MAX: f64 = 6.0;
+/// The spectral method's encounter grid for a condition: spacing
+/// [`SPECTRAL_D_OMEGA_E`], up to the highest encounter frequency the RAO's
+/// wave band can produce at the condition's speed (head seas,
+/// `w + w^2 U / g`), so no wave energy is dropped.
+pub fn spectral_grid(study: &Study, speed: usize) -> Result<EncounterGrid> {
+    let (_, w_hi) = study.rao(speed).omega_range();
+    let we_max =
+        w_hi + w_hi * w_hi * study.speeds[speed] / shipmotion::kinematics::STANDARD_GRAVITY;
+    Ok(EncounterGrid::new(SPECTRAL_D_OMEGA_E, 1.05 * we_max + 0.1)?)
+}
 
 /// MII rates of one case by one method (per minute).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -148,7 +156,7 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         c.sea,
         c.heading,
         c.speed,
-        EncounterGrid::new(SPECTRAL_D_OMEGA_E, SPECTRAL_OMEGA_E_MAX)?,
+        spectral_grid(study, c.speed)?,
     )?;
     let moments = ShipMoments::from_components(comps.components(), g);
     for (i, k) in cases.iter().enumerate() {
@@ -307,13 +315,33 @@ pub fn spectral_rates(
     if screened.slide < SLIDE_SCREEN_PER_MIN {
         return Ok(screened);
     }
-    spectral_mii_rates(
-        rm,
-        &SpectralConfig {
-            slide_method: criteria::rate::SlideMethod::default(),
-            ..cfg
-        },
-    )
+    let exact = SpectralConfig {
+        slide_method: criteria::rate::SlideMethod::default(),
+        ..cfg
+    };
+    let mut rates = spectral_mii_rates(rm, &exact)?;
+    // The friction circle |F_h| = mu Fz shrinks when Fz dips: at an exit
+    // through the side n of the circle the slide vector moves with
+    // (F_h' - mu n Fz') / Fz0, not F_h' / Fz0. Exits happen mostly about the
+    // major axis n* of the horizontal force, so the circle rate is taken as
+    // the mean of the two half-circles' rates with F_h' -/+ mu n* Fz'.
+    let (a, b, c) = (rm.m0[(0, 0)], rm.m0[(0, 1)], rm.m0[(1, 1)]);
+    let phi = 0.5 * (2.0 * b).atan2(a - c);
+    let n = [phi.cos(), phi.sin()];
+    let mut half = 0.0;
+    for sign in [1.0, -1.0] {
+        let mut t = nalgebra::Matrix6::<f64>::identity();
+        t[(0, 2)] = -sign * thresholds.slide * n[0];
+        t[(1, 2)] = -sign * thresholds.slide * n[1];
+        let mut shifted = *rm;
+        shifted.m0 = t * rm.m0 * t.transpose();
+        shifted.m1 = t * rm.m1 * t.transpose();
+        shifted.m2 = t * rm.m2 * t.transpose();
+        half += 0.5 * spectral_mii_rates(&shifted, &exact)?.slide;
+    }
+    rates.total_upper_bound += half - rates.slide;
+    rates.slide = half;
+    Ok(rates)
 }
 
 /// Options of one sweep.

@@ -32,7 +32,7 @@
 //!   DOFs are refused: one rigid body).
 
 use super::equations::{
-    HydroCoefficients, MassProperties, ReferenceGeometry, to_motions_at_g, wavenumber,
+    HydroCoefficients, HydroParts, MassProperties, ReferenceGeometry, to_motions_at_g, wavenumber,
 };
 use super::{Complex64, Dof, Fidelity, RaoProvenance, RaoSet};
 use crate::error::{Error, Result};
@@ -454,19 +454,19 @@ impl CapytaineDataset {
             );
         }
         let (_, c) = self.matrix_field("hydrostatic_stiffness", false)?;
-        HydroCoefficients::new(
-            w_a,
-            heads,
-            am,
-            bm,
-            f,
-            c[0],
-            self.geometry()?,
-            self.g()?,
-            self.water_depth()?,
-            format!("Capytaine dataset {} (coefficients)", self.path.display()),
-            self.convention_text(),
-        )
+        HydroCoefficients::new(HydroParts {
+            omegas: w_a,
+            headings: heads,
+            added_mass: am,
+            damping: bm,
+            excitation: f,
+            hydrostatics: c[0],
+            geometry: self.geometry()?,
+            g: self.g()?,
+            water_depth: self.water_depth()?,
+            source: format!("Capytaine dataset {} (coefficients)", self.path.display()),
+            convention: self.convention_text(),
+        })
     }
 
     /// Mass properties from `inertia_matrix` (about `rotation_center`); its

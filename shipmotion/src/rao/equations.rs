@@ -252,6 +252,40 @@ pub fn to_motions_at_g(
     ]
 }
 
+/// The parts of a [`HydroCoefficients`], dimensional, SI, toolkit time
+/// convention `exp(+i w t)`.
+#[derive(Debug, Clone)]
+pub struct HydroParts {
+    /// Wave frequencies, rad/s, strictly ascending, > 0 (at least two).
+    pub omegas: Vec<f64>,
+    /// Wave headings, rad, toolkit convention (direction of travel from x
+    /// towards y), distinct.
+    pub headings: Vec<f64>,
+    /// One 6x6 added-mass matrix per frequency (kg, kg m, kg m^2; force in
+    /// mode i due to motion in mode j at `(i, j)`), about the reference point.
+    pub added_mass: Vec<Matrix6<f64>>,
+    /// One 6x6 radiation-damping matrix per frequency (N s/m, N s, N m s),
+    /// about the reference point.
+    pub damping: Vec<Matrix6<f64>>,
+    /// `excitation[ih * omegas.len() + iw]`: force and moment per unit wave
+    /// amplitude (N/m, N m/m), phase relative to the crest at the phase
+    /// origin.
+    pub excitation: Vec<[Complex64; 6]>,
+    /// 6x6 hydrostatic restoring including the weight terms, about the
+    /// reference point.
+    pub hydrostatics: Matrix6<f64>,
+    /// Reference point and phase origin.
+    pub geometry: ReferenceGeometry,
+    /// Gravity, m/s^2.
+    pub g: f64,
+    /// Water depth, m (`None`: deep water).
+    pub water_depth: Option<f64>,
+    /// Provenance text: where the data came from.
+    pub source: String,
+    /// Provenance text: the source's conventions and their conversion.
+    pub convention: String,
+}
+
 /// A hydrodynamic database of one rigid body at zero speed: what a panel
 /// code gives (WAMIT `.1/.3/.hst`, Capytaine's dataset), dimensional, SI, in
 /// the toolkit's time convention `exp(+i w t)`.
@@ -271,37 +305,22 @@ pub struct HydroCoefficients {
 }
 
 impl HydroCoefficients {
-    /// Assemble and validate a database.
-    ///
-    /// - `omegas`: wave frequencies, rad/s, strictly ascending, > 0 (at least
-    ///   two);
-    /// - `headings`: wave headings, rad, toolkit convention (direction of
-    ///   travel from x towards y), distinct;
-    /// - `added_mass`, `damping`: one 6x6 matrix per frequency, kg, kg m,
-    ///   kg m^2 and N s/m, N s, N m s (force in mode i due to motion in mode
-    ///   j at `(i, j)`), about the reference point;
-    /// - `excitation`: `excitation[ih * omegas.len() + iw]`, force and moment
-    ///   per unit wave amplitude (N/m, N m/m), phase relative to the crest at
-    ///   the phase origin, `exp(+i w t)`;
-    /// - `hydrostatics`: 6x6 restoring, including the weight terms;
-    /// - `geometry`: reference point and phase origin; `g` in m/s^2;
-    ///   `water_depth` in m (`None`: deep water);
-    /// - `source`, `convention`: provenance text for the RAO sets solved
-    ///   from it.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        omegas: Vec<f64>,
-        headings: Vec<f64>,
-        added_mass: Vec<Matrix6<f64>>,
-        damping: Vec<Matrix6<f64>>,
-        excitation: Vec<[Complex64; 6]>,
-        hydrostatics: Matrix6<f64>,
-        geometry: ReferenceGeometry,
-        g: f64,
-        water_depth: Option<f64>,
-        source: String,
-        convention: String,
-    ) -> Result<Self> {
+    /// Assemble and validate a database from its parts (see
+    /// [`HydroParts`] for units and conventions).
+    pub fn new(parts: HydroParts) -> Result<Self> {
+        let HydroParts {
+            omegas,
+            headings,
+            added_mass,
+            damping,
+            excitation,
+            hydrostatics,
+            geometry,
+            g,
+            water_depth,
+            source,
+            convention,
+        } = parts;
         let nw = omegas.len();
         if nw < 2 {
             return Err(Error::Invalid(format!(
@@ -758,22 +777,22 @@ mod tests {
             Complex64::new(0.0, 0.0),
             Complex64::new(0.0, 0.0),
         ];
-        let coeffs = HydroCoefficients::new(
-            omegas.clone(),
-            vec![PI],
-            vec![am; 3],
-            vec![bm; 3],
-            vec![f; 3],
-            c,
-            ReferenceGeometry {
+        let coeffs = HydroCoefficients::new(HydroParts {
+            omegas: omegas.clone(),
+            headings: vec![PI],
+            added_mass: vec![am; 3],
+            damping: vec![bm; 3],
+            excitation: vec![f; 3],
+            hydrostatics: c,
+            geometry: ReferenceGeometry {
                 reference_point: [0.0; 3],
                 phase_origin: [0.0; 2],
             },
-            9.81,
-            None,
-            "test".into(),
-            "toolkit".into(),
-        )
+            g: 9.81,
+            water_depth: None,
+            source: "test".into(),
+            convention: "toolkit".into(),
+        })
         .unwrap();
         let mp = MassProperties::from_radii(m, [0.0; 3], [1.0, 2.0, 2.0]).unwrap();
         let s = solve_raos(&coeffs, &mp, &SolveOptions::default()).unwrap();

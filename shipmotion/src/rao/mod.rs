@@ -53,8 +53,22 @@
 //!   coefficients);
 //! - [`csv`]: the toolkit's own documented CSV format;
 //! - [`estimate`]: the closed-form built-in estimate from main particulars
-//!   (low fidelity);
-//! - [`RaoSet::builtin_frigate`]: the embedded default ship.
+//!   (low fidelity, [`RaoSet::estimate`]);
+//! - [`builtin`]: the embedded default ship, [`RaoSet::builtin_frigate`];
+//! - [`RaoSet::from_file`]: any of the file formats by name
+//!   ([`RaoFormat`]).
+//!
+//! ```
+//! use shipmotion::rao::{Dof, RaoSet};
+//! let ship = RaoSet::builtin_frigate();
+//! // Heave and roll of G per metre of wave amplitude, 0.6 rad/s, beam seas
+//! // from starboard.
+//! let v = ship.transfer(0.6, 90f64.to_radians()).unwrap();
+//! assert!(v[Dof::Heave.index()].norm() > 0.9);
+//! assert!(!ship.fidelity().is_low_fidelity());
+//! // No silent extrapolation.
+//! assert!(ship.transfer(5.0, 0.0).is_err());
+//! ```
 
 pub mod builtin;
 pub mod capytaine;

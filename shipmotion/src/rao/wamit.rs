@@ -46,7 +46,7 @@
 //! `exp(-i w t)` values on export).
 
 use super::equations::{
-    DEFAULT_G, DEFAULT_RHO, HydroCoefficients, ReferenceGeometry, omega_of_wavenumber,
+    DEFAULT_G, DEFAULT_RHO, HydroCoefficients, HydroParts, ReferenceGeometry, omega_of_wavenumber,
     to_motions_at_g, wavenumber,
 };
 use super::{Complex64, Dof, Fidelity, RaoProvenance, RaoSet};
@@ -748,30 +748,30 @@ pub fn parse_coefficients(
             "Capytaine 3.0.0 WAMIT export (.1 I/J swapped back, .hst exponents corrected)"
         }
     };
-    HydroCoefficients::new(
-        rad.omegas,
-        ex.headings_deg.iter().map(|d| d.to_radians()).collect(),
-        rad.added_mass,
-        rad.damping,
-        f,
-        c,
-        ReferenceGeometry {
+    HydroCoefficients::new(HydroParts {
+        omegas: rad.omegas,
+        headings: ex.headings_deg.iter().map(|d| d.to_radians()).collect(),
+        added_mass: rad.added_mass,
+        damping: rad.damping,
+        excitation: f,
+        hydrostatics: c,
+        geometry: ReferenceGeometry {
             reference_point: [0.0; 3],
             phase_origin: [0.0; 2],
         },
         g,
-        opts.water_depth,
-        format!(
+        water_depth: opts.water_depth,
+        source: format!(
             "WAMIT coefficients {}, {}, {} ({dialect})",
             radiation.1.display(),
             excitation.1.display(),
             hydrostatics.1.display()
         ),
-        format!(
+        convention: format!(
             "WAMIT .1/.3/.hst: exp(+i w t), phases on the crest at the body origin, BETA = propagation direction from +x (deg), first column {}, L = {l} m, rho = {rho} kg/m^3, g = {g} m/s^2",
             opts.frequency_label()
         ),
-    )
+    })
 }
 
 #[cfg(test)]

@@ -593,11 +593,10 @@ impl SpectrumChoice {
     /// calm row without a period).
     pub fn for_sea_state(&self, sea_state: &SeaState) -> Result<Spectrum> {
         let hs = sea_state.hs_design()?;
-        let tp = match self {
-            Self::OchiHubble => sea_state.tp_modal_s.unwrap_or(1.0),
-            _ => sea_state.tp_modal()?,
-        };
-        self.build(hs, tp)
+        match self {
+            Self::OchiHubble => Spectrum::ochi_hubble_most_probable(hs),
+            _ => self.build(hs, sea_state.tp_modal()?),
+        }
     }
 }
 
