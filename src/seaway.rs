@@ -194,14 +194,21 @@ fn load_study(spec: Option<&Path>) -> Result<Study> {
 /// `[motion] generate` of a case: a synthesized record through a tabulated
 /// (exact at the record's samples) source.
 pub fn generated_motion(g: &GenerateSpec, case: &Case) -> Result<PreparedMotion> {
-    let study = load_study(g.study.as_deref())?;
-    let mut study = study;
-    if case.run.duration > study.record_s {
-        // Longer runs need longer records; keep the study's dt.
+    let mut study = load_study(g.study.as_deref())?;
+    let mut notices = vec![];
+    // A record of N = round(record_s / dt) samples covers 0 .. (N - 1) dt.
+    let covered = ((study.record_s / study.dt).round() - 1.0) * study.dt;
+    if case.run.duration > covered + 1e-9 * covered {
+        // Longer runs need longer records (same dt): a different record from
+        // the sweep's, which the user is told.
         study.record_s = case.run.duration + study.dt;
+        notices.push(format!(
+            "run.duration {} s is longer than the study's record ({covered} s): a longer record was \
+             synthesized, so this run does not reproduce the sweep's case (use run.duration <= {covered})",
+            case.run.duration
+        ));
     }
     let record = condition_record(&study, g.sea_state, g.heading_deg, g.speed_kn, g.seed)?;
-    let mut notices = vec![];
     if study.rao(0).fidelity().is_low_fidelity() {
         notices.push(format!("{}: low-fidelity RAO estimate", study.rao_label));
     }
@@ -315,7 +322,11 @@ pub fn seastate_table(area: &str, json: bool) -> Result<String> {
             serde_json::json!({ "area": a.name(), "source": table.source(), "sea_states": rows });
         return Ok(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n");
     }
-    let mut out = format!("# {} ({})\n", a.name(), table.source());
+    // The source note spans several lines: every one is a comment line.
+    let mut out = String::new();
+    for line in format!("{} ({})", a.name(), table.source()).lines() {
+        out.push_str(&format!("# {line}\n"));
+    }
     out.push_str(&format!(
         "{:>4} {:>12} {:>8} {:>9} {:>8} {:>12} {:>8}\n",
         "SS", "Hs range m", "Hs mean", "wind kn", "prob %", "Tp range s", "Tp mode"

@@ -1,7 +1,7 @@
 //! The case file as written (`mii run case.toml`): serde structs mirroring
 //! `DESIGN.md`, in the user's units (degrees where a name ends in `_deg`).
 //! Unknown fields are refused so a misspelt name is an error, not a silent
-//! default. [`super::resolve`] turns this into a validated, SI-only
+//! default. [`super::resolve()`] turns this into a validated, SI-only
 //! [`super::Case`].
 
 use serde::Deserialize;

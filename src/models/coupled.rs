@@ -102,6 +102,8 @@ impl Default for GrahamPersonConfig {
 }
 
 /// The person model of a coupled run.
+// Plain configuration data, built once per run: no need to box the variants.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum PersonConfig {
     /// The quasi-static Graham block.
@@ -111,6 +113,7 @@ pub enum PersonConfig {
 }
 
 /// The load model of a coupled run.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum LoadConfig {
     /// A slung (pendulating) load.
@@ -405,6 +408,15 @@ impl<'m> CoupledRun<'m> {
         }
         let np = person.as_ref().map_or(0, |m| m.dim());
         let nl = load.as_ref().map_or(0, |m| m.dim());
+        if np + nl > MAX_STATE {
+            return Err(Error::model(
+                "load",
+                format!(
+                    "the coupled state has {} entries; at most {MAX_STATE} are supported",
+                    np + nl
+                ),
+            ));
+        }
         let mut y = [0.0; MAX_STATE];
         if let Some(p) = &person {
             p.initial_state(&mut y[..np]);

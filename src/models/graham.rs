@@ -388,7 +388,7 @@ mod tests {
     }
 
     fn full_block() -> GrahamBlock {
-        let i = Matrix3::new(47.2, 0.8, -1.1, 0.8, 45.0, 0.6, -1.1, 0.6, 2.0);
+        let i = Matrix3::new(30.0, 0.8, -1.1, 0.8, 28.0, 0.6, -1.1, 0.6, 4.0);
         GrahamBlock::new(78.0, i, MoVec::new(0.05, -0.03, 0.9), STANDARD_GRAVITY, "t").unwrap()
     }
 

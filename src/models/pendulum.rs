@@ -240,8 +240,11 @@ pub struct PendulumSolution {
 /// The joint angles that would make the segment's LO z axis vertical, and
 /// their exact rates (module docs), for the station kinematics `st`:
 /// `(q_vert, q_vert')`, rad and rad/s.
+#[inline]
 pub fn vertical_angles(st: &StationState) -> ([f64; 2], [f64; 2]) {
-    let z = st.up().into_raw();
+    // Z of IN in MO components: Q^T e_z, the last row of Q.
+    let qm = st.q.matrix();
+    let z = Vector3::new(qm[(2, 0)], qm[(2, 1)], qm[(2, 2)]);
     let zd = -st.omega.into_raw().cross(&z);
     let rho2 = (z.y * z.y + z.z * z.z).max(f64::MIN_POSITIVE);
     let qv = [(-z.y).atan2(z.z), z.x.clamp(-1.0, 1.0).asin()];
@@ -278,6 +281,7 @@ pub struct Pendulum {
     external: Option<(Vector3<f64>, Vector3<f64>)>,
     link_point: Vector3<f64>,
     fall_inclination: Option<f64>,
+    fall_cos: f64,
     names: &'static [&'static str],
     label: &'static str,
     source: &'static str,
@@ -485,6 +489,7 @@ impl Pendulum {
             external,
             link_point: cfg.link_point.into_raw(),
             fall_inclination: cfg.fall_inclination,
+            fall_cos: cfg.fall_inclination.map_or(-1.0, f64::cos),
             names,
             label,
             source,
@@ -528,6 +533,9 @@ impl Pendulum {
     /// Solve the equations of motion at joint angles `q`, rates `qd`, for the
     /// station kinematics `st` and the link force `link` (IN, N) at the link
     /// point.
+    // Inlined so that the derivative, which needs only `qdd`, drops the
+    // reaction arithmetic.
+    #[inline(always)]
     pub fn solve(
         &self,
         q: [f64; 2],
@@ -546,7 +554,15 @@ impl Pendulum {
         let j2 = Vector3::new(0.0, 1.0, 0.0);
         // Diagonal of the joint mass matrix J^T I_A J at this configuration:
         // the inertia each limit stop acts on.
-        let joint_inertia = [j1.dot(&(self.inertia_a * j1)), self.inertia_a[(1, 1)]];
+        // I_A J (j1 = (cj, 0, sj), j2 = e_y).
+        let ia = &self.inertia_a;
+        let ia_j1 = Vector3::new(
+            ia[(0, 0)] * cj + ia[(0, 2)] * sj,
+            ia[(1, 0)] * cj + ia[(1, 2)] * sj,
+            ia[(2, 0)] * cj + ia[(2, 2)] * sj,
+        );
+        let ia_j2 = Vector3::new(ia[(0, 1)], ia[(1, 1)], ia[(2, 1)]);
+        let joint_inertia = [j1.dot(&ia_j1), ia[(1, 1)]];
         let mut ankle = [0.0; 2];
         let mut tau = [0.0; 2];
         for k in 0..2 {
@@ -608,18 +624,9 @@ impl Pendulum {
         }
         let iw = self.inertia * w;
         let rhs = m_known - c.cross(&f0) + m_ext - self.inertia * alpha0 - w.cross(&iw);
-        let jcols = [j1, j2];
         let cols = [
-            if self.locked[0] {
-                -axes[0]
-            } else {
-                self.inertia_a * jcols[0]
-            },
-            if self.locked[1] {
-                -axes[1]
-            } else {
-                self.inertia_a * jcols[1]
-            },
+            if self.locked[0] { -axes[0] } else { ia_j1 },
+            if self.locked[1] { -axes[1] } else { ia_j2 },
             -axes[2],
         ];
         let x = solve3(&cols, &rhs);
@@ -650,44 +657,49 @@ impl Pendulum {
     /// the CG is at A). For a hanging body (CG below A) it is measured from
     /// the downward vertical.
     pub fn inclination(&self, q: [f64; 2], st: &StationState) -> f64 {
+        self.inclination_cos(q, st).clamp(-1.0, 1.0).acos()
+    }
+
+    /// Cosine of [`Pendulum::inclination`].
+    #[inline]
+    fn inclination_cos(&self, q: [f64; 2], st: &StationState) -> f64 {
         let n = self.c.norm();
         if n == 0.0 {
-            return 0.0;
+            return 1.0;
         }
         let (si, ci) = q[0].sin_cos();
         let (sj, cj) = q[1].sin_cos();
         let r = s_matrix(si, ci, sj, cj) * self.c / n;
-        let up = st.up().into_raw();
-        let cos = if self.c.z >= 0.0 {
-            r.dot(&up)
-        } else {
-            -r.dot(&up)
-        };
-        cos.clamp(-1.0, 1.0).acos()
+        let cos = r.dot(&st.up().into_raw());
+        if self.c.z >= 0.0 { cos } else { -cos }
     }
 
     fn fall_condition(&self, q: [f64; 2], qd: [f64; 2], st: &StationState) -> Option<FallReason> {
-        if self.controller.is_some() {
+        // The limit-and-saturation criterion needs the controller command
+        // only while a joint is against a stop.
+        let against = |k: usize| {
+            let [lo, hi] = self.limits[k];
+            if self.locked[k] {
+                None
+            } else {
+                stop_side(q[k], lo, hi)
+            }
+        };
+        if self.controller.is_some() && (against(0).is_some() || against(1).is_some()) {
             let vert = vertical_angles(st);
             let cmd = self.command(&q, &qd, Some(&vert));
             for k in 0..2 {
-                if self.locked[k] {
-                    continue;
-                }
-                let [lo, hi] = self.limits[k];
                 let [tlo, thi] = self.torque_limits[k];
-                if let Some(side) = stop_side(q[k], lo, hi)
+                if let Some(side) = against(k)
                     && (cmd[k] > thi || cmd[k] < tlo)
                 {
                     return Some(FallReason::LimitSaturated { dof: k, side });
                 }
             }
         }
-        if let Some(limit) = self.fall_inclination {
+        if self.fall_inclination.is_some() && self.inclination_cos(q, st) < self.fall_cos {
             let angle = self.inclination(q, st);
-            if angle > limit {
-                return Some(FallReason::Inclination { angle });
-            }
+            return Some(FallReason::Inclination { angle });
         }
         None
     }

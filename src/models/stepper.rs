@@ -42,9 +42,10 @@ use shipmotion::frames::InVec;
 use shipmotion::kinematics::{StationFrame, StationState};
 use std::fmt;
 
-/// Largest state vector any model or coupled system uses (a pendulum person
-/// with a cart load has 8 entries).
-pub const MAX_STATE: usize = 16;
+/// Largest state vector of any model or coupled system (a pendulum person
+/// with a pendulum or cart load has 8 entries; a model's `dim` must not
+/// exceed it). Kept small: the integrators' stage buffers live on the stack.
+pub const MAX_STATE: usize = 8;
 
 /// Largest number of model-specific output channels.
 pub const MAX_CHANNELS: usize = 12;
@@ -631,8 +632,9 @@ impl<M: Model> ModelUnit<M> {
 /// while the coordinate is beyond its limit and never pulls back towards the
 /// stop: `tau = -(k d + c d')` for penetration `d > 0`, clipped at zero so it
 /// only pushes out. The stiffness and damping are set from a contact natural
-/// frequency and damping ratio with the coordinate's own inertia
-/// (`k = I w^2`, `c = 2 zeta I w`), so one setting fits a person, a slung load
+/// frequency and damping ratio with the coordinate's own inertia `I` (the
+/// diagonal entry of the model's mass matrix at the current configuration):
+/// `k = I w^2`, `c = 2 zeta I w`, so one setting fits a person, a slung load
 /// and a cart. This keeps every model a smooth-enough ODE for the same
 /// fixed-step RK4 loop (no event location, no state reset) in monolithic,
 /// batch and co-simulation runs, and keeps the reaction through the stop

@@ -458,6 +458,15 @@ fn resolve(
             .try_into()
             .map_err(|e| cfg(path, format!("{field}: {e}")))?;
         let spec = resolve_person(&s, path, &field)?;
+        if matches!(spec.model, crate::case::PersonModel::Pendulum { .. }) {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}.model = \"pendulum\": the sweep evaluates Graham blocks only so far; \
+                     run the pendulum case by case with `mii run`"
+                ),
+            ));
+        }
         persons.push(Person { name, spec });
     }
     check_unique(path, "persons", persons.iter().map(|p| p.name.as_str()))?;

@@ -1,5 +1,5 @@
 //! The study file as written (`mii-sweep study.toml`), in the user's units.
-//! Unknown fields are refused. [`super::resolve`] turns it into a validated
+//! Unknown fields are refused. [`super::Study::load`] turns it into a validated
 //! [`super::Study`].
 
 use serde::Deserialize;
@@ -183,7 +183,7 @@ pub struct RawOperability {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawOutput {
-    /// Output folder (relative to the study file).
+    /// Output folder (relative to the current folder, like `--out`).
     #[serde(default)]
     pub dir: Option<String>,
     /// Draw plots (default true).
