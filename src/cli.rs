@@ -28,6 +28,24 @@ pub enum Command {
     Seastates(SeastatesArgs),
     /// The batch engine over a study (same as `mii-sweep`).
     Sweep(SweepArgs),
+    /// Turn the seed's legacy psm3d.inp into a case file.
+    ImportPsm3d(ImportArgs),
+}
+
+/// `mii import-psm3d`.
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The legacy input file.
+    pub inp: PathBuf,
+    /// A motion file for the case (default: a generated seaway, SS4 of the built-in study).
+    #[arg(long)]
+    pub motion: Option<PathBuf>,
+    /// Run duration, s.
+    #[arg(long, default_value_t = 60.0)]
+    pub duration: f64,
+    /// The case file to write.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 /// `mii run`.
@@ -125,6 +143,12 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Motion(a) => motion(a),
         Command::Seastates(a) => seastates(a),
         Command::Sweep(a) => sweep(a),
+        Command::ImportPsm3d(a) => {
+            let text =
+                crate::legacy_case::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;
+            crate::output::write_atomic(&a.out, text.as_bytes())?;
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
 

@@ -9,6 +9,7 @@ pub mod case;
 pub mod cli;
 pub mod coupled_run;
 pub mod error;
+pub mod legacy_case;
 pub mod models;
 pub mod output;
 pub mod run;
