@@ -5,7 +5,7 @@
 //!
 //! Targets (issue 5): spectral default study < 1 s on 2 cores; time-domain
 //! Graham method with 30-minute records < 30 s on 2 cores; 2-thread speed-up
-//! >= 1.8x. Every study runs inside an explicit rayon pool (2 threads unless
+//! at least 1.8x. Every study runs inside an explicit rayon pool (2 threads unless
 //! the bench name says otherwise), so the figures mean "on 2 cores" whatever
 //! the machine's core count.
 //!

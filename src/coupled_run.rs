@@ -388,7 +388,7 @@ impl Sink for CsvSink<'_> {
         }
         self.csv.row(&self.row)?;
         self.n += 1;
-        if self.n % (self.total / 100).max(1) == 0 {
+        if self.n.is_multiple_of((self.total / 100).max(1)) {
             self.progress
                 .update(self.n as f64 / self.total.max(1) as f64);
         }
@@ -400,7 +400,7 @@ impl Sink for CsvSink<'_> {
         match e.kind {
             EventKind::Fell(_) if e.source == "person" => {
                 self.fell = true;
-                self.falls.push(e.clone());
+                self.falls.push(*e);
             }
             EventKind::Recovered if e.source == "person" => self.fell = false,
             _ => {}

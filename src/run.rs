@@ -283,7 +283,7 @@ fn run_graham(
         row.push(t);
         person_row(&mut row, &r, &ix);
         csv.row(&row)?;
-        if i % every == 0 {
+        if i.is_multiple_of(every) {
             progress.update(i as f64 / n.max(1) as f64);
         }
     }

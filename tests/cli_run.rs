@@ -160,10 +160,27 @@ fn read_json(path: &Path) -> Value {
 fn check_run_outputs(dir: &Path, footprint: bool) -> (Vec<String>, Vec<Vec<f64>>, Value) {
     let ts = dir.join("timeseries.csv");
     let text = std::fs::read_to_string(&ts).expect("timeseries.csv is written");
-    assert_eq!(
-        text.lines().next(),
-        Some(TIMESERIES_HEADER),
-        "{}: header",
+    // The person's columns of DESIGN.md first; dynamic models and loads add
+    // their own named channels after them (qi, load_*, cart_*, link_force).
+    let first = text.lines().next().unwrap_or_default();
+    assert!(
+        first == TIMESERIES_HEADER
+            || first.starts_with(&format!("{TIMESERIES_HEADER},"))
+                && first[TIMESERIES_HEADER.len() + 1..].split(',').all(|c| {
+                    [
+                        "qi",
+                        "qj",
+                        "qi_dot",
+                        "qj_dot",
+                        "tau_i",
+                        "tau_j",
+                        "link_force",
+                    ]
+                    .contains(&c)
+                        || c.starts_with("load_")
+                        || c.starts_with("cart_")
+                }),
+        "{}: header {first}",
         ts.display()
     );
     for bad in ["NaN", "nan", "inf"] {
