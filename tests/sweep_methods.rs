@@ -158,3 +158,37 @@ fn spectral_and_time_rates_agree_in_linear_seas() {
         "pooled {pooled_count} vs {pooled_expected}"
     );
 }
+
+/// Graham's published estimators as a preset: in head seas on the
+/// centreline the ship does not sway, roll or yaw, so the lateral estimator
+/// and the frontal tipping and sliding rates vanish while sagittal tipping
+/// does not; yaw and footprint have no Graham estimator.
+#[test]
+fn graham_lfe_preset_sees_only_the_motions_it_should() {
+    let mut s = Study::builtin_default().unwrap();
+    s.spectral_model = mii::study::SpectralModel::GrahamLfe;
+    // Sea state 7, zero speed; thresholds small enough that rates are not tiny.
+    for p in &mut s.persons {
+        p.spec.thresholds.tip_frontal = 0.02;
+        p.spec.thresholds.tip_sagittal = 0.02;
+        p.spec.thresholds.slide = 0.03;
+    }
+    let cases = cases_of(&s);
+    let head = condition(&s, (4 * s.headings.len() + 12) * s.speeds.len());
+    let bow = s.stations.iter().position(|st| st.name == "bow").unwrap();
+    let r = evaluate_condition(&s, &head, &cases);
+    let sp = r[bow].spectral.as_ref().unwrap();
+    assert!(
+        sp.by_mode[0].unwrap() < 1e-9 && sp.by_mode[1].unwrap() < 1e-9,
+        "{:?}",
+        sp.by_mode
+    );
+    assert!(sp.by_mode[2].unwrap() > 1e-3, "{:?}", sp.by_mode);
+    assert!(sp.by_mode[3].is_none() && sp.by_mode[4].is_none());
+    // The block model in the same head sea agrees that nothing is lateral.
+    let mut b = s.clone();
+    b.spectral_model = mii::study::SpectralModel::Block;
+    let rb = evaluate_condition(&b, &head, &cases);
+    let spb = rb[bow].spectral.as_ref().unwrap();
+    assert!(spb.by_mode[1].unwrap() < 1e-9, "{:?}", spb.by_mode);
+}

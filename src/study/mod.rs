@@ -52,6 +52,16 @@ impl Method {
     }
 }
 
+/// The transfer functions of the spectral method.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum SpectralModel {
+    /// The linearised indices of the very block the time domain simulates.
+    Block,
+    /// Graham's lateral/longitudinal/vertical force estimators
+    /// (REFERENCE.md: `LFE = a_y + g phi - (h/3) phi''`, ...), a preset.
+    GrahamLfe,
+}
+
 /// One sea condition of the study: a tabulated sea state or a scatter cell.
 #[derive(Clone, Debug)]
 pub struct SeaCondition {
@@ -141,6 +151,8 @@ pub struct Study {
     pub footprints: Vec<NamedFootprint>,
     /// Rate method.
     pub method: Method,
+    /// Spectral transfer functions.
+    pub spectral_model: SpectralModel,
     /// Base seed.
     pub seed: u64,
     /// Record length of the time-domain method, s.
@@ -307,6 +319,16 @@ fn resolve(
             return Err(cfg(
                 path,
                 format!("method = {other:?}: expected \"spectral\", \"time\" or \"both\""),
+            ));
+        }
+    };
+    let spectral_model = match raw.spectral_model.as_deref().unwrap_or("block") {
+        "block" => SpectralModel::Block,
+        "graham-lfe" => SpectralModel::GrahamLfe,
+        other => {
+            return Err(cfg(
+                path,
+                format!("spectral_model = {other:?}: expected \"block\" or \"graham-lfe\""),
             ));
         }
     };
@@ -650,6 +672,7 @@ fn resolve(
         persons,
         footprints,
         method,
+        spectral_model,
         seed: raw.seed.unwrap_or(1),
         record_s,
         dt,

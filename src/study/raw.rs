@@ -16,6 +16,11 @@ pub struct RawStudy {
     /// `spectral`, `time` or `both` (default `spectral`).
     #[serde(default)]
     pub method: Option<String>,
+    /// Transfer functions of the spectral method: `block` (the simulated
+    /// block's linearised indices, default) or `graham-lfe` (Graham's
+    /// published force estimators, a preset).
+    #[serde(default)]
+    pub spectral_model: Option<String>,
     /// Base seed of the random phases (default 1).
     #[serde(default)]
     pub seed: Option<u64>,

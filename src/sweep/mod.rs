@@ -175,7 +175,10 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         } else {
             Some(0.0)
         };
-        if study.method.spectral() {
+        if study.method.spectral() && study.spectral_model == crate::study::SpectralModel::GrahamLfe
+        {
+            r.spectral = Some(graham_lfe_rates(&comps, &st.frame, person, g));
+        } else if study.method.spectral() {
             let lin = LinearStation::new(&batch, of_case[i]);
             let rm = lin.reaction_moments(&moments);
             let rates = spectral_rates(&rm, person.thresholds, fp);
@@ -342,6 +345,58 @@ pub fn spectral_rates(
     rates.total_upper_bound += half - rates.slide;
     rates.slide = half;
     Ok(rates)
+}
+
+/// Spectral MII rates from Graham's force estimators per unit mass at the
+/// station (the published preset, REFERENCE.md): tipping in the frontal
+/// plane when `|LFE/VFE| > l/h`, sagittal when `|LoFE/VFE| > l/h`, sliding
+/// when `|LFE/VFE| > mu` (lateral, as published), lift-off when `VFE < 0`;
+/// `h` is the block's CG height and `l/h` the thresholds over it. Each
+/// condition is the linear functional `+-E - a VFE > 0` (mean `-a g`), so the
+/// rates are Rice rates of the estimators' spectral moments; yaw and
+/// footprint have no Graham estimator (`None`).
+pub fn graham_lfe_rates(
+    comps: &shipmotion::response::SeawayComponents,
+    station: &shipmotion::kinematics::StationFrame,
+    person: &crate::case::PersonSpec,
+    g: f64,
+) -> MethodRates {
+    let h = person.model.block().cg.z().max(1e-6);
+    let th = &person.thresholds;
+    let rate = |a: f64,
+                which: fn(&shipmotion::response::GrahamPhasors) -> shipmotion::rao::Complex64,
+                sign: f64| {
+        let m = comps.moments(|c| {
+            let p = c.graham(station, h);
+            which(&p) * sign - p.vertical * a
+        });
+        criteria::rate::gaussian_zero_upcrossing_rate(-a * g, m.m0, m.m2).unwrap_or(0.0) * 60.0
+    };
+    let pair =
+        |a: f64, which: fn(&shipmotion::response::GrahamPhasors) -> shipmotion::rao::Complex64| {
+            rate(a, which, 1.0) + rate(a, which, -1.0)
+        };
+    let lat = |p: &shipmotion::response::GrahamPhasors| p.lateral;
+    let lon = |p: &shipmotion::response::GrahamPhasors| p.longitudinal;
+    let zero = |_: &shipmotion::response::GrahamPhasors| shipmotion::rao::Complex64::new(0.0, 0.0);
+    let tip_frontal = pair(th.tip_frontal / h, lat);
+    let tip_sagittal = pair(th.tip_sagittal / h, lon);
+    let slide = pair(th.slide, lat);
+    let lift_off = rate(1.0, zero, 1.0);
+    let by_mode = [
+        Some(slide),
+        Some(tip_frontal),
+        Some(tip_sagittal),
+        None,
+        None,
+        Some(lift_off),
+    ];
+    MethodRates {
+        by_mode,
+        total: slide + tip_frontal + tip_sagittal + lift_off,
+        ci95: None,
+        events: None,
+    }
 }
 
 /// Options of one sweep.
