@@ -301,7 +301,6 @@ fn bench_time_parts(c: &mut Criterion) {
         .map(|s| (study.persons[0].spec.model.block().clone(), s.frame))
         .collect();
     let batch = GrahamBatch::new(&items).expect("batch");
-    let stations: Vec<_> = study.stations.iter().map(|s| s.frame.position).collect();
     let tcases: Vec<_> = cases
         .iter()
         .map(|k| mii::sweep::time::TimeCase {
@@ -370,15 +369,14 @@ fn bench_time_parts(c: &mut Criterion) {
     });
     g.bench_function("run_record_20_cases_18000_samples", |b| {
         b.iter(|| {
-            let (logs, stats) = mii::sweep::time::run_record(
+            let logs = mii::sweep::time::run_record(
                 &batch,
-                &stations,
                 &tcases,
                 black_box(&record),
                 AngleSequence::Xyz,
             )
             .expect("run_record");
-            black_box((logs.len(), stats.len()))
+            black_box(logs.len())
         })
     });
     g.finish();

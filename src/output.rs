@@ -184,16 +184,8 @@ pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
     std::fs::write(path, text + "\n").map_err(|e| io(path, e))
 }
 
-/// Write `bytes` to `path` atomically (temporary name in the same folder, then rename).
+/// Write `bytes` to `path` atomically (temporary name in the same folder,
+/// then rename; nothing is left behind on error).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, bytes).map_err(|e| io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(path, e)
-    })
+    Ok(reports::write_bytes_atomic(path, bytes)?)
 }

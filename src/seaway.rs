@@ -9,7 +9,6 @@ use crate::error::{Error, Result};
 use crate::run::PreparedMotion;
 use crate::study::Study;
 use crate::sweep::matrix::record_seed;
-use shipmotion::frames::InVec;
 use shipmotion::kinematics::{ShipMotionSample, ShipState};
 use shipmotion::motion::file::{AngleUnits, write_motion_file};
 use shipmotion::motion::tabulated::TabulatedMotion;
@@ -354,14 +353,4 @@ pub fn seastate_table(area: &str, json: bool) -> Result<String> {
         ));
     }
     Ok(out)
-}
-
-/// Gravity of a record's felt acceleration: `R^T (a + g Z)` at a point.
-pub fn felt_acceleration(
-    ship: &ShipState,
-    p: &shipmotion::frames::ShVec,
-    g: f64,
-) -> shipmotion::frames::ShVec {
-    ship.rotation
-        .inverse_apply(&(ship.point(p).acceleration + InVec::unit_z() * g))
 }

@@ -27,7 +27,7 @@
 use crate::error::{Error, Result};
 use criteria::indices::Reaction;
 use nalgebra::{Matrix3, Vector3};
-use shipmotion::frames::{InVec, MoVec, ShVec};
+use shipmotion::frames::{InVec, MoVec};
 use shipmotion::kinematics::{STANDARD_GRAVITY, ShipState, StationFrame, StationState};
 
 /// Mass properties of a rigid block standing at a station.
@@ -344,23 +344,12 @@ fn coefficients(b: &GrahamBlock, s: &StationFrame) -> [[f64; 12]; 6] {
     c
 }
 
-/// The station state of a ship state (re-exported convenience for callers
-/// holding both).
-pub fn station_state(ship: &ShipState, station: &StationFrame) -> StationState {
-    ship.station(station)
-}
-
-/// Position of the block's CG in SH (from G), m.
-pub fn cg_in_ship(block: &GrahamBlock, station: &StationFrame) -> ShVec {
-    station.position + station.mo_to_sh * block.cg
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
-    use shipmotion::frames::{Rot, rot_z};
+    use shipmotion::frames::{Rot, ShVec, rot_z};
     use shipmotion::kinematics::{AngleSequence, Euler, ShipMotionSample};
 
     fn seed_station(beta_deg: f64) -> StationFrame {

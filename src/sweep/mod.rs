@@ -197,7 +197,7 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         }
     }
     if study.method.time() {
-        time_method(study, c, cases, &pairs, &of_case, &batch, &mut out)?;
+        time_method(study, c, cases, &of_case, &batch, &mut out)?;
     }
     for (k, r) in cases.iter().zip(out.iter_mut()) {
         if r.error.is_some() {
@@ -225,7 +225,6 @@ fn time_method(
     study: &Study,
     c: &Condition,
     cases: &[CaseKey],
-    pairs: &[(usize, usize)],
     of_case: &[usize],
     batch: &GrahamBatch,
     out: &mut [CaseResult],
@@ -233,10 +232,6 @@ fn time_method(
     let synth = Synthesizer::new(study.record_s, study.dt)?;
     let comps =
         crate::seaway::condition_components(study, c.sea, c.heading, c.speed, synth.grid())?;
-    let stations: Vec<_> = pairs
-        .iter()
-        .map(|&(s, _)| study.stations[s].frame.position)
-        .collect();
     let tcases: Vec<time::TimeCase<'_>> = cases
         .iter()
         .zip(of_case)
@@ -254,9 +249,8 @@ fn time_method(
         let seed = matrix::condition_seed(study, c, k);
         synth.motions_into(&comps, seed, &mut ws, &mut buf)?;
         let record: Vec<_> = (0..buf.len()).map(|i| buf.sample(i, synth.dt())).collect();
-        let (logs, _stats) = time::run_record(
+        let logs = time::run_record(
             batch,
-            &stations,
             &tcases,
             &record,
             shipmotion::kinematics::AngleSequence::Xyz,
