@@ -23,7 +23,8 @@
 //! * `sweep_time_parts`: one condition of the time-domain method (sea state
 //!   5, 150 deg, 15 kn) on one thread, split into its steps;
 //! * `sweep_threads`: the spectral default study and a reduced time-domain
-//!   study (sea state 5 only: 120 conditions, 30-minute records) on pools of
+//!   study (sea state 5, headings every 30 deg: 60 conditions, 30-minute
+//!   records) on pools of
 //!   1 and 2 threads; the speed-up is the ratio of the two times.
 //!
 //! Run: `cargo bench --bench sweep` (about 10 minutes on 2 cores), or one
@@ -69,11 +70,17 @@ fn time_study() -> Study {
     s
 }
 
-/// The time-domain study reduced to sea state 5 (120 conditions).
+/// The time-domain study reduced to sea state 5 and headings every 30 deg
+/// (60 conditions of 20 cases, 30-minute records).
 fn time_study_reduced() -> Study {
     let mut s = time_study();
     s.conditions.retain(|c| c.number == Some(5));
     assert_eq!(s.conditions.len(), 1, "sea state 5 in the default study");
+    let keep: Vec<usize> = (0..s.headings.len()).step_by(2).collect();
+    s.headings = keep.iter().map(|&i| s.headings[i]).collect();
+    s.headings_deg = keep.iter().map(|&i| s.headings_deg[i]).collect();
+    s.heading_weights = vec![1.0 / keep.len() as f64; keep.len()];
+    assert_eq!(s.conditions_count(), 60);
     s
 }
 
@@ -96,7 +103,7 @@ fn blocks(study: &Study) -> usize {
 fn bench_spectral(c: &mut Criterion) {
     let study = spectral_study();
     let p2 = pool(2);
-    assert_eq!(p2.install(|| blocks(&study)), 14_400, "default study cases");
+    assert_eq!(study.case_count(), 14_400, "default study cases");
     let tmp = tempfile::tempdir().expect("tempdir");
     let mut g = c.benchmark_group("sweep_spectral");
     g.sample_size(10)
@@ -214,7 +221,6 @@ fn all_reaction_moments(study: &Study) -> Vec<criteria::rate::ReactionMoments> {
 fn bench_spectral_rates(c: &mut Criterion) {
     let study = spectral_study();
     let th = study.persons[0].spec.thresholds;
-    let rms = pool(2).install(|| all_reaction_moments(&study));
     let screen_cfg = SpectralConfig {
         thresholds: th,
         scale: IndexScale::raw(),
@@ -222,24 +228,34 @@ fn bench_spectral_rates(c: &mut Criterion) {
         slide_method: SlideMethod::HalfPlanes { edges: 16 },
         ..SpectralConfig::default()
     };
-    let past_screen: Vec<_> = rms
-        .iter()
-        .filter(|r| {
-            spectral_mii_rates(r, &screen_cfg).expect("rates").slide >= SLIDE_SCREEN_PER_MIN
+    // Built on first use, so that a filter selecting other groups skips it.
+    let data = std::cell::OnceCell::new();
+    let data = || {
+        data.get_or_init(|| {
+            let rms = pool(2).install(|| all_reaction_moments(&study));
+            let past_screen: Vec<_> = rms
+                .iter()
+                .filter(|r| {
+                    spectral_mii_rates(r, &screen_cfg).expect("rates").slide >= SLIDE_SCREEN_PER_MIN
+                })
+                .cloned()
+                .collect();
+            eprintln!(
+                "sweep_spectral_rates: {} cases, {} past the slide screen \
+                 (friction circle computed 3 times each by spectral_rates)",
+                rms.len(),
+                past_screen.len()
+            );
+            (rms, past_screen)
         })
-        .cloned()
-        .collect();
-    eprintln!(
-        "sweep_spectral_rates: {} cases, {} past the slide screen (exact circle computed 3 times each)",
-        rms.len(),
-        past_screen.len()
-    );
+    };
     let p1 = pool(1);
     let mut g = c.benchmark_group("sweep_spectral_rates");
     g.sample_size(10)
         .measurement_time(Duration::from_secs(10))
         .sampling_mode(SamplingMode::Flat);
     g.bench_function("spectral_rates_14400_cases_1t", |b| {
+        let rms = &data().0;
         b.iter(|| {
             p1.install(|| {
                 rms.iter()
@@ -253,6 +269,7 @@ fn bench_spectral_rates(c: &mut Criterion) {
         })
     });
     g.bench_function("screen_only_14400_cases_1t", |b| {
+        let rms = &data().0;
         b.iter(|| {
             rms.iter()
                 .map(|r| spectral_mii_rates(r, &screen_cfg).expect("rates").slide)
@@ -260,11 +277,124 @@ fn bench_spectral_rates(c: &mut Criterion) {
         })
     });
     g.bench_function("slide_circle_once_per_case_past_screen_1t", |b| {
+        let past = &data().1;
         b.iter(|| {
-            past_screen
-                .iter()
+            past.iter()
                 .map(|r| criteria::rate::slide_exit_rate(r, th.slide).expect("rate"))
                 .sum::<f64>()
+        })
+    });
+    g.finish();
+}
+
+// TEMPORARY experiment (removed before hand-back)
+fn fast_from_sample(
+    sample: &shipmotion::kinematics::ShipMotionSample,
+) -> shipmotion::kinematics::ShipState {
+    use nalgebra::Matrix3;
+    use shipmotion::frames::{Rot, ShVec};
+    let a = &sample.angles;
+    let r = &sample.angle_rates;
+    let (sa, ca) = a.roll.sin_cos();
+    let (sb, cb) = a.pitch.sin_cos();
+    let (sc, cc) = a.yaw.sin_cos();
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+    let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+    let rz = Matrix3::new(cc, -sc, 0.0, sc, cc, 0.0, 0.0, 0.0, 1.0);
+    let e = Matrix3::new(cb * cc, sc, 0.0, -cb * sc, cc, 0.0, sb, 0.0, 1.0);
+    let (db, dc) = (r.pitch, r.yaw);
+    let e_dot = Matrix3::new(
+        -sb * db * cc - cb * sc * dc,
+        cc * dc,
+        0.0,
+        sb * db * sc - cb * cc * dc,
+        -sc * dc,
+        0.0,
+        cb * db,
+        0.0,
+        0.0,
+    );
+    let rates = r.as_vector();
+    let omega = e * rates;
+    let alpha = e * sample.angle_accelerations.as_vector() + e_dot * rates;
+    shipmotion::kinematics::ShipState {
+        t: sample.t,
+        origin: shipmotion::kinematics::PointMotion {
+            position: sample.position,
+            velocity: sample.velocity,
+            acceleration: sample.acceleration,
+        },
+        rotation: Rot::from_matrix_unchecked(rx * ry * rz),
+        omega: ShVec::from_raw(omega),
+        alpha: ShVec::from_raw(alpha),
+    }
+}
+
+fn bench_experiment(c: &mut Criterion) {
+    use criteria::indices::Reaction;
+    use mii::models::graham::GrahamBlock;
+    use shipmotion::frames::ShVec;
+    use shipmotion::kinematics::{Dof, ShipState, StationFrame};
+    use shipmotion::motion::MotionSource;
+    use shipmotion::motion::analytic::{SineComponent, SineMotion};
+    let comps = Dof::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, &dof)| SineComponent {
+            dof,
+            amplitude: if dof.is_rotation() { 0.05 } else { 0.8 },
+            omega: 0.5 + 0.07 * i as f64,
+            phase: 0.3 * i as f64,
+        })
+        .collect();
+    let m = SineMotion::new(comps, AngleSequence::Xyz).unwrap();
+    let rec: Vec<_> = (0..18_000).map(|i| m.sample(i as f64 * 0.1)).collect();
+    let st: Vec<_> = (0..20)
+        .map(|i| {
+            let x = -60.0 + 6.0 * i as f64;
+            (
+                GrahamBlock::default(),
+                StationFrame::new(
+                    ShVec::new(x, (i % 5) as f64 - 2.0, 3.0 + (i % 4) as f64 * 3.0),
+                    0.3 * i as f64,
+                ),
+            )
+        })
+        .collect::<Vec<_>>();
+    let batch = GrahamBatch::new(&st).unwrap();
+    for s in &rec {
+        let a = ShipState::from_sample(s, AngleSequence::Xyz);
+        let b = fast_from_sample(s);
+        assert_eq!(a.rotation.matrix(), b.rotation.matrix());
+        assert_eq!(a.omega.to_array(), b.omega.to_array());
+        assert_eq!(a.alpha.to_array(), b.alpha.to_array());
+    }
+    eprintln!("experiment: fast_from_sample bit-identical on 18000 samples");
+    let mut out = vec![Reaction::default(); batch.len()];
+    let mut g = c.benchmark_group("experiment");
+    g.throughput(criterion::Throughput::Elements(
+        (rec.len() * batch.len()) as u64,
+    ));
+    g.bench_function("graham_current_from_sample", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for s in &rec {
+                let ship = ShipState::from_sample(black_box(s), AngleSequence::Xyz);
+                batch.evaluate_into(&batch.shared(&ship), &mut out);
+                acc += out[7].force.z();
+            }
+            black_box(acc)
+        })
+    });
+    g.bench_function("graham_shared_sincos", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for s in &rec {
+                let ship = fast_from_sample(black_box(s));
+                batch.evaluate_into(&batch.shared(&ship), &mut out);
+                acc += out[7].force.z();
+            }
+            black_box(acc)
         })
     });
     g.finish();
@@ -322,7 +452,7 @@ fn bench_time_parts(c: &mut Criterion) {
     let record: Vec<_> = (0..buf.len()).map(|i| buf.sample(i, synth.dt())).collect();
 
     let mut g = c.benchmark_group("sweep_time_parts");
-    g.sample_size(20);
+    g.sample_size(20).measurement_time(Duration::from_secs(10));
     g.bench_function("whole_condition_1t", |b| {
         let p1 = pool(1);
         b.iter(|| {
@@ -397,10 +527,10 @@ fn bench_threads(c: &mut Criterion) {
     g.bench_function("spectral_default_2t", |b| {
         b.iter(|| p2.install(|| black_box(blocks(&spectral))))
     });
-    g.bench_function("time_ss5_120_conditions_1t", |b| {
+    g.bench_function("time_ss5_60_conditions_1t", |b| {
         b.iter(|| p1.install(|| black_box(blocks(&time))))
     });
-    g.bench_function("time_ss5_120_conditions_2t", |b| {
+    g.bench_function("time_ss5_60_conditions_2t", |b| {
         b.iter(|| p2.install(|| black_box(blocks(&time))))
     });
     g.finish();
@@ -413,6 +543,7 @@ criterion_group!(
     bench_spectral_rates,
     bench_time_parts,
     bench_threads,
-    bench_time
+    bench_time,
+    bench_experiment
 );
 criterion_main!(benches);

@@ -204,7 +204,10 @@ impl SharedSample {
 #[derive(Clone, Debug)]
 pub struct GrahamBatch {
     gravity: f64,
-    coeffs: Vec<[[f64; 12]; 6]>,
+    /// Per station, the matrix stored column by column (`cols[k][row]`), so
+    /// the evaluation streams each shared quantity over six contiguous rows
+    /// (vectorisable, independent accumulators).
+    cols: Vec<[[f64; 6]; 12]>,
 }
 
 impl GrahamBatch {
@@ -224,18 +227,24 @@ impl GrahamBatch {
                 ),
             ));
         }
-        let coeffs = items.iter().map(|(b, s)| coefficients(b, s)).collect();
-        Ok(Self { gravity, coeffs })
+        let cols = items
+            .iter()
+            .map(|(b, s)| {
+                let c = coefficients(b, s);
+                std::array::from_fn(|k| std::array::from_fn(|row| c[row][k]))
+            })
+            .collect();
+        Ok(Self { gravity, cols })
     }
 
     /// Number of stations.
     pub fn len(&self) -> usize {
-        self.coeffs.len()
+        self.cols.len()
     }
 
     /// True when the batch has no station.
     pub fn is_empty(&self) -> bool {
-        self.coeffs.is_empty()
+        self.cols.is_empty()
     }
 
     /// Gravity shared by the batch, m/s^2.
@@ -253,16 +262,8 @@ impl GrahamBatch {
     /// (one per station, in construction order).
     #[inline]
     pub fn evaluate_into(&self, shared: &SharedSample, out: &mut [Reaction]) {
-        let u = &shared.u;
-        for (c, o) in self.coeffs.iter().zip(out.iter_mut()) {
-            let mut r = [0.0; 6];
-            for (row, v) in c.iter().zip(r.iter_mut()) {
-                let mut acc = 0.0;
-                for k in 0..12 {
-                    acc += row[k] * u[k];
-                }
-                *v = acc;
-            }
+        for (c, o) in self.cols.iter().zip(out.iter_mut()) {
+            let r = Self::apply(c, &shared.u);
             *o = Reaction {
                 force: MoVec::new(r[0], r[1], r[2]),
                 moment: MoVec::new(r[3], r[4], r[5]),
@@ -270,20 +271,29 @@ impl GrahamBatch {
         }
     }
 
+    /// `C u` for one station's column-major matrix.
+    #[inline(always)]
+    fn apply(c: &[[f64; 6]; 12], u: &[f64; 12]) -> [f64; 6] {
+        let mut r = [0.0; 6];
+        for (col, uk) in c.iter().zip(u.iter()) {
+            for (acc, ck) in r.iter_mut().zip(col.iter()) {
+                *acc += ck * uk;
+            }
+        }
+        r
+    }
+
     /// The 6 x 12 matrix of station `i` (rows `Fx, Fy, Fz, Mx, My, Mz`,
     /// columns in [`SharedSample`] order).
-    pub fn coefficients(&self, i: usize) -> &[[f64; 12]; 6] {
-        &self.coeffs[i]
+    pub fn coefficients(&self, i: usize) -> [[f64; 12]; 6] {
+        let c = &self.cols[i];
+        std::array::from_fn(|row| std::array::from_fn(|k| c[k][row]))
     }
 
     /// Reactions of station `i` as a plain `[Fx, Fy, Fz, Mx, My, Mz]`.
     #[inline]
     pub fn evaluate_one(&self, i: usize, shared: &SharedSample) -> [f64; 6] {
-        let mut r = [0.0; 6];
-        for (row, v) in self.coeffs[i].iter().zip(r.iter_mut()) {
-            *v = row.iter().zip(shared.u.iter()).map(|(a, b)| a * b).sum();
-        }
-        r
+        Self::apply(&self.cols[i], &shared.u)
     }
 }
 
