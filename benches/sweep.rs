@@ -287,119 +287,6 @@ fn bench_spectral_rates(c: &mut Criterion) {
     g.finish();
 }
 
-// TEMPORARY experiment (removed before hand-back)
-fn fast_from_sample(
-    sample: &shipmotion::kinematics::ShipMotionSample,
-) -> shipmotion::kinematics::ShipState {
-    use nalgebra::Matrix3;
-    use shipmotion::frames::{Rot, ShVec};
-    let a = &sample.angles;
-    let r = &sample.angle_rates;
-    let (sa, ca) = a.roll.sin_cos();
-    let (sb, cb) = a.pitch.sin_cos();
-    let (sc, cc) = a.yaw.sin_cos();
-    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
-    let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
-    let rz = Matrix3::new(cc, -sc, 0.0, sc, cc, 0.0, 0.0, 0.0, 1.0);
-    let e = Matrix3::new(cb * cc, sc, 0.0, -cb * sc, cc, 0.0, sb, 0.0, 1.0);
-    let (db, dc) = (r.pitch, r.yaw);
-    let e_dot = Matrix3::new(
-        -sb * db * cc - cb * sc * dc,
-        cc * dc,
-        0.0,
-        sb * db * sc - cb * cc * dc,
-        -sc * dc,
-        0.0,
-        cb * db,
-        0.0,
-        0.0,
-    );
-    let rates = r.as_vector();
-    let omega = e * rates;
-    let alpha = e * sample.angle_accelerations.as_vector() + e_dot * rates;
-    shipmotion::kinematics::ShipState {
-        t: sample.t,
-        origin: shipmotion::kinematics::PointMotion {
-            position: sample.position,
-            velocity: sample.velocity,
-            acceleration: sample.acceleration,
-        },
-        rotation: Rot::from_matrix_unchecked(rx * ry * rz),
-        omega: ShVec::from_raw(omega),
-        alpha: ShVec::from_raw(alpha),
-    }
-}
-
-fn bench_experiment(c: &mut Criterion) {
-    use criteria::indices::Reaction;
-    use mii::models::graham::GrahamBlock;
-    use shipmotion::frames::ShVec;
-    use shipmotion::kinematics::{Dof, ShipState, StationFrame};
-    use shipmotion::motion::MotionSource;
-    use shipmotion::motion::analytic::{SineComponent, SineMotion};
-    let comps = Dof::ALL
-        .iter()
-        .enumerate()
-        .map(|(i, &dof)| SineComponent {
-            dof,
-            amplitude: if dof.is_rotation() { 0.05 } else { 0.8 },
-            omega: 0.5 + 0.07 * i as f64,
-            phase: 0.3 * i as f64,
-        })
-        .collect();
-    let m = SineMotion::new(comps, AngleSequence::Xyz).unwrap();
-    let rec: Vec<_> = (0..18_000).map(|i| m.sample(i as f64 * 0.1)).collect();
-    let st: Vec<_> = (0..20)
-        .map(|i| {
-            let x = -60.0 + 6.0 * i as f64;
-            (
-                GrahamBlock::default(),
-                StationFrame::new(
-                    ShVec::new(x, (i % 5) as f64 - 2.0, 3.0 + (i % 4) as f64 * 3.0),
-                    0.3 * i as f64,
-                ),
-            )
-        })
-        .collect::<Vec<_>>();
-    let batch = GrahamBatch::new(&st).unwrap();
-    for s in &rec {
-        let a = ShipState::from_sample(s, AngleSequence::Xyz);
-        let b = fast_from_sample(s);
-        assert_eq!(a.rotation.matrix(), b.rotation.matrix());
-        assert_eq!(a.omega.to_array(), b.omega.to_array());
-        assert_eq!(a.alpha.to_array(), b.alpha.to_array());
-    }
-    eprintln!("experiment: fast_from_sample bit-identical on 18000 samples");
-    let mut out = vec![Reaction::default(); batch.len()];
-    let mut g = c.benchmark_group("experiment");
-    g.throughput(criterion::Throughput::Elements(
-        (rec.len() * batch.len()) as u64,
-    ));
-    g.bench_function("graham_current_from_sample", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for s in &rec {
-                let ship = ShipState::from_sample(black_box(s), AngleSequence::Xyz);
-                batch.evaluate_into(&batch.shared(&ship), &mut out);
-                acc += out[7].force.z();
-            }
-            black_box(acc)
-        })
-    });
-    g.bench_function("graham_shared_sincos", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for s in &rec {
-                let ship = fast_from_sample(black_box(s));
-                batch.evaluate_into(&batch.shared(&ship), &mut out);
-                acc += out[7].force.z();
-            }
-            black_box(acc)
-        })
-    });
-    g.finish();
-}
-
 fn bench_time(c: &mut Criterion) {
     let study = time_study();
     let p2 = pool(2);
@@ -543,7 +430,6 @@ criterion_group!(
     bench_spectral_rates,
     bench_time_parts,
     bench_threads,
-    bench_time,
-    bench_experiment
+    bench_time
 );
 criterion_main!(benches);

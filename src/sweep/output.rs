@@ -77,8 +77,8 @@ struct Verdict {
     station: usize,
     person: usize,
     footprint: usize,
-    outcome: Option<SeaStateOutcome>,
-    mii_total: Option<f64>,
+    /// Criterion index and ratio per evaluated criterion (`None`: failed case).
+    ratios: Option<Vec<(u16, f64)>>,
 }
 
 fn opt(v: Option<f64>) -> Value<'static> {
@@ -176,22 +176,13 @@ pub fn run_study(
                 append_case(&mut csv, study, r)?;
                 let k = r.key.expect("keys");
                 let c = matrix::condition(study, r.condition);
-                let sea = &study.conditions[c.sea];
                 failed += u64::from(r.error.is_some());
                 verdicts.push(Verdict {
                     condition: c,
                     station: k.station,
                     person: k.person,
                     footprint: k.footprint,
-                    outcome: r.error.is_none().then(|| {
-                        SeaStateOutcome::from_evaluation(
-                            &sea.label,
-                            sea.hs,
-                            sea.probability,
-                            &r.evaluation,
-                        )
-                    }),
-                    mii_total: r.primary().map(|p| p.total),
+                    ratios: r.error.is_none().then(|| compact(study, &r.evaluation)),
                 });
             }
             Ok(())
@@ -228,8 +219,48 @@ struct Group {
     footprint: usize,
     speed: usize,
     heading: usize,
-    outcomes: Vec<SeaStateOutcome>,
-    mii: Vec<Option<f64>>,
+    /// Per sea condition of the group: its index and compact ratios.
+    entries: Vec<(usize, Vec<(u16, f64)>)>,
+}
+
+/// A case's criterion ratios as (index into the study's criteria, ratio):
+/// kept per case for the operability tables, so compact.
+fn compact(study: &Study, ev: &criteria::sets::Evaluation) -> Vec<(u16, f64)> {
+    ev.verdicts
+        .iter()
+        .filter_map(|v| {
+            study
+                .criteria
+                .criteria
+                .iter()
+                .position(|c| c.name == v.criterion)
+                .map(|i| (i as u16, v.ratio))
+        })
+        .collect()
+}
+
+impl Group {
+    /// The group's sea-state outcomes, built when needed.
+    fn outcomes(&self, study: &Study) -> Vec<SeaStateOutcome> {
+        self.entries
+            .iter()
+            .map(|(sea, ratios)| {
+                let c = &study.conditions[*sea];
+                SeaStateOutcome {
+                    label: c.label.clone(),
+                    hs: c.hs,
+                    probability: c.probability,
+                    ratios: ratios
+                        .iter()
+                        .map(|(i, r)| criteria::operability::CriterionRatio {
+                            name: study.criteria.criteria[*i as usize].name.clone(),
+                            ratio: *r,
+                        })
+                        .collect(),
+                }
+            })
+            .collect()
+    }
 }
 
 type GroupKey = (usize, usize, usize, usize, usize);
@@ -250,13 +281,11 @@ fn operability(study: &Study, verdicts: &[Verdict]) -> Result<(Table, Vec<Group>
             footprint: v.footprint,
             speed: v.condition.speed,
             heading: v.condition.heading,
-            outcomes: vec![],
-            mii: vec![],
+            entries: vec![],
         });
-        if let Some(o) = &v.outcome {
-            g.outcomes.push(o.clone());
+        if let Some(r) = &v.ratios {
+            g.entries.push((v.condition.sea, r.clone()));
         }
-        g.mii.push(v.mii_total);
     }
     let groups: Vec<Group> = map.into_values().collect();
     let mut b = OpColumns::default();
@@ -266,7 +295,8 @@ fn operability(study: &Study, verdicts: &[Verdict]) -> Result<(Table, Vec<Group>
         b.footprint.push(study.footprints[g.footprint].name.clone());
         b.speed.push(study.speeds_kn[g.speed]);
         b.heading.push(study.headings_deg[g.heading]);
-        if g.outcomes.is_empty() {
+        let outcomes = g.outcomes(study);
+        if outcomes.is_empty() {
             b.limiting.push(None);
             b.limiting_hs.push(None);
             b.criterion.push(None);
@@ -275,8 +305,8 @@ fn operability(study: &Study, verdicts: &[Verdict]) -> Result<(Table, Vec<Group>
             b.all_pass.push(false);
             continue;
         }
-        let ls = limiting_sea_state(&g.outcomes)?;
-        let pto = percent_time_operable(&g.outcomes)?;
+        let ls = limiting_sea_state(&outcomes)?;
+        let pto = percent_time_operable(&outcomes)?;
         b.all_pass.push(ls.first_failing.is_none());
         b.limiting.push(ls.limiting.clone());
         b.limiting_hs.push(ls.limiting_hs);
@@ -340,7 +370,7 @@ fn ratio_model(study: &Study, name: &str) -> RatioModel {
 /// computed; the highest Hs when never reached; 0 when failing from the lowest.
 fn limiting_hs_of(study: &Study, g: &Group, criterion: &str) -> Option<f64> {
     let mut pts: Vec<(f64, f64)> = g
-        .outcomes
+        .outcomes(study)
         .iter()
         .filter_map(|o| {
             o.ratios
@@ -363,11 +393,14 @@ fn limiting_hs_of(study: &Study, g: &Group, criterion: &str) -> Option<f64> {
     })
 }
 
-fn criterion_names(g: &Group) -> Vec<String> {
+fn criterion_names(study: &Study, g: &Group) -> Vec<String> {
     let mut names: Vec<String> = g
-        .outcomes
+        .entries
         .iter()
-        .flat_map(|o| o.ratios.iter().map(|r| r.name.clone()))
+        .flat_map(|(_, r)| {
+            r.iter()
+                .map(|(i, _)| study.criteria.criteria[*i as usize].name.clone())
+        })
         .collect();
     names.sort();
     names.dedup();
@@ -375,7 +408,7 @@ fn criterion_names(g: &Group) -> Vec<String> {
 }
 
 fn limiting_hs_all(study: &Study, g: &Group) -> Option<f64> {
-    criterion_names(g)
+    criterion_names(study, g)
         .iter()
         .filter_map(|n| limiting_hs_of(study, g, n))
         .min_by(f64::total_cmp)
@@ -401,7 +434,7 @@ fn summary_json(
                     .iter()
                     .filter(|g| g.station == si && g.person == pi && g.footprint == fi)
                 {
-                    match percent_time_operable(&g.outcomes) {
+                    match percent_time_operable(&g.outcomes(study)) {
                         Ok(p) => grid[g.speed][g.heading] = p.percent,
                         Err(_) => complete = false,
                     }
@@ -461,7 +494,10 @@ fn draw_polars(study: &Study, groups: &[Group], dir: &Path) -> Result<Vec<(Strin
         source,
     })?;
     let mut jobs: Vec<(usize, Option<String>)> = vec![];
-    let names = groups.first().map(criterion_names).unwrap_or_default();
+    let names = groups
+        .first()
+        .map(|g| criterion_names(study, g))
+        .unwrap_or_default();
     for si in 0..study.stations.len() {
         jobs.push((si, None));
         for n in &names {
