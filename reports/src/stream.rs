@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::table::{ColumnKind, Table, TableSchema, Value, check_csv_header, parquet_writer};
 
 /// Rows per chunk in [`csv_to_parquet`] (and per Parquet row group).
-pub const CSV_CHUNK_ROWS: usize = 50_000;
+pub const CSV_CHUNK_ROWS: usize = 8_192;
 
 /// Appends one CSV field for `v` to `buf`, formatted as polars' CSV writer
 /// does: shortest round-trip float (`zmij`), decimal integers, `true`/`false`,

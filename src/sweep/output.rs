@@ -166,7 +166,7 @@ pub fn run_study(
     let schema = case_schema()?;
     let csv_path = dir.file("cases.csv");
     let mut csv = CsvAppender::create(&csv_path, schema.clone())?;
-    let mut verdicts: Vec<Verdict> = Vec::new();
+    let mut groups: BTreeMap<GroupKey, Group> = BTreeMap::new();
     let mut failed = 0u64;
     run_blocks(
         study,
@@ -177,13 +177,16 @@ pub fn run_study(
                 let k = r.key.expect("keys");
                 let c = matrix::condition(study, r.condition);
                 failed += u64::from(r.error.is_some());
-                verdicts.push(Verdict {
-                    condition: c,
-                    station: k.station,
-                    person: k.person,
-                    footprint: k.footprint,
-                    ratios: r.error.is_none().then(|| compact(study, &r.evaluation)),
-                });
+                fold(
+                    &mut groups,
+                    Verdict {
+                        condition: c,
+                        station: k.station,
+                        person: k.person,
+                        footprint: k.footprint,
+                        ratios: r.error.is_none().then(|| compact(study, &r.evaluation)),
+                    },
+                );
             }
             Ok(())
         },
@@ -192,7 +195,7 @@ pub fn run_study(
     let cases = csv.finish()?;
     csv_to_parquet(&csv_path, &dir.file("cases.parquet"), &schema)?;
     let compute_s = started.elapsed().as_secs_f64();
-    let (op_table, groups) = operability(study, &verdicts)?;
+    let (op_table, groups) = operability(study, groups)?;
     op_table.write_csv(&dir.file("operability.csv"))?;
     let summary = summary_json(study, &groups, cases, failed, compute_s)?;
     write_json(&dir.file("summary.json"), &summary)?;
@@ -265,28 +268,29 @@ impl Group {
 
 type GroupKey = (usize, usize, usize, usize, usize);
 
-fn operability(study: &Study, verdicts: &[Verdict]) -> Result<(Table, Vec<Group>)> {
-    let mut map: BTreeMap<GroupKey, Group> = BTreeMap::new();
-    for v in verdicts {
-        let key = (
-            v.station,
-            v.person,
-            v.footprint,
-            v.condition.speed,
-            v.condition.heading,
-        );
-        let g = map.entry(key).or_insert_with(|| Group {
-            station: v.station,
-            person: v.person,
-            footprint: v.footprint,
-            speed: v.condition.speed,
-            heading: v.condition.heading,
-            entries: vec![],
-        });
-        if let Some(r) = &v.ratios {
-            g.entries.push((v.condition.sea, r.clone()));
-        }
+/// Fold one case into its (station, person, footprint, speed, heading) group.
+fn fold(map: &mut BTreeMap<GroupKey, Group>, v: Verdict) {
+    let key = (
+        v.station,
+        v.person,
+        v.footprint,
+        v.condition.speed,
+        v.condition.heading,
+    );
+    let g = map.entry(key).or_insert_with(|| Group {
+        station: v.station,
+        person: v.person,
+        footprint: v.footprint,
+        speed: v.condition.speed,
+        heading: v.condition.heading,
+        entries: vec![],
+    });
+    if let Some(r) = v.ratios {
+        g.entries.push((v.condition.sea, r));
     }
+}
+
+fn operability(study: &Study, map: BTreeMap<GroupKey, Group>) -> Result<(Table, Vec<Group>)> {
     let groups: Vec<Group> = map.into_values().collect();
     let mut b = OpColumns::default();
     for g in &groups {
