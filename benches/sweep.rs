@@ -9,7 +9,7 @@
 //! the bench name says otherwise), so the figures mean "on 2 cores" whatever
 //! the machine's core count.
 //!
-//! Groups (run one alone with a filter, e.g. `cargo bench --bench sweep -- sweep_spectral`):
+//! Groups (run one alone with a filter, e.g. `cargo bench --bench sweep -- sweep_spectral/`):
 //! * `sweep_spectral`: `run_blocks` with a sink that drops the rows;
 //!   `run_study` into a temporary folder without plots (CSV, Parquet,
 //!   operability, summary, report) and, for reference, with plots (what
@@ -17,18 +17,23 @@
 //! * `sweep_spectral_parts`: the spectral wave components of every
 //!   condition, and the components plus the ship moment matrices (the rest
 //!   of `run_blocks` is the per-case work: reaction moments, rates, criteria);
-//! * `sweep_time`: the default study with `method = "time"`, 30-minute
-//!   records at the study's dt (0.1 s), `run_blocks` (rows dropped); tens of
-//!   seconds per iteration, 10 samples;
+//! * `sweep_spectral_rates`: `spectral_rates` of all 14 400 cases from
+//!   precomputed reaction moments on one thread, the half-plane screen alone,
+//!   and one exact friction-circle rate for each case past the screen;
 //! * `sweep_time_parts`: one condition of the time-domain method (sea state
-//!   5, 150 deg, 15 kn) on one thread, split into its steps;
+//!   5, 150 deg, 15 kn) on one thread, whole and split into its steps;
 //! * `sweep_threads`: the spectral default study and a reduced time-domain
 //!   study (sea state 5, headings every 30 deg: 60 conditions, 30-minute
-//!   records) on pools of
-//!   1 and 2 threads; the speed-up is the ratio of the two times.
+//!   records) on pools of 1 and 2 threads (the speed-up is the ratio of the
+//!   two times), and the spectral study on 2 threads with blocks of 64 and
+//!   720 conditions instead of the default 8 per thread;
+//! * `sweep_time`: the default study with `method = "time"`, 30-minute
+//!   records at the study's dt (0.1 s), `run_blocks` (rows dropped): about
+//!   15 s per iteration, 10 samples, about 3 minutes.
 //!
-//! Run: `cargo bench --bench sweep` (about 10 minutes on 2 cores), or one
-//! group with a filter as above.
+//! Run: `cargo bench --bench sweep` (about 10 minutes on 2 idle cores), or
+//! one group with a filter as above. On a shared machine check that nothing
+//! else is running: every figure here is a wall-clock time.
 
 use criteria::indices::IndexScale;
 use criteria::rate::{SlideMethod, SpectralConfig, spectral_mii_rates};
@@ -414,6 +419,30 @@ fn bench_threads(c: &mut Criterion) {
     g.bench_function("spectral_default_2t", |b| {
         b.iter(|| p2.install(|| black_box(blocks(&spectral))))
     });
+    for block in [64usize, 720] {
+        let opts = SweepOptions {
+            block: Some(block),
+            ..SweepOptions::default()
+        };
+        g.bench_function(format!("spectral_default_2t_blocks_of_{block}"), |b| {
+            b.iter(|| {
+                p2.install(|| {
+                    let mut n = 0usize;
+                    run_blocks(
+                        &spectral,
+                        &opts,
+                        |rows| {
+                            n += rows.len();
+                            Ok(())
+                        },
+                        &|_| {},
+                    )
+                    .expect("sweep");
+                    black_box(n)
+                })
+            })
+        });
+    }
     g.bench_function("time_ss5_60_conditions_1t", |b| {
         b.iter(|| p1.install(|| black_box(blocks(&time))))
     });
