@@ -316,7 +316,8 @@ pub fn spectral_rates(
         slide_method: criteria::rate::SlideMethod::default(),
         ..cfg
     };
-    let mut rates = spectral_mii_rates(rm, &exact)?;
+    // Only the slide rate changes from the screened result: start from it.
+    let mut rates = screened;
     // The friction circle |F_h| = mu Fz shrinks when Fz dips: at an exit
     // through the side n of the circle the slide vector moves with
     // (F_h' - mu n Fz') / Fz0, not F_h' / Fz0. Exits happen mostly about the
