@@ -70,9 +70,19 @@ impl Dof {
     pub fn from_name(s: &str) -> Option<Dof> {
         Dof::ALL.into_iter().find(|d| d.name() == s)
     }
-    /// True for roll, pitch and yaw.
+    /// True for roll, pitch and yaw (an RAO in rad/m; translations m/m).
     pub fn is_rotation(self) -> bool {
         self as usize >= 3
+    }
+    /// The seakeeping name used in RAO files (`surge`, `sway`, `heave`,
+    /// `roll`, `pitch`, `yaw`).
+    pub fn seakeeping_name(self) -> &'static str {
+        ["surge", "sway", "heave", "roll", "pitch", "yaw"][self as usize]
+    }
+    /// True for the DOFs whose sign flips under the port/starboard mirror
+    /// `y -> -y` (sway, roll, yaw).
+    pub fn is_antisymmetric(self) -> bool {
+        matches!(self, Dof::Y | Dof::Roll | Dof::Yaw)
     }
 }
 

@@ -855,7 +855,7 @@ mod tests {
             let cases: [(&str, ComponentTransfer, DirectTransfer); 3] = [
                 (
                     "heave",
-                    Box::new(|c: &WaveComponent| c.motion(Dof::Heave)),
+                    Box::new(|c: &WaveComponent| c.motion(Dof::Z)),
                     Box::new(|h: &[Complex64; 6], _| h[2]),
                 ),
                 (
@@ -1023,7 +1023,7 @@ mod tests {
             assert_eq!(c.branch, Branch::Lower);
             assert!((c.omega - c.omega_e).abs() <= 0.5e-3 + 1e-12);
         }
-        let m = set.moments(|c| c.motion(Dof::Heave));
+        let m = set.moments(|c| c.motion(Dof::Z));
         assert!(m.zero_upcrossing_period().unwrap() > 0.0);
         assert_relative_eq!(m.rms(), m.m0.sqrt());
     }

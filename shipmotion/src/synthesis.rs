@@ -937,7 +937,7 @@ mod tests {
             assert!((a - b).abs() < 1e-10 * scale);
         }
         // Three quantities in one call (odd count: one FFT holds one signal).
-        let heave = |c: &WaveComponent| c.motion(Dof::Heave);
+        let heave = |c: &WaveComponent| c.motion(Dof::Z);
         let roll_rate = |c: &WaveComponent| c.motion_derivative(Dof::Roll, 1);
         let yaw_acc = |c: &WaveComponent| c.motion_derivative(Dof::Yaw, 2);
         let mut out = vec![Vec::new(); 3];

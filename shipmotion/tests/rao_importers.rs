@@ -63,7 +63,7 @@ fn capytaine_rao() -> RaoSet {
 /// Largest difference between two sets over the first set's data grid, per
 /// DOF, relative to that DOF's largest modulus; returns the worst DOF's.
 fn worst_relative_difference(a: &RaoSet, b: &RaoSet) -> (f64, Dof) {
-    let mut worst = (0.0, Dof::Surge);
+    let mut worst = (0.0, Dof::X);
     for d in Dof::ALL {
         let mut max_mod: f64 = 0.0;
         let mut max_diff: f64 = 0.0;
@@ -124,7 +124,7 @@ fn capytaine_rao_variable_matches_independent_conversion() {
     // symmetric: about 5e-4 of the symmetric terms, amplified near the roll
     // resonance).
     let h = set
-        .transfer_dof(0.3, std::f64::consts::PI, Dof::Heave)
+        .transfer_dof(0.3, std::f64::consts::PI, Dof::Z)
         .unwrap();
     assert_relative_eq!(h.norm(), 1.0, epsilon = 0.01);
     let roll = set

@@ -249,12 +249,12 @@ mod tests {
         let w = 0.1;
         let k = w * w / 9.81;
         let v = s.transfer(w, PI).unwrap();
-        assert_relative_eq!(v[Dof::Heave.index()].re, 1.0, epsilon = 0.01);
+        assert_relative_eq!(v[Dof::Z.index()].re, 1.0, epsilon = 0.01);
         assert_relative_eq!(v[Dof::Pitch.index()].im, -k, max_relative = 0.05);
-        assert_relative_eq!(v[Dof::Surge.index()].im, 1.0, epsilon = 0.02);
+        assert_relative_eq!(v[Dof::X.index()].im, 1.0, epsilon = 0.02);
         let v = s.transfer(w, PI / 2.0).unwrap();
         assert_relative_eq!(v[Dof::Roll.index()].im, -k, max_relative = 0.1);
-        assert_relative_eq!(v[Dof::Sway.index()].im, -1.0, epsilon = 0.02);
+        assert_relative_eq!(v[Dof::Y.index()].im, -1.0, epsilon = 0.02);
         // Roll resonance in beam seas near the natural frequency, peak
         // bounded by the damping: |roll| ~ slope / (2 zeta_total).
         let (peak, wpk) = s
@@ -277,15 +277,15 @@ mod tests {
             epsilon = 1e-12
         );
         assert_relative_eq!(
-            a[Dof::Heave.index()].im,
-            b[Dof::Heave.index()].im,
+            a[Dof::Z.index()].im,
+            b[Dof::Z.index()].im,
             epsilon = 1e-12
         );
         // Same ship through the closed-form estimate: long-wave heave agrees.
         let est = RaoSet::estimate(&data.particulars(), &Default::default()).unwrap();
         assert!(est.fidelity().is_low_fidelity());
-        let h_est = est.transfer_dof(0.3, PI, Dof::Heave).unwrap().norm();
-        let h_bem = s.transfer_dof(0.3, PI, Dof::Heave).unwrap().norm();
+        let h_est = est.transfer_dof(0.3, PI, Dof::Z).unwrap().norm();
+        let h_bem = s.transfer_dof(0.3, PI, Dof::Z).unwrap().norm();
         assert_relative_eq!(h_est, h_bem, max_relative = 0.05);
     }
 }

@@ -207,7 +207,7 @@ impl CapytaineDataset {
             let n = n.trim_matches(char::from(0)).trim();
             let d = Dof::ALL
                 .iter()
-                .find(|d| d.name().eq_ignore_ascii_case(n))
+                .find(|d| d.seakeeping_name().eq_ignore_ascii_case(n))
                 .ok_or_else(|| {
                     self.err(format!(
                         "DOF `{n}` in `{coord}`: only the six rigid-body DOFs Surge..Yaw are supported"

@@ -186,7 +186,7 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
         };
         let mut found = None;
         for &(u, scale) in units {
-            let n = d.name();
+            let n = d.seakeeping_name();
             if let (Some(a), Some(p)) =
                 (col(&format!("{n}_amp_{u}")), col(&format!("{n}_phase_deg")))
             {
@@ -219,7 +219,7 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
                 hline,
                 format!(
                     "no columns for {0}: expected {0}_amp_<unit> and {0}_phase_deg, or {0}_re_<unit> and {0}_im_<unit> (unit {unit_hint})",
-                    d.name()
+                    d.seakeeping_name()
                 ),
             )
         })?);
@@ -382,7 +382,7 @@ pub fn format_csv(raos: &RaoSet) -> String {
     let mut head = String::from("omega_rad_s,heading_deg");
     for d in Dof::ALL {
         let u = if d.is_rotation() { "rad_m" } else { "m_m" };
-        let _ = write!(head, ",{0}_amp_{u},{0}_phase_deg", d.name());
+        let _ = write!(head, ",{0}_amp_{u},{0}_phase_deg", d.seakeeping_name());
     }
     let _ = writeln!(s, "{head}");
     for (ih, h) in raos.headings().iter().enumerate() {

@@ -797,7 +797,7 @@ mod tests {
         let mp = MassProperties::from_radii(m, [0.0; 3], [1.0, 2.0, 2.0]).unwrap();
         let s = solve_raos(&coeffs, &mp, &SolveOptions::default()).unwrap();
         for &w in &omegas {
-            let x = s.raos.transfer_dof(w, PI, Dof::Heave).unwrap();
+            let x = s.raos.transfer_dof(w, PI, Dof::Z).unwrap();
             let e = f[2] / Complex64::new(c33 - w * w * (m + a33), w * b33);
             assert_relative_eq!(x.re, e.re, max_relative = 1e-12);
             assert_relative_eq!(x.im, e.im, max_relative = 1e-12);

@@ -393,17 +393,17 @@ mod tests {
         let k = w * w / o.g;
         // Head seas: heave -> 1, pitch -> wave slope i k cos(mu) = -i k.
         let v = estimate_transfer(&p, w, PI, &o);
-        assert_relative_eq!(v[Dof::Heave.index()].re, 1.0, epsilon = 1e-3);
-        assert_relative_eq!(v[Dof::Heave.index()].im, 0.0, epsilon = 1e-3);
+        assert_relative_eq!(v[Dof::Z.index()].re, 1.0, epsilon = 1e-3);
+        assert_relative_eq!(v[Dof::Z.index()].im, 0.0, epsilon = 1e-3);
         assert_relative_eq!(v[Dof::Pitch.index()].im, -k, max_relative = 1e-3);
         assert!(v[Dof::Pitch.index()].re.abs() < 1e-3 * k);
         // Surge follows the orbital motion -i cos(mu).
-        assert_relative_eq!(v[Dof::Surge.index()].im, 1.0, epsilon = 1e-3);
+        assert_relative_eq!(v[Dof::X.index()].im, 1.0, epsilon = 1e-3);
         // Beam seas from starboard: sway -i, roll -> slope -i k, heave 1.
         let v = estimate_transfer(&p, w, PI / 2.0, &o);
-        assert_relative_eq!(v[Dof::Sway.index()].im, -1.0, epsilon = 1e-3);
+        assert_relative_eq!(v[Dof::Y.index()].im, -1.0, epsilon = 1e-3);
         assert_relative_eq!(v[Dof::Roll.index()].im, -k, max_relative = 1e-3);
-        assert_relative_eq!(v[Dof::Heave.index()].norm(), 1.0, epsilon = 1e-3);
+        assert_relative_eq!(v[Dof::Z.index()].norm(), 1.0, epsilon = 1e-3);
         assert!(v[Dof::Pitch.index()].norm() < 1e-12);
         // Oblique: yaw -> -k cos(mu) sin(mu) (centreline follows the lateral
         // displacement field).

@@ -64,7 +64,7 @@
 //! // Heave and roll of G per metre of wave amplitude, 0.6 rad/s, beam seas
 //! // from starboard.
 //! let v = ship.transfer(0.6, 90f64.to_radians()).unwrap();
-//! assert!(v[Dof::Heave.index()].norm() > 0.9);
+//! assert!(v[Dof::Z.index()].norm() > 0.9);
 //! assert!(!ship.fidelity().is_low_fidelity());
 //! // No silent extrapolation.
 //! assert!(ship.transfer(5.0, 0.0).is_err());
@@ -83,63 +83,10 @@ use crate::error::{Error, Result};
 use std::f64::consts::{PI, TAU};
 
 /// The six rigid-body degrees of freedom of the ship at G, in the order used
-/// by every `[Complex64; 6]` RAO vector.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Dof {
-    /// Surge, along ship x (m).
-    Surge = 0,
-    /// Sway, along ship y, to port (m).
-    Sway = 1,
-    /// Heave, along ship z, up (m).
-    Heave = 2,
-    /// Roll, about ship x (rad).
-    Roll = 3,
-    /// Pitch, about ship y (rad, positive bow down).
-    Pitch = 4,
-    /// Yaw, about ship z (rad).
-    Yaw = 5,
-}
-
-impl Dof {
-    /// All six, in index order.
-    pub const ALL: [Dof; 6] = [
-        Dof::Surge,
-        Dof::Sway,
-        Dof::Heave,
-        Dof::Roll,
-        Dof::Pitch,
-        Dof::Yaw,
-    ];
-
-    /// Index 0..6 in RAO vectors.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// Lower-case name, as used in files (`surge`, `sway`, ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            Dof::Surge => "surge",
-            Dof::Sway => "sway",
-            Dof::Heave => "heave",
-            Dof::Roll => "roll",
-            Dof::Pitch => "pitch",
-            Dof::Yaw => "yaw",
-        }
-    }
-
-    /// True for roll, pitch and yaw (RAO in rad/m), false for translations
-    /// (m/m).
-    pub fn is_rotation(self) -> bool {
-        self.index() >= 3
-    }
-
-    /// True for the DOFs whose sign flips under the port/starboard mirror
-    /// `y -> -y` (sway, roll, yaw).
-    pub fn is_antisymmetric(self) -> bool {
-        matches!(self, Dof::Sway | Dof::Roll | Dof::Yaw)
-    }
-}
+/// by every `[Complex64; 6]` RAO vector (`Dof::index`): the same type as the
+/// motion records' ([`crate::kinematics::Dof`]). RAO files name them by
+/// [`Dof::seakeeping_name`] (`surge`, `sway`, `heave`, ...).
+pub use crate::kinematics::Dof;
 
 /// How much an RAO set can be trusted, carried into every output that uses
 /// it (a report built on [`Fidelity::LowFidelityEstimate`] must say so).
@@ -316,7 +263,7 @@ impl RaoSet {
                 if !c.re.is_finite() || !c.im.is_finite() {
                     return Err(Error::Invalid(format!(
                         "RAO value not finite: {} at heading {:.3} deg, omega {} rad/s",
-                        d.name(),
+                        d.seakeeping_name(),
                         headings[k / nw].to_degrees(),
                         omegas[k % nw]
                     )));
@@ -751,7 +698,7 @@ mod tests {
         let s = half_set();
         for deg in [0.0_f64, 180.0] {
             let v = s.transfer(1.0, deg.to_radians()).unwrap();
-            assert!(v[Dof::Sway.index()].norm() < 1e-12);
+            assert!(v[Dof::Y.index()].norm() < 1e-12);
             assert!(v[Dof::Roll.index()].norm() < 1e-12);
         }
         // Between 345 (mirror of 15) and 0 across the wrap.

@@ -465,7 +465,7 @@ pub fn parse_4(
                     format!(
                         "missing mode {} ({}) at {} {}, heading {h} deg: a .4 file needs all six modes",
                         m + 1,
-                        Dof::ALL[m].name(),
+                        Dof::ALL[m].seakeeping_name(),
                         opts.frequency_label(),
                         t.columns[iw]
                     ),
