@@ -123,9 +123,7 @@ fn capytaine_rao_variable_matches_independent_conversion() {
     // in head seas (to the panel-method noise of a mesh that is not exactly
     // symmetric: about 5e-4 of the symmetric terms, amplified near the roll
     // resonance).
-    let h = set
-        .transfer_dof(0.3, std::f64::consts::PI, Dof::Z)
-        .unwrap();
+    let h = set.transfer_dof(0.3, std::f64::consts::PI, Dof::Z).unwrap();
     assert_relative_eq!(h.norm(), 1.0, epsilon = 0.01);
     let roll = set
         .transfer_dof(1.0, std::f64::consts::PI, Dof::Roll)

@@ -276,11 +276,7 @@ mod tests {
             -b[Dof::Roll.index()].re,
             epsilon = 1e-12
         );
-        assert_relative_eq!(
-            a[Dof::Z.index()].im,
-            b[Dof::Z.index()].im,
-            epsilon = 1e-12
-        );
+        assert_relative_eq!(a[Dof::Z.index()].im, b[Dof::Z.index()].im, epsilon = 1e-12);
         // Same ship through the closed-form estimate: long-wave heave agrees.
         let est = RaoSet::estimate(&data.particulars(), &Default::default()).unwrap();
         assert!(est.fidelity().is_low_fidelity());
