@@ -25,8 +25,12 @@
 //! * `sweep_threads`: the spectral default study and a reduced time-domain
 //!   study (sea state 5, headings every 30 deg: 60 conditions, 30-minute
 //!   records) on pools of 1 and 2 threads (the speed-up is the ratio of the
-//!   two times), and the spectral study on 2 threads with blocks of 64 and
-//!   720 conditions instead of the default 8 per thread;
+//!   two times), the spectral study on 2 threads with blocks of 32, 128 and
+//!   720 conditions instead of the default (`default_block`: 640 cases per
+//!   thread, i.e. 64 conditions of 20 cases on 2 threads), and, for
+//!   comparison, the former scheduling: sea-state-major conditions in blocks
+//!   of 16 given to a plain `par_iter` (adaptive splitting, no
+//!   `with_max_len(1)`);
 //! * `sweep_time`: the default study with `method = "time"`, 30-minute
 //!   records at the study's dt (0.1 s), `run_blocks` (rows dropped): about
 //!   15 s per iteration, 10 samples, about 3 minutes.
@@ -40,11 +44,12 @@ use criteria::rate::{SlideMethod, SpectralConfig, spectral_mii_rates};
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use mii::models::graham::GrahamBatch;
 use mii::study::{Method, Study};
-use mii::sweep::matrix::{self, cases_of};
+use mii::sweep::matrix::{self, Condition, cases_of};
 use mii::sweep::output::run_study;
 use mii::sweep::spectral::{LinearStation, ShipMoments};
 use mii::sweep::{
-    SLIDE_SCREEN_PER_MIN, SweepOptions, conditions, run_blocks, spectral_grid, spectral_rates,
+    CaseResult, SLIDE_SCREEN_PER_MIN, SweepOptions, conditions, evaluate_condition, run_blocks,
+    spectral_grid, spectral_rates,
 };
 use rayon::prelude::*;
 use shipmotion::kinematics::AngleSequence;
@@ -102,6 +107,32 @@ fn blocks(study: &Study) -> usize {
         &|_| {},
     )
     .expect("sweep");
+    n
+}
+
+/// The scheduling `run_blocks` had before the conditions were ordered with
+/// the sea state innermost: sea-state-major conditions, blocks of 8 per
+/// thread, each block a plain `par_iter` (adaptive splitting). Rows are
+/// dropped; returns the case count.
+fn blocks_former_scheduling(study: &Study) -> usize {
+    let (nh, nv) = (study.headings.len(), study.speeds.len());
+    let conds: Vec<Condition> = (0..study.conditions_count())
+        .map(|index| Condition {
+            index,
+            sea: index / (nh * nv),
+            heading: (index / nv) % nh,
+            speed: index % nv,
+        })
+        .collect();
+    let cases = cases_of(study);
+    let mut n = 0usize;
+    for chunk in conds.chunks(8 * rayon::current_num_threads()) {
+        let results: Vec<Vec<CaseResult>> = chunk
+            .par_iter()
+            .map(|c| evaluate_condition(study, c, &cases))
+            .collect();
+        n += results.iter().map(Vec::len).sum::<usize>();
+    }
     n
 }
 
@@ -419,7 +450,7 @@ fn bench_threads(c: &mut Criterion) {
     g.bench_function("spectral_default_2t", |b| {
         b.iter(|| p2.install(|| black_box(blocks(&spectral))))
     });
-    for block in [64usize, 720] {
+    for block in [32usize, 128, 720] {
         let opts = SweepOptions {
             block: Some(block),
             ..SweepOptions::default()
@@ -443,6 +474,9 @@ fn bench_threads(c: &mut Criterion) {
             })
         });
     }
+    g.bench_function("spectral_default_2t_former_scheduling", |b| {
+        b.iter(|| p2.install(|| black_box(blocks_former_scheduling(&spectral))))
+    });
     g.bench_function("time_ss5_60_conditions_1t", |b| {
         b.iter(|| p1.install(|| black_box(blocks(&time))))
     });

@@ -15,9 +15,11 @@ use crate::models::pendulum::{AnkleController, JointModel, PendulumConfig, Segme
 use crate::models::slung::SlungLoadConfig;
 use crate::models::stepper::{Event, EventKind};
 use crate::output::{CsvStream, OutputDir};
-use crate::run::{PERSON_COLUMNS, Progress, detector, events_summary, person_row, write_events};
-use criteria::events::{EventDetector, ModeSample};
-use criteria::indices::{IndexScale, Indices};
+use crate::run::{PERSON_COLUMNS, Progress, events_summary, person_row, write_events};
+use criteria::events::{EventConfig, EventDetector, EventLog, ModeSample, ModeSet};
+use criteria::footprint::Footprint;
+use criteria::indices::{IndexScale, Indices, Reaction};
+use criteria::thresholds::Thresholds;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use serde_json::json;
@@ -202,12 +204,18 @@ fn pendulum_config(
     })
 }
 
-fn load_config(t: &toml::Table, path: &Path) -> Result<LoadConfig> {
+/// `[load]` (or a study's `[[loads]]` entry, `field` naming it in errors)
+/// resolved into the load's configuration; its station is `position`
+/// (SH from G, m) turned by `beta_deg`.
+pub fn load_config(t: &toml::Table, path: &Path, field: &str) -> Result<LoadConfig> {
     let l: RawLoad = toml::Value::Table(t.clone())
         .try_into()
-        .map_err(|e| cfg(path, format!("[load]: {e}")))?;
+        .map_err(|e| cfg(path, format!("[{field}]: {e}")))?;
     if !(l.position.iter().all(|x| x.is_finite()) && l.beta_deg.is_finite()) {
-        return Err(cfg(path, "load.position and load.beta_deg must be finite"));
+        return Err(cfg(
+            path,
+            format!("{field}.position and {field}.beta_deg must be finite"),
+        ));
     }
     let station = StationFrame::new(ShVec::from_array(l.position), l.beta_deg.to_radians());
     match l.model.as_str() {
@@ -253,82 +261,93 @@ fn load_config(t: &toml::Table, path: &Path) -> Result<LoadConfig> {
         }
         other => Err(cfg(
             path,
-            format!("load.model = {other:?}: expected \"pendulum\" (slung load) or \"cart\""),
+            format!("{field}.model = {other:?}: expected \"pendulum\" (slung load) or \"cart\""),
         )),
     }
 }
 
-/// The coupled configuration of a case.
-pub fn coupled_config(case: &Case, t0: f64) -> Result<CoupledConfig> {
-    let path = case.path.as_path();
-    let raw_link: Option<RawLink> = match &case.link {
-        None => None,
-        Some(t) => Some(
-            toml::Value::Table(t.clone())
-                .try_into()
-                .map_err(|e| cfg(path, format!("[link]: {e}")))?,
-        ),
-    };
-    let person = match &case.person {
-        None => None,
-        Some(p) => Some(match &p.model {
-            PersonModel::Graham(b) => PersonConfig::Graham(GrahamPersonConfig {
-                block: b.clone(),
-                station: case.station,
-                external_force: p.external_force,
-                link_point: raw_link
-                    .as_ref()
-                    .map_or(GrahamPersonConfig::default().link_point, |l| {
-                        MoVec::from_array(l.person_point)
-                    }),
-            }),
-            PersonModel::Pendulum { raw, .. } => {
-                let mut c = pendulum_config(raw, p, case.station, path)?;
-                if let Some(l) = &raw_link {
-                    c.link_point = LoVec::from_array(l.person_point);
-                }
-                PersonConfig::Pendulum(c)
-            }
-        }),
-    };
-    let mut load = match &case.load {
-        None => None,
-        Some(t) => Some(load_config(t, path)?),
-    };
-    if let (Some(l), Some(ld)) = (&raw_link, load.as_mut()) {
-        match ld {
-            LoadConfig::Slung(s) => s.link_point = LoVec::from_array(l.load_point),
-            LoadConfig::Cart(c) => c.link_point = ToVec::from_array(l.load_point),
+/// A resolved `[link]`: the link and where it is attached.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedLink {
+    /// The link's law.
+    pub config: LinkConfig,
+    /// Attachment on the person (MO from A for a Graham block, LO for the pendulum), m.
+    pub person_point: [f64; 3],
+    /// Attachment on the load (LO for a slung load; TO from the upper body's CG for a cart), m.
+    pub load_point: [f64; 3],
+}
+
+/// `[link]` (or a study load's `link`, `field` naming it in errors), resolved.
+pub fn link_config(t: &toml::Table, path: &Path, field: &str) -> Result<ResolvedLink> {
+    let l: RawLink = toml::Value::Table(t.clone())
+        .try_into()
+        .map_err(|e| cfg(path, format!("[{field}]: {e}")))?;
+    let mode = match l.mode.as_deref().unwrap_or("both") {
+        "both" => LinkMode::Both,
+        "tension" => LinkMode::Tension,
+        "compression" => LinkMode::Compression,
+        "none" => LinkMode::None,
+        other => {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}.mode = {other:?}: expected \"both\", \"tension\", \"compression\" or \"none\""
+                ),
+            ));
         }
-    }
-    let link = match &raw_link {
-        None => None,
-        Some(l) => Some(LinkConfig {
+    };
+    Ok(ResolvedLink {
+        config: LinkConfig {
             stiffness_tension: l.stiffness_tension,
             damping_tension: l.damping_tension,
             stiffness_compression: l.stiffness_compression,
             damping_compression: l.damping_compression,
             rest_length: l.rest_length,
-            mode: match l.mode.as_deref().unwrap_or("both") {
-                "both" => LinkMode::Both,
-                "tension" => LinkMode::Tension,
-                "compression" => LinkMode::Compression,
-                "none" => LinkMode::None,
-                other => {
-                    return Err(cfg(
-                        path,
-                        format!(
-                            "link.mode = {other:?}: expected \"both\", \"tension\", \"compression\" or \"none\""
-                        ),
-                    ));
-                }
-            },
+            mode,
             force_limit: l.force_limit.unwrap_or(f64::INFINITY),
+        },
+        person_point: l.person_point,
+        load_point: l.load_point,
+    })
+}
+
+/// The person of a coupled run at `station`, with the link's attachment
+/// point on it when linked.
+pub fn person_config(
+    p: &PersonSpec,
+    station: StationFrame,
+    link_point: Option<[f64; 3]>,
+    path: &Path,
+) -> Result<PersonConfig> {
+    Ok(match &p.model {
+        PersonModel::Graham(b) => PersonConfig::Graham(GrahamPersonConfig {
+            block: b.clone(),
+            station,
+            external_force: p.external_force,
+            link_point: link_point
+                .map_or(GrahamPersonConfig::default().link_point, MoVec::from_array),
         }),
-    };
-    let on_fall = match case
-        .person
-        .as_ref()
+        PersonModel::Pendulum { raw, .. } => {
+            let mut c = pendulum_config(raw, p, station, path)?;
+            if let Some(l) = link_point {
+                c.link_point = LoVec::from_array(l);
+            }
+            PersonConfig::Pendulum(c)
+        }
+    })
+}
+
+/// Put the link's attachment point on the load.
+pub fn attach_load(load: &mut LoadConfig, load_point: [f64; 3]) {
+    match load {
+        LoadConfig::Slung(s) => s.link_point = LoVec::from_array(load_point),
+        LoadConfig::Cart(c) => c.link_point = ToVec::from_array(load_point),
+    }
+}
+
+/// What a fall of the person does (`stability.on_fall`; default stop).
+pub fn fall_action(p: Option<&PersonSpec>) -> FallAction {
+    match p
         .and_then(|p| match &p.model {
             PersonModel::Pendulum { raw, .. } => raw.on_fall.clone(),
             PersonModel::Graham(_) => None,
@@ -337,26 +356,108 @@ pub fn coupled_config(case: &Case, t0: f64) -> Result<CoupledConfig> {
     {
         Some("continue") => FallAction::Continue,
         _ => FallAction::Stop,
-    };
+    }
+}
+
+/// The coupled configuration of a case.
+pub fn coupled_config(case: &Case, t0: f64) -> Result<CoupledConfig> {
+    let path = case.path.as_path();
+    let link = case
+        .link
+        .as_ref()
+        .map(|t| link_config(t, path, "link"))
+        .transpose()?;
+    let person = case
+        .person
+        .as_ref()
+        .map(|p| person_config(p, case.station, link.as_ref().map(|l| l.person_point), path))
+        .transpose()?;
+    let mut load = case
+        .load
+        .as_ref()
+        .map(|t| load_config(t, path, "load"))
+        .transpose()?;
+    if let (Some(l), Some(ld)) = (&link, load.as_mut()) {
+        attach_load(ld, l.load_point);
+    }
     Ok(CoupledConfig {
         start: t0,
         duration: case.run.steps() as f64 * case.run.dt,
         dt: case.run.dt,
-        on_fall,
+        on_fall: fall_action(case.person.as_ref()),
         person,
         load,
-        link,
+        link: link.map(|l| l.config),
         ..CoupledConfig::default()
     })
+}
+
+/// MII events of a coupled run's person: the indices of each row's reaction
+/// at A and the fall flag the model's events raise and clear (a fall is a
+/// `fall`-mode MII for as long as the person is down). Shared by `mii run`
+/// and the sweep's time-domain method.
+pub struct PersonEvents<'a> {
+    footprint: Option<&'a Footprint>,
+    detector: EventDetector,
+    fell: bool,
+    falls: Vec<Event>,
+}
+
+impl<'a> PersonEvents<'a> {
+    /// A detector with the person's thresholds (raw index units), its stance
+    /// polygon when any, and the merging gap (s).
+    pub fn new(
+        thresholds: Thresholds,
+        footprint: Option<&'a Footprint>,
+        min_gap: f64,
+    ) -> Result<Self> {
+        Ok(Self {
+            footprint,
+            detector: EventDetector::new(EventConfig {
+                thresholds,
+                min_gap,
+                total_modes: ModeSet::ALL,
+            })?,
+            fell: false,
+            falls: Vec::new(),
+        })
+    }
+
+    /// One output row's reaction at A (MO): its indices, after detection.
+    pub fn row(&mut self, t: f64, reaction: &Reaction) -> Result<Indices> {
+        let ix = Indices::compute(reaction, IndexScale::raw(), self.footprint).map_err(|e| {
+            Error::NonFinite {
+                quantity: e.to_string(),
+                t,
+            }
+        })?;
+        self.detector
+            .push(t, &ModeSample::from_indices(&ix, self.fell))?;
+        Ok(ix)
+    }
+
+    /// A model event: the person's falls and recoveries set the fall flag.
+    pub fn event(&mut self, e: &Event) {
+        match e.kind {
+            EventKind::Fell(_) if e.source == "person" => {
+                self.fell = true;
+                self.falls.push(*e);
+            }
+            EventKind::Recovered if e.source == "person" => self.fell = false,
+            _ => {}
+        }
+    }
+
+    /// The events and the falls.
+    pub fn finish(self) -> Result<(EventLog, Vec<Event>)> {
+        Ok((self.detector.finish()?, self.falls))
+    }
 }
 
 struct CsvSink<'a> {
     csv: CsvStream,
     row: Vec<f64>,
-    person: Option<&'a PersonSpec>,
-    detector: Option<EventDetector>,
-    fell: bool,
-    falls: Vec<Event>,
+    events: Option<PersonEvents<'a>>,
     model_events: usize,
     n: usize,
     total: usize,
@@ -367,15 +468,8 @@ impl Sink for CsvSink<'_> {
     fn row(&mut self, r: &Row) -> Result<()> {
         self.row.clear();
         self.row.push(r.t);
-        if let (Some(p), Some(out)) = (self.person, &r.person) {
-            let ix = Indices::compute(&out.reaction, IndexScale::raw(), p.footprint.as_ref())
-                .map_err(|e| Error::NonFinite {
-                    quantity: e.to_string(),
-                    t: r.t,
-                })?;
-            if let Some(d) = self.detector.as_mut() {
-                d.push(r.t, &ModeSample::from_indices(&ix, self.fell))?;
-            }
+        if let (Some(ev), Some(out)) = (self.events.as_mut(), &r.person) {
+            let ix = ev.row(r.t, &out.reaction)?;
             person_row(&mut self.row, &out.reaction, &ix);
             self.row.extend_from_slice(out.channels.values());
         }
@@ -397,13 +491,8 @@ impl Sink for CsvSink<'_> {
 
     fn event(&mut self, e: &Event) -> Result<()> {
         self.model_events += 1;
-        match e.kind {
-            EventKind::Fell(_) if e.source == "person" => {
-                self.fell = true;
-                self.falls.push(*e);
-            }
-            EventKind::Recovered if e.source == "person" => self.fell = false,
-            _ => {}
+        if let Some(ev) = self.events.as_mut() {
+            ev.event(e);
         }
         Ok(())
     }
@@ -442,12 +531,9 @@ pub fn run_coupled(
     let mut sink = CsvSink {
         csv: CsvStream::create(&dir.file("timeseries.csv"), columns)?,
         row: Vec::with_capacity(64),
-        person,
-        detector: person
-            .map(|p| detector(p, case.events.min_gap))
+        events: person
+            .map(|p| PersonEvents::new(p.thresholds, p.footprint.as_ref(), case.events.min_gap))
             .transpose()?,
-        fell: false,
-        falls: vec![],
         model_events: 0,
         n: 0,
         total: n + 1,
@@ -456,15 +542,20 @@ pub fn run_coupled(
     let summary = run.run(&mut sink)?;
     let CsvSink {
         csv,
-        detector,
-        falls,
+        events,
         model_events,
         ..
     } = sink;
     csv.finish()?;
-    let mut out = match (detector, person) {
-        (Some(d), Some(p)) => {
-            let log = d.finish()?;
+    let (log, falls) = match events {
+        Some(ev) => {
+            let (log, falls) = ev.finish()?;
+            (Some(log), falls)
+        }
+        None => (None, vec![]),
+    };
+    let mut out = match (log, person) {
+        (Some(log), Some(p)) => {
             write_events(&dir.file("events.csv"), &log.events)?;
             events_summary(&log, &p.thresholds)
         }

@@ -47,6 +47,10 @@ pub enum Error {
     /// From the reports crate.
     #[error(transparent)]
     Reports(#[from] reports::Error),
+    /// A broken invariant of the batch engine (a bug, reported as an error
+    /// instead of a panic).
+    #[error("internal error in the sweep: {0}")]
+    Internal(String),
 }
 
 /// Result alias of the library.

@@ -51,14 +51,15 @@ fn example(name: &str) -> PathBuf {
 }
 
 /// The examples `mii run` takes (every case file in `examples/`; the
-/// default study is a study, not a case).
+/// `*-study.toml` files are `mii-sweep` studies, not cases).
 fn case_examples() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(example(""))
         .expect("examples/ is readable")
         .map(|e| e.expect("a directory entry").path())
         .filter(|p| {
             p.extension().is_some_and(|e| e == "toml")
-                && p.file_name().is_some_and(|n| n != "default-study.toml")
+                && p.file_name()
+                    .is_some_and(|n| !n.to_string_lossy().ends_with("-study.toml"))
         })
         .collect();
     v.sort();

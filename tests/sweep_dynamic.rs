@@ -44,12 +44,7 @@ fn mii_run(case: &Path, out: &Path) -> Value {
 fn read_cases(dir: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::fs::read_to_string(dir.join("cases.csv")).unwrap();
     let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(String::from)
-        .collect();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
     let rows = lines
         .map(|l| l.split(',').map(String::from).collect())
         .collect();
@@ -132,8 +127,7 @@ polygon = [[0.15, 0.20], [-0.15, 0.20], [-0.15, -0.20], [0.15, -0.20]]
     )
 }
 
-const BODY: &str =
-    "mass = 85.0\ninertia = [55.0, 55.0, 1.2]\ncg = [0.0, 0.0, 1.0]\ngravity = 9.81";
+const BODY: &str = "mass = 85.0\ninertia = [55.0, 55.0, 1.2]\ncg = [0.0, 0.0, 1.0]\ngravity = 9.81";
 const PENDULUM: &str = "model = \"pendulum\"\ncontroller_gains = { ak = [2472.22, 2472.22], ac = [1972.22, 1972.22] }\njoint_limits_deg = [[-60.0, 60.0], [-60.0, 60.0]]\ntorque_limits = [400.0, 400.0]\nfall_angle_deg = 30.0";
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -183,7 +177,11 @@ fn assert_matches_run(h: &[String], row: &[String], summary: &Value, min_events:
 fn a_pendulum_case_reproduces_mii_run() {
     let dir = tempfile::tempdir().unwrap();
     let persons = format!("[[persons]]\nname = \"crew\"\n{PENDULUM}\n{BODY}\n");
-    write(dir.path(), "study.toml", &one_condition("time", 0.05, &persons));
+    write(
+        dir.path(),
+        "study.toml",
+        &one_condition("time", 0.05, &persons),
+    );
     let case = write(
         dir.path(),
         "case.toml",
@@ -212,7 +210,11 @@ fn a_locked_pendulum_counts_what_the_graham_block_counts() {
         "[[persons]]\nname = \"block\"\nmodel = \"graham\"\n{BODY}\n\n\
          [[persons]]\nname = \"locked\"\nmodel = \"pendulum\"\nlocked = [true, true]\n{BODY}\n"
     );
-    write(dir.path(), "study.toml", &one_condition("both", 0.2, &persons));
+    write(
+        dir.path(),
+        "study.toml",
+        &one_condition("both", 0.2, &persons),
+    );
     sweep(&dir.path().join("study.toml"), &dir.path().join("sweep"));
     let (h, rows) = read_cases(&dir.path().join("sweep"));
     assert_eq!(rows.len(), 2);
@@ -225,7 +227,11 @@ fn a_locked_pendulum_counts_what_the_graham_block_counts() {
         let name = format!("mii_per_min_{m}");
         assert_eq!(rate(&h, locked, &name), rate(&h, block, &name), "{m}");
     }
-    assert_eq!(rate(&h, block, "mii_per_min_fall"), None, "no falls for a block");
+    assert_eq!(
+        rate(&h, block, "mii_per_min_fall"),
+        None,
+        "no falls for a block"
+    );
     assert_eq!(rate(&h, locked, "mii_per_min_fall"), Some(0.0));
     // The spectral side of a pendulum person is its rigid body: the block's.
     assert_eq!(
@@ -274,7 +280,11 @@ fn a_load_case_reproduces_mii_run_at_the_station_offset() {
          [[loads]]\nname = \"rope\"\n{}\n",
         slung_load("[0.3, 1.0, 2.5]", "tension")
     );
-    write(dir.path(), "study.toml", &one_condition("both", 0.05, &rest));
+    write(
+        dir.path(),
+        "study.toml",
+        &one_condition("both", 0.05, &rest),
+    );
     let (s, c) = 30f64.to_radians().sin_cos();
     let (x, y) = (-50.0 + 0.3 * c - 1.0 * s, 6.5 + 0.3 * s + 1.0 * c);
     let load = slung_fields(&format!("[{x:?}, {y:?}, 8.0]"), 40.0);
@@ -418,4 +428,74 @@ fn refuses_a_bad_dynamics_step() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("dynamics.dt"));
+}
+
+#[test]
+fn dynamic_cases_are_identical_on_one_and_two_threads() {
+    // Dynamic cases of a condition run in parallel (nested in the
+    // conditions' parallel loop): the outputs must not depend on it.
+    let dir = tempfile::tempdir().unwrap();
+    let rest = format!(
+        "[[stations]]\nname = \"centre\"\nposition = [-50.0, 0.0, 5.5]\n\n\
+         [[persons]]\nname = \"block\"\nmodel = \"graham\"\n{BODY}\n\n\
+         [[persons]]\nname = \"crew\"\n{PENDULUM}\n{BODY}\n\n\
+         [[loads]]\nname = \"none\"\nmodel = \"none\"\n\n\
+         [[loads]]\nname = \"rope\"\n{}\n",
+        slung_load("[0.3, 1.0, 2.5]", "tension")
+    );
+    let text = one_condition("both", 0.1, &rest)
+        .replace("headings_deg = [90.0]", "headings_deg = [90.0, 135.0]")
+        .replace("record_s = 300.0", "record_s = 120.0");
+    let study = write(dir.path(), "study.toml", &text);
+    let mut outputs = vec![];
+    for threads in ["1", "2"] {
+        let out = dir.path().join(format!("out{threads}"));
+        run_ok(
+            Command::new(env!("CARGO_BIN_EXE_mii-sweep"))
+                .arg(&study)
+                .arg("--out")
+                .arg(&out)
+                .arg("--threads")
+                .arg(threads)
+                .arg("--quiet"),
+        );
+        outputs.push(std::fs::read(out.join("cases.csv")).unwrap());
+    }
+    let (h, rows) = read_cases(&dir.path().join("out1"));
+    assert_eq!(
+        rows.len(),
+        2 * 2 * 2 * 2,
+        "2 headings x 2 stations x 2 persons x 2 loads"
+    );
+    assert!(rows.iter().all(|r| r[col(&h, "error")].is_empty()));
+    assert!(
+        outputs[0] == outputs[1],
+        "cases.csv differs between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn a_station_can_select_its_load_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let rest = format!(
+        "[[stations]]\nname = \"bridge\"\nposition = [22.0, 0.0, 14.0]\nloads = [\"none\"]\n\n\
+         [[loads]]\nname = \"none\"\nmodel = \"none\"\n\n\
+         [[loads]]\nname = \"rope\"\n{}\n",
+        slung_load("[0.3, 1.0, 2.5]", "tension")
+    );
+    let study = write(dir.path(), "study.toml", &one_condition("time", 0.1, &rest));
+    let out = Command::new(env!("CARGO_BIN_EXE_mii-sweep"))
+        .arg(&study)
+        .arg("--dry-run")
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["cases"], 3, "deck: none + rope; bridge: none");
+    assert_refused(
+        &rest.replace("loads = [\"none\"]", "loads = [\"crate\"]"),
+        "time",
+        &["stations[bridge]", "unknown load \"crate\""],
+    );
 }

@@ -6,9 +6,9 @@
 use criteria::events::{Mode, RateEstimate};
 use mii::models::graham::GrahamBatch;
 use mii::study::{Method, SeaCondition, Study};
-use mii::sweep::matrix::{cases_of, condition};
+use mii::sweep::matrix::{Condition, cases_of};
 use mii::sweep::spectral::{LinearStation, ShipMoments};
-use mii::sweep::{CASE_MODES, evaluate_condition};
+use mii::sweep::{CASE_MODES, conditions, evaluate_condition};
 use shipmotion::kinematics::ShipState;
 use shipmotion::spectrum::Spectrum;
 use shipmotion::synthesis::Synthesizer;
@@ -26,6 +26,15 @@ fn linear_study() -> Study {
         spectrum: Spectrum::bretschneider(0.5, 9.0).unwrap(),
     }];
     s
+}
+
+/// The condition of study `s` with these keys (indices into its sea
+/// conditions, headings and speeds).
+fn condition_at(s: &Study, sea: usize, heading: usize, speed: usize) -> Condition {
+    conditions(s, None)
+        .into_iter()
+        .find(|c| c.sea == sea && c.heading == heading && c.speed == speed)
+        .expect("a condition of the study")
 }
 
 /// Sample variance of each reaction component over records against the
@@ -120,7 +129,7 @@ fn spectral_and_time_rates_agree_in_linear_seas() {
     ];
     for (heading, speed) in conditions {
         {
-            let c = condition(&s, heading * s.speeds.len() + speed);
+            let c = condition_at(&s, 0, heading, speed);
             for r in evaluate_condition(&s, &c, &cases) {
                 assert!(r.error.is_none(), "{:?}", r.error);
                 let (sp, tm) = (r.spectral.as_ref().unwrap(), r.time.as_ref().unwrap());
@@ -174,7 +183,7 @@ fn graham_lfe_preset_sees_only_the_motions_it_should() {
         p.spec.thresholds.slide = 0.03;
     }
     let cases = cases_of(&s);
-    let head = condition(&s, (4 * s.headings.len() + 12) * s.speeds.len());
+    let head = condition_at(&s, 4, 12, 0);
     let bow = s.stations.iter().position(|st| st.name == "bow").unwrap();
     let r = evaluate_condition(&s, &head, &cases);
     let sp = r[bow].spectral.as_ref().unwrap();

@@ -206,6 +206,7 @@ pub struct ModeSample {
 
 impl ModeSample {
     /// From the indices of a sample, with the model's fall flag.
+    #[inline]
     pub fn from_indices(ix: &Indices, fall: bool) -> Self {
         Self {
             slide: ix.slide,
@@ -381,6 +382,10 @@ pub struct EventDetector {
     t_first: f64,
     t_prev: f64,
     excess_prev: [f64; 7],
+    /// Modes whose track is active (bit `Mode::index()`), as `tracks[k].active`.
+    active_mask: u8,
+    /// Modes whose track holds a pending event, as `tracks[k].pending`.
+    pending_mask: u8,
     maxima: Maxima,
 }
 
@@ -397,6 +402,8 @@ impl EventDetector {
             t_first: 0.0,
             t_prev: 0.0,
             excess_prev: [0.0; 7],
+            active_mask: 0,
+            pending_mask: 0,
             maxima: Maxima {
                 slide: 0.0,
                 tip_frontal: 0.0,
@@ -413,58 +420,76 @@ impl EventDetector {
         &self.cfg
     }
 
-    /// Per mode: (excess, active, peak value). Excess is the signed amount
-    /// above the level (interpolated to find crossing times).
-    fn levels(&self, s: &ModeSample) -> [(f64, bool, f64); 7] {
+    /// Per mode, in [`Mode::ALL`] order: the excess, the signed amount above
+    /// the level (interpolated to find crossing times).
+    #[inline]
+    fn excess(&self, s: &ModeSample) -> [f64; 7] {
         let th = &self.cfg.thresholds;
-        let ratio = |v: f64, a: f64| (v - a, v > a, v);
-        let fp = match s.footprint_margin {
-            Some(m) => (-m, m < 0.0, -m),
-            None => (-1.0, false, 0.0),
-        };
         [
-            ratio(s.slide, th.slide),
-            ratio(s.tip_frontal, th.tip_frontal),
-            ratio(s.tip_sagittal, th.tip_sagittal),
-            ratio(s.yaw, th.yaw),
-            fp,
-            (-s.fz, s.fz <= 0.0, -s.fz),
-            (if s.fall { 1.0 } else { -1.0 }, s.fall, 1.0),
+            s.slide - th.slide,
+            s.tip_frontal - th.tip_frontal,
+            s.tip_sagittal - th.tip_sagittal,
+            s.yaw - th.yaw,
+            s.footprint_margin.map_or(-1.0, |m| -m),
+            -s.fz,
+            if s.fall { 1.0 } else { -1.0 },
+        ]
+    }
+
+    /// The set of active modes as bits (`1 << Mode::index()`); no branch on
+    /// the values.
+    #[inline]
+    fn active(&self, s: &ModeSample) -> u8 {
+        let th = &self.cfg.thresholds;
+        u8::from(s.slide > th.slide)
+            | u8::from(s.tip_frontal > th.tip_frontal) << 1
+            | u8::from(s.tip_sagittal > th.tip_sagittal) << 2
+            | u8::from(s.yaw > th.yaw) << 3
+            | u8::from(s.footprint_margin.is_some_and(|m| m < 0.0)) << 4
+            | u8::from(s.fz <= 0.0) << 5
+            | u8::from(s.fall) << 6
+    }
+
+    /// The value an active mode's event `peak` tracks (unit:
+    /// [`Mode::peak_unit`]), in [`Mode::ALL`] order.
+    #[inline]
+    fn peak_values(s: &ModeSample) -> [f64; 7] {
+        [
+            s.slide,
+            s.tip_frontal,
+            s.tip_sagittal,
+            s.yaw,
+            s.footprint_margin.map_or(0.0, |m| -m),
+            -s.fz,
+            1.0,
         ]
     }
 
     /// Feed the sample at time `t` (s). Times must increase strictly and every
     /// value must be finite. Returns the modes whose events start at this
     /// sample (a stepper can stop on them).
+    ///
+    /// Called once per case and sample, so it is split in two: this inlined
+    /// part validates with one branch, updates the maxima and, when no mode
+    /// starts or stops and no event waits for its merge window (nearly every
+    /// sample), only raises the peaks of the active modes; a sample where
+    /// something changes goes to an out-of-line function.
+    #[inline]
     pub fn push(&mut self, t: f64, s: &ModeSample) -> Result<ModeSet> {
-        let idx = self.n;
-        let check = |field: &'static str, value: f64| {
-            if value.is_finite() {
-                Ok(())
-            } else {
-                Err(Error::NonFiniteSample {
-                    index: idx,
-                    t,
-                    field,
-                    value,
-                })
-            }
-        };
-        check("t", t)?;
-        check("slide", s.slide)?;
-        check("tip_frontal", s.tip_frontal)?;
-        check("tip_sagittal", s.tip_sagittal)?;
-        check("yaw", s.yaw)?;
-        check("fz", s.fz)?;
-        if let Some(m) = s.footprint_margin {
-            check("footprint_margin", m)?;
-        }
-        if self.n > 0 && t <= self.t_prev {
-            return Err(Error::TimeNotIncreasing {
-                index: idx,
-                previous: self.t_prev,
-                t,
-            });
+        // One branch for the common case (non-short-circuit `&`); the error
+        // path names the field.
+        let values = [
+            t,
+            s.slide,
+            s.tip_frontal,
+            s.tip_sagittal,
+            s.yaw,
+            s.fz,
+            s.footprint_margin.unwrap_or(0.0),
+        ];
+        let finite = values.iter().fold(true, |ok, v| ok & v.is_finite());
+        if !finite || (self.n > 0 && t <= self.t_prev) {
+            return Err(self.sample_error(t, s));
         }
         // Maxima.
         let mx = &mut self.maxima;
@@ -477,7 +502,70 @@ impl EventDetector {
             mx.min_footprint_margin = Some(mx.min_footprint_margin.map_or(m, |p| p.min(m)));
         }
 
-        let levels = self.levels(s);
+        let active = self.active(s);
+        if self.n == 0 || active != self.active_mask || self.pending_mask != 0 {
+            return Ok(self.push_transition(t, s, active));
+        }
+        // Steady: every mode keeps its state; active ones track their peak.
+        if active != 0 {
+            let values = Self::peak_values(s);
+            let mut bits = active;
+            while bits != 0 {
+                let k = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let tr = &mut self.tracks[k];
+                tr.peak = tr.peak.max(values[k]);
+            }
+        }
+        // Computed here, straight into place (not built earlier and copied).
+        self.excess_prev = self.excess(s);
+        self.t_prev = t;
+        self.n += 1;
+        Ok(ModeSet::EMPTY)
+    }
+
+    /// The error of a sample [`Self::push`] refuses: the first non-finite
+    /// field (in the order `t`, the indices, `fz`, the footprint margin), else
+    /// a time that does not increase.
+    #[cold]
+    #[inline(never)]
+    fn sample_error(&self, t: f64, s: &ModeSample) -> Error {
+        let fields = [
+            ("t", t),
+            ("slide", s.slide),
+            ("tip_frontal", s.tip_frontal),
+            ("tip_sagittal", s.tip_sagittal),
+            ("yaw", s.yaw),
+            ("fz", s.fz),
+        ];
+        let margin = s.footprint_margin.map(|m| ("footprint_margin", m));
+        match fields
+            .into_iter()
+            .chain(margin)
+            .find(|(_, v)| !v.is_finite())
+        {
+            Some((field, value)) => Error::NonFiniteSample {
+                index: self.n,
+                t,
+                field,
+                value,
+            },
+            None => Error::TimeNotIncreasing {
+                index: self.n,
+                previous: self.t_prev,
+                t,
+            },
+        }
+    }
+
+    /// The part of [`Self::push`] for a sample at which some mode starts or
+    /// stops, an event waits for its merge window, or the record starts.
+    /// `active` is [`Self::active`] of `s`; the sample is valid and the
+    /// maxima are updated. Returns the modes whose events start.
+    #[inline(never)]
+    fn push_transition(&mut self, t: f64, s: &ModeSample, active: u8) -> ModeSet {
+        let excess = self.excess(s);
+        let values = Self::peak_values(s);
         let mut started = ModeSet::EMPTY;
         let first = self.n == 0;
         if first {
@@ -485,22 +573,22 @@ impl EventDetector {
         }
         for mode in Mode::ALL {
             let k = mode.index();
-            let (excess, active, value) = levels[k];
+            let (e, on, value) = (excess[k], active & (1 << k) != 0, values[k]);
             let tr = &mut self.tracks[k];
             let was = tr.active;
             if first {
-                if active {
+                if on {
                     tr.active = true;
                     tr.start = t;
                     tr.peak = value;
                     tr.truncated = true;
                     started = started.with(mode);
                 }
-            } else if active && !was {
+            } else if on && !was {
                 let tc = if mode == Mode::Fall {
                     t
                 } else {
-                    crossing_time(self.t_prev, self.excess_prev[k], t, excess)
+                    crossing_time(self.t_prev, self.excess_prev[k], t, e)
                 };
                 match tr.pending.take() {
                     Some(p) if tc - p.end < self.cfg.min_gap => {
@@ -519,13 +607,13 @@ impl EventDetector {
                     }
                 }
                 tr.active = true;
-            } else if active {
+            } else if on {
                 tr.peak = tr.peak.max(value);
             } else if was {
                 let tc = if mode == Mode::Fall {
                     t
                 } else {
-                    crossing_time(self.t_prev, self.excess_prev[k], t, excess)
+                    crossing_time(self.t_prev, self.excess_prev[k], t, e)
                 };
                 tr.active = false;
                 tr.pending = Some(MiiEvent {
@@ -544,11 +632,17 @@ impl EventDetector {
                 self.events.push(p);
                 tr.pending = None;
             }
-            self.excess_prev[k] = excess;
         }
+        self.active_mask = active;
+        self.pending_mask = self
+            .tracks
+            .iter()
+            .enumerate()
+            .fold(0, |m, (k, tr)| m | u8::from(tr.pending.is_some()) << k);
+        self.excess_prev = excess;
         self.t_prev = t;
         self.n += 1;
-        Ok(started)
+        started
     }
 
     /// Number of samples fed so far.
@@ -909,6 +1003,214 @@ mod tests {
         assert!(detect_events(cfg(0.0), &[0.0], &[]).is_err());
         assert!("tip".parse::<Mode>().is_err());
         assert_eq!("tip_sagittal".parse::<Mode>().unwrap(), Mode::TipSagittal);
+    }
+
+    /// An independent batch formulation of the module docs: per mode, the
+    /// maximal runs of active samples, each run's ends interpolated on the
+    /// excess (sample times for `fall`, record ends for truncated runs), then
+    /// runs closer than `min_gap` merged. Sorted as [`EventLog::events`].
+    fn reference_events(cfg: &EventConfig, t: &[f64], s: &[ModeSample]) -> Vec<MiiEvent> {
+        let th = cfg.thresholds;
+        let last = t.len() - 1;
+        let mut out = Vec::new();
+        for mode in Mode::ALL {
+            let at = |i: usize| -> (f64, bool, f64) {
+                let x = &s[i];
+                match mode {
+                    Mode::Slide => (x.slide - th.slide, x.slide > th.slide, x.slide),
+                    Mode::TipFrontal => (
+                        x.tip_frontal - th.tip_frontal,
+                        x.tip_frontal > th.tip_frontal,
+                        x.tip_frontal,
+                    ),
+                    Mode::TipSagittal => (
+                        x.tip_sagittal - th.tip_sagittal,
+                        x.tip_sagittal > th.tip_sagittal,
+                        x.tip_sagittal,
+                    ),
+                    Mode::Yaw => (x.yaw - th.yaw, x.yaw > th.yaw, x.yaw),
+                    Mode::Footprint => match x.footprint_margin {
+                        Some(m) => (-m, m < 0.0, -m),
+                        None => (-1.0, false, 0.0),
+                    },
+                    Mode::LiftOff => (-x.fz, x.fz <= 0.0, -x.fz),
+                    Mode::Fall => (if x.fall { 1.0 } else { -1.0 }, x.fall, 1.0),
+                }
+            };
+            // Crossing between samples i-1 and i.
+            let cross = |i: usize| {
+                if mode == Mode::Fall {
+                    return t[i];
+                }
+                let ((e0, ..), (e1, ..)) = (at(i - 1), at(i));
+                if (e0 <= 0.0) != (e1 <= 0.0) && e1 - e0 != 0.0 {
+                    t[i - 1] + (-e0 / (e1 - e0)).clamp(0.0, 1.0) * (t[i] - t[i - 1])
+                } else {
+                    t[i]
+                }
+            };
+            let mut runs: Vec<MiiEvent> = Vec::new();
+            let mut i = 0;
+            while i <= last {
+                if !at(i).1 {
+                    i += 1;
+                    continue;
+                }
+                let a = i;
+                let mut peak = at(i).2;
+                while i < last && at(i + 1).1 {
+                    i += 1;
+                    peak = peak.max(at(i).2);
+                }
+                let b = i;
+                runs.push(MiiEvent {
+                    start: if a == 0 { t[0] } else { cross(a) },
+                    end: if b == last { t[last] } else { cross(b + 1) },
+                    mode,
+                    peak,
+                    truncated: a == 0 || b == last,
+                });
+                i += 1;
+            }
+            let mut merged: Vec<MiiEvent> = Vec::new();
+            for r in runs {
+                match merged.last_mut() {
+                    Some(p) if r.start - p.end < cfg.min_gap => {
+                        p.end = r.end;
+                        p.peak = p.peak.max(r.peak);
+                        p.truncated |= r.truncated;
+                    }
+                    _ => merged.push(r),
+                }
+            }
+            out.extend(merged);
+        }
+        out.sort_by(|a, b| a.start.total_cmp(&b.start).then(a.mode.cmp(&b.mode)));
+        out
+    }
+
+    /// A random record that crosses every level often: values drawn near the
+    /// thresholds of [`cfg`], with lift-off, footprint and fall episodes.
+    fn random_record(seed: u64, n: usize, footprint: bool) -> (Vec<f64>, Vec<ModeSample>) {
+        // SplitMix64: a tiny deterministic generator (no dependency needed).
+        let mut state = seed;
+        let mut u = move || {
+            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut t = Vec::with_capacity(n);
+        let mut s = Vec::with_capacity(n);
+        let mut tk = 0.3 * u();
+        let mut fall = false;
+        for _ in 0..n {
+            t.push(tk);
+            tk += 0.02 + 0.2 * u();
+            if u() < 0.05 {
+                fall = !fall;
+            }
+            s.push(ModeSample {
+                slide: 0.5 + 0.4 * (u() - 0.45),
+                tip_frontal: 0.25 + 0.2 * (u() - 0.5),
+                tip_sagittal: 0.17 * 2.0 * u() * u(),
+                yaw: if u() < 0.8 { 0.05 } else { 0.2 },
+                footprint_margin: footprint.then(|| 0.02 * (u() - 0.3)),
+                fz: if u() < 0.1 { -100.0 * u() } else { 700.0 * u() },
+                fall,
+            });
+        }
+        (t, s)
+    }
+
+    /// The streaming detector (with its steady-sample shortcut) against the
+    /// batch formulation, on records where every mode starts and stops many
+    /// times, with and without merging and footprint; also: one reported
+    /// start per event, and the maxima are the plain maxima.
+    #[test]
+    fn streaming_detector_matches_the_batch_formulation() {
+        let mut events = 0;
+        for seed in 0..60u64 {
+            let n = 2 + (seed as usize * 37) % 400;
+            let (t, s) = random_record(seed, n, seed % 3 != 0);
+            for min_gap in [0.0, 0.15, 1.0] {
+                let c = cfg(min_gap);
+                let mut d = EventDetector::new(c).unwrap();
+                let mut starts = 0;
+                for (ti, si) in t.iter().zip(&s) {
+                    starts += d.push(*ti, si).unwrap().iter().count();
+                }
+                let log = d.finish().unwrap();
+                let want = reference_events(&c, &t, &s);
+                assert_eq!(log.events.len(), want.len(), "seed {seed} gap {min_gap}");
+                for (g, w) in log.events.iter().zip(&want) {
+                    assert_eq!(g.mode, w.mode, "seed {seed} gap {min_gap}");
+                    assert_eq!(g.truncated, w.truncated, "seed {seed} {g:?} {w:?}");
+                    assert_relative_eq!(g.start, w.start, epsilon = 1e-12);
+                    assert_relative_eq!(g.end, w.end, epsilon = 1e-12);
+                    assert_relative_eq!(g.peak, w.peak, epsilon = 1e-12);
+                }
+                assert_eq!(starts, log.events.len(), "seed {seed} gap {min_gap}");
+                let max = |f: fn(&ModeSample) -> f64| s.iter().map(f).fold(f64::MIN, f64::max);
+                assert_relative_eq!(log.maxima.slide, max(|x| x.slide).max(0.0));
+                assert_relative_eq!(log.maxima.yaw, max(|x| x.yaw).max(0.0));
+                assert_relative_eq!(log.maxima.min_fz, -max(|x| -x.fz));
+                match log.maxima.min_footprint_margin {
+                    Some(m) => assert_relative_eq!(m, -max(|x| -x.footprint_margin.unwrap())),
+                    None => assert!(s[0].footprint_margin.is_none()),
+                }
+                events += log.events.len();
+            }
+        }
+        // Enough of every mode for the comparison to mean something.
+        assert!(events > 10_000, "{events}");
+    }
+
+    #[test]
+    fn first_bad_field_is_named() {
+        let good = ModeSample {
+            footprint_margin: Some(0.01),
+            ..sample(0.1)
+        };
+        let mut d = EventDetector::new(cfg(0.0)).unwrap();
+        d.push(0.0, &good).unwrap();
+        type Spoil = fn(&mut ModeSample);
+        let cases: [(&str, Spoil); 6] = [
+            ("slide", |x| x.slide = f64::INFINITY),
+            ("tip_frontal", |x| x.tip_frontal = f64::NAN),
+            ("tip_sagittal", |x| x.tip_sagittal = f64::NEG_INFINITY),
+            ("yaw", |x| x.yaw = f64::NAN),
+            ("fz", |x| x.fz = f64::INFINITY),
+            ("footprint_margin", |x| x.footprint_margin = Some(f64::NAN)),
+        ];
+        for (field, spoil) in cases {
+            let mut x = good;
+            spoil(&mut x);
+            // Also a later field and a bad time order: the first field wins.
+            x.footprint_margin = x.footprint_margin.map(|m| {
+                if field == "footprint_margin" {
+                    m
+                } else {
+                    f64::NAN
+                }
+            });
+            match d.push(-1.0, &x).unwrap_err() {
+                Error::NonFiniteSample {
+                    index, field: f, ..
+                } => {
+                    assert_eq!((index, f), (1, field));
+                }
+                e => panic!("{field}: {e}"),
+            }
+        }
+        match d.push(f64::NAN, &good).unwrap_err() {
+            Error::NonFiniteSample { field, .. } => assert_eq!(field, "t"),
+            e => panic!("{e}"),
+        }
+        // A refused sample changes nothing: the next good one is sample 1.
+        d.push(0.1, &good).unwrap();
+        assert_eq!(d.samples(), 2);
     }
 
     #[test]

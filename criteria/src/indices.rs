@@ -55,11 +55,13 @@ pub struct Reaction {
 
 impl Reaction {
     /// A reaction from its force (N) and moment about A (N m), MO axes.
+    #[inline]
     pub const fn new(force: MoVec, moment: MoVec) -> Self {
         Self { force, moment }
     }
 
     /// The six components `[Fx, Fy, Fz, Mx, My, Mz]` (N, N m).
+    #[inline]
     pub fn to_array(&self) -> [f64; 6] {
         let f = self.force;
         let m = self.moment;
@@ -67,12 +69,34 @@ impl Reaction {
     }
 
     /// From `[Fx, Fy, Fz, Mx, My, Mz]` (N, N m, MO).
+    #[inline]
     pub fn from_array(a: [f64; 6]) -> Self {
         Self::new(MoVec::new(a[0], a[1], a[2]), MoVec::new(a[3], a[4], a[5]))
     }
 
     /// `Err` naming the first non-finite component.
+    ///
+    /// Called once per sample in the time-domain loops, so the common case is
+    /// one branch (the six tests are combined with a non-short-circuit `&`);
+    /// only a failing reaction goes on to name its component.
+    #[inline]
     pub fn check_finite(&self) -> Result<()> {
+        if self
+            .to_array()
+            .iter()
+            .fold(true, |ok, v| ok & v.is_finite())
+        {
+            Ok(())
+        } else {
+            self.name_non_finite()
+        }
+    }
+
+    /// The error of [`Reaction::check_finite`], naming the first non-finite
+    /// component (out of line: the rare path).
+    #[cold]
+    #[inline(never)]
+    fn name_non_finite(&self) -> Result<()> {
         const NAMES: [&str; 6] = [
             "reaction Fx",
             "reaction Fy",
@@ -98,6 +122,7 @@ pub struct IndexScale {
 
 impl IndexScale {
     /// Raw indices: `abs(Mx)/Fz` etc. in metres; thresholds in metres.
+    #[inline]
     pub const fn raw() -> Self {
         Self { height: None }
     }
@@ -172,17 +197,32 @@ impl Indices {
         }
         let k = scale.factor();
         let cap = |v: f64| v.min(SATURATION);
-        let cop_x = (-my / fz).clamp(-SATURATION, SATURATION);
-        let cop_y = (mx / fz).clamp(-SATURATION, SATURATION);
+        // Four divisions by Fz, each reused: `abs(M)/Fz = abs(M/Fz)` and
+        // `-My/Fz = -(My/Fz)` exactly (IEEE division is correctly rounded and
+        // symmetric in sign), so the raw indices are bit-identical to the
+        // formulas of the module table; over a height `h` they are
+        // `(1/h) (abs(M)/Fz)`, within an ulp or two of `abs(M)/(Fz h)`.
+        // The horizontal force is `sqrt(Fx^2 + Fy^2)`, not `hypot`: forces in
+        // newtons are far from the overflow (1e154 N) and underflow ranges
+        // that `hypot` guards against, and `sqrt` is one instruction where
+        // libm's `hypot` was a sixth of the time-domain loop. It agrees with
+        // `hypot` to about an ulp (`slide_matches_hypot`); an absurd force
+        // whose square overflows gives `inf`, capped to SATURATION, never NaN.
+        let fh = (fx * fx + fy * fy).sqrt();
+        let [slide, qy, qx, qz] = [fh / fz, mx / fz, my / fz, mz / fz];
+        let cop_x = (-qx).clamp(-SATURATION, SATURATION);
+        let cop_y = qy.clamp(-SATURATION, SATURATION);
         let footprint_margin = footprint.map(|f| {
-            f.signed_margin(DeckPoint::new(cop_x, cop_y))
+            // A struct literal, not `DeckPoint::new`: that small function
+            // of another module is not inlined across crates without LTO.
+            f.signed_margin(DeckPoint { x: cop_x, y: cop_y })
                 .clamp(-SATURATION, SATURATION)
         });
         Ok(Self {
-            slide: cap(fx.hypot(fy) / fz),
-            tip_frontal: cap(k * mx.abs() / fz),
-            tip_sagittal: cap(k * my.abs() / fz),
-            yaw: cap(k * mz.abs() / fz),
+            slide: cap(slide),
+            tip_frontal: cap(k * qy.abs()),
+            tip_sagittal: cap(k * qx.abs()),
+            yaw: cap(k * qz.abs()),
             cop_x,
             cop_y,
             footprint_margin,
@@ -192,8 +232,12 @@ impl Indices {
     }
 
     /// The centre of pressure as a deck point (m, MO from A).
+    #[inline]
     pub fn cop(&self) -> DeckPoint {
-        DeckPoint::new(self.cop_x, self.cop_y)
+        DeckPoint {
+            x: self.cop_x,
+            y: self.cop_y,
+        }
     }
 }
 
@@ -271,5 +315,87 @@ mod tests {
         let r = reaction([0.0, f64::NAN, 700.0], [0.0, 0.0, 0.0]);
         let e = Indices::compute(&r, IndexScale::raw(), None).unwrap_err();
         assert!(e.to_string().contains("reaction Fy"), "{e}");
+    }
+
+    #[test]
+    fn every_non_finite_component_is_named() {
+        let names = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+        for (k, name) in names.iter().enumerate() {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut a = [10.0, -20.0, 700.0, 3.0, -4.0, 0.5];
+                a[k] = bad;
+                // A second bad component later on: the first one is named.
+                if k < 5 {
+                    a[5] = f64::NAN;
+                }
+                let e = Reaction::from_array(a).check_finite().unwrap_err();
+                assert!(e.to_string().contains(&format!("reaction {name}")), "{e}");
+            }
+        }
+        // Extreme but finite components pass (the probe `v - v` stays 0).
+        let big = Reaction::from_array([f64::MAX, -f64::MAX, 1e-300, f64::MIN_POSITIVE, 0.0, -0.0]);
+        assert!(big.check_finite().is_ok());
+        let ix = Indices::compute(&big, IndexScale::raw(), None).unwrap();
+        // Fx^2 overflows: the slide index saturates instead of going NaN.
+        assert_relative_eq!(ix.slide, SATURATION);
+    }
+
+    /// `sqrt(Fx^2 + Fy^2)` replaced `hypot`: over forces from micro-newtons to
+    /// mega-newtons (every sign, one component zero or both tiny relative to
+    /// the other) the slide index agrees with the `hypot` form to 1e-15
+    /// relative.
+    #[test]
+    fn slide_matches_hypot() {
+        let mags = [
+            0.0, 1e-6, 3.7e-3, 0.25, 1.0, 7.3, 59.0, 412.5, 3.1e3, 8.8e4, 2.0e6,
+        ];
+        let mut n = 0;
+        for &a in &mags {
+            for &b in &mags {
+                for (sa, sb) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+                    for fz in [1e-3, 0.9, 765.0, 4.2e4] {
+                        let (fx, fy) = (sa * a, sb * b * 1.000_000_7);
+                        let r = reaction([fx, fy, fz], [0.0, 0.0, 0.0]);
+                        let ix = Indices::compute(&r, IndexScale::raw(), None).unwrap();
+                        let want = (fx.hypot(fy) / fz).min(SATURATION);
+                        assert_relative_eq!(ix.slide, want, epsilon = 0.0, max_relative = 1e-15);
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(n, 11 * 11 * 4 * 4);
+    }
+
+    proptest::proptest! {
+        /// The slide index against the `hypot` form on random forces; the
+        /// moment indices and the centre of pressure, now from the four shared
+        /// quotients `M/Fz`, bit for bit against the table's formulas
+        /// `abs(M)/Fz`, `-My/Fz`, `Mx/Fz` in the raw form, and within 1e-15
+        /// relative of `abs(M)/(Fz h)` over a height.
+        #[test]
+        fn indices_match_the_table_formulas(
+            fx in -5e4f64..5e4, fy in -5e4f64..5e4, fz in 1e-3f64..5e4,
+            mx in -5e4f64..5e4, my in -5e4f64..5e4, mz in -5e4f64..5e4,
+            h in 0.3f64..2.0,
+        ) {
+            let r = reaction([fx, fy, fz], [mx, my, mz]);
+            let ix = Indices::compute(&r, IndexScale::raw(), None).unwrap();
+            let cap = |v: f64| v.min(SATURATION);
+            let clamp = |v: f64| v.clamp(-SATURATION, SATURATION);
+            let want_slide = cap(fx.hypot(fy) / fz);
+            proptest::prop_assert!((ix.slide - want_slide).abs() <= 1e-15 * want_slide);
+            proptest::prop_assert_eq!(ix.tip_frontal.to_bits(), cap(mx.abs() / fz).to_bits());
+            proptest::prop_assert_eq!(ix.tip_sagittal.to_bits(), cap(my.abs() / fz).to_bits());
+            proptest::prop_assert_eq!(ix.yaw.to_bits(), cap(mz.abs() / fz).to_bits());
+            proptest::prop_assert_eq!(ix.cop_x.to_bits(), clamp(-my / fz).to_bits());
+            proptest::prop_assert_eq!(ix.cop_y.to_bits(), clamp(mx / fz).to_bits());
+            let g = Indices::compute(&r, IndexScale::over_height(h).unwrap(), None).unwrap();
+            for (got, m) in [(g.tip_frontal, mx), (g.tip_sagittal, my), (g.yaw, mz)] {
+                let want = cap(m.abs() / (fz * h));
+                proptest::prop_assert!((got - want).abs() <= 1e-15 * want, "{} vs {}", got, want);
+            }
+            proptest::prop_assert_eq!(g.slide.to_bits(), ix.slide.to_bits());
+        }
     }
 }

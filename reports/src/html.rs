@@ -9,12 +9,16 @@
 //! so the same inputs give the same bytes.
 //!
 //! Build a page block by block with [`ReportPage`], then [`ReportPage::write`]
-//! it (atomically).
+//! it (atomically). Figures already written to disk as SVG files can be
+//! added by path ([`ReportPage::figure_svg_file`]): they are read one at a
+//! time when the page is written, so a page with many large figures needs
+//! the memory of one figure, not of all of them. Tables too long for the
+//! page can be given by their first rows ([`ReportPage::table_head`]).
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use crate::atomic::write_bytes_atomic;
+use crate::atomic::write_atomic;
 use crate::error::{Error, Result};
 use crate::polar::PolarPlot;
 use crate::render::format_number;
@@ -97,8 +101,27 @@ pub struct ReportPage {
     subtitle: String,
     /// (anchor id, heading text) of each section, for the contents list.
     sections: Vec<(String, String)>,
+    /// The body before the last figure read from a file, in order.
+    pieces: Vec<Piece>,
+    /// The markup after the last piece.
     body: String,
     figures: usize,
+}
+
+/// A finished part of a page's body.
+#[derive(Debug, Clone)]
+enum Piece {
+    /// Markup, as written.
+    Markup(String),
+    /// An SVG figure inlined from a file when the page is rendered.
+    SvgFile {
+        /// The caption (not yet escaped).
+        caption: String,
+        /// The SVG file.
+        path: PathBuf,
+        /// The figure's number.
+        number: usize,
+    },
 }
 
 const STYLE: &str = "\
@@ -280,6 +303,26 @@ impl ReportPage {
     /// says how many were left out (the full table is in its CSV/Parquet).
     pub fn table(&mut self, caption: &str, table: &Table, max_rows: Option<usize>) -> &mut Self {
         let shown = max_rows.map_or(table.n_rows(), |m| m.min(table.n_rows()));
+        self.table_rows(caption, table, shown, table.n_rows())
+    }
+
+    /// The first rows of a table of `total_rows` rows, for tables too long
+    /// to hold in memory: every row of `head` is shown and, when
+    /// `total_rows` is larger, a last row says how many were left out (the
+    /// full table is in its CSV/Parquet). The same markup as
+    /// [`table`](Self::table) of the whole table with `max_rows = head.n_rows()`.
+    pub fn table_head(&mut self, caption: &str, head: &Table, total_rows: usize) -> &mut Self {
+        self.table_rows(caption, head, head.n_rows(), total_rows.max(head.n_rows()))
+    }
+
+    /// The first `shown` rows of `table`, and a note when `total` is more.
+    fn table_rows(
+        &mut self,
+        caption: &str,
+        table: &Table,
+        shown: usize,
+        total: usize,
+    ) -> &mut Self {
         self.body.push_str("<div class=\"table-wrap\"><table>\n");
         if !caption.is_empty() {
             let _ = writeln!(self.body, "<caption>{}</caption>", escape_html(caption));
@@ -308,13 +351,13 @@ impl ReportPage {
             }
             self.body.push_str("</tr>\n");
         }
-        if shown < table.n_rows() {
+        if shown < total {
             let _ = writeln!(
                 self.body,
                 "<tr><td class=\"more\" colspan=\"{}\">… {} more rows not shown ({} in all)</td></tr>",
                 table.n_columns().max(1),
-                table.n_rows() - shown,
-                table.n_rows()
+                total - shown,
+                total
             );
         }
         self.body.push_str("</tbody></table></div>\n");
@@ -338,12 +381,25 @@ impl ReportPage {
     pub fn figure_svg(&mut self, caption: &str, svg: &str) -> Result<&mut Self> {
         let svg = check_svg(caption, svg)?;
         self.figures += 1;
-        let _ = writeln!(
-            self.body,
-            "<figure id=\"fig-{n}\">\n{svg}\n<figcaption>Figure {n}. {}</figcaption></figure>",
-            escape_html(caption),
-            n = self.figures
-        );
+        self.body
+            .push_str(&svg_figure_markup(caption, &svg, self.figures));
+        Ok(self)
+    }
+
+    /// An SVG figure read from `path`, inlined when the page is rendered or
+    /// written (so the page holds only the path until then). The file is
+    /// read and checked now, and again when the page is written: refused if
+    /// it cannot be read or is not a plain image, then or later.
+    pub fn figure_svg_file(&mut self, caption: &str, path: &Path) -> Result<&mut Self> {
+        read_svg_file(caption, path)?;
+        self.figures += 1;
+        self.pieces
+            .push(Piece::Markup(std::mem::take(&mut self.body)));
+        self.pieces.push(Piece::SvgFile {
+            caption: caption.to_string(),
+            path: path.to_path_buf(),
+            number: self.figures,
+        });
         Ok(self)
     }
 
@@ -379,53 +435,100 @@ impl ReportPage {
         self.figure_svg(caption, &svg)
     }
 
-    /// The whole page.
-    pub fn render(&self) -> String {
-        let mut out = String::with_capacity(self.body.len() + 8192);
+    /// The whole page. Fails only when a figure given by file
+    /// ([`figure_svg_file`](Self::figure_svg_file)) can no longer be read
+    /// or is no longer a plain image.
+    pub fn render(&self) -> Result<String> {
+        let mut out = Vec::with_capacity(self.body.len() + 8192);
+        self.write_to(&mut out, Path::new("report.html"))?;
+        // Everything written is UTF-8: strings, and figures read as text.
+        String::from_utf8(out).map_err(|e| Error::Invalid(format!("report is not UTF-8: {e}")))
+    }
+
+    /// Writes the page to `path`, atomically, streaming figures given by
+    /// file one at a time.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        write_atomic(path, |w| self.write_to(w, path))
+    }
+
+    /// Writes the page to `w`; `path` names the page in errors.
+    fn write_to(&self, w: &mut impl std::io::Write, path: &Path) -> Result<()> {
+        let io = |source: std::io::Error| Error::Io {
+            action: "write",
+            path: path.to_path_buf(),
+            source,
+        };
+        let mut head = String::with_capacity(8192);
         let title = escape_html(&self.title);
-        out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-        out.push_str(
+        head.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+        head.push_str(
             "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; \
              style-src 'unsafe-inline'; img-src data:\">\n",
         );
-        out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-        let _ = writeln!(out, "<title>{title}</title>");
-        let _ = writeln!(out, "<style>{STYLE}</style>\n</head>\n<body>");
-        let _ = writeln!(out, "<header><h1>{title}</h1>");
+        head.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+        let _ = writeln!(head, "<title>{title}</title>");
+        let _ = writeln!(head, "<style>{STYLE}</style>\n</head>\n<body>");
+        let _ = writeln!(head, "<header><h1>{title}</h1>");
         if !self.subtitle.is_empty() {
             let _ = writeln!(
-                out,
+                head,
                 "<p class=\"subtitle\">{}</p>",
                 escape_html(&self.subtitle)
             );
         }
-        out.push_str("</header>\n");
+        head.push_str("</header>\n");
         if !self.sections.is_empty() {
-            out.push_str("<nav><ul>\n");
+            head.push_str("<nav><ul>\n");
             for (id, heading) in &self.sections {
                 let _ = writeln!(
-                    out,
+                    head,
                     "<li><a href=\"#{id}\">{}</a></li>",
                     escape_html(heading)
                 );
             }
-            out.push_str("</ul></nav>\n");
+            head.push_str("</ul></nav>\n");
         }
-        out.push_str("<main>\n");
-        out.push_str(&self.body);
-        out.push_str("</main>\n");
-        let _ = writeln!(
-            out,
-            "<footer>Generated by mii (reports {}).</footer>\n</body>\n</html>",
+        head.push_str("<main>\n");
+        w.write_all(head.as_bytes()).map_err(io)?;
+        for piece in &self.pieces {
+            match piece {
+                Piece::Markup(m) => w.write_all(m.as_bytes()).map_err(io)?,
+                Piece::SvgFile {
+                    caption,
+                    path,
+                    number,
+                } => {
+                    let svg = read_svg_file(caption, path)?;
+                    w.write_all(svg_figure_markup(caption, &svg, *number).as_bytes())
+                        .map_err(io)?;
+                }
+            }
+        }
+        w.write_all(self.body.as_bytes()).map_err(io)?;
+        let foot = format!(
+            "</main>\n<footer>Generated by mii (reports {}).</footer>\n</body>\n</html>\n",
             env!("CARGO_PKG_VERSION")
         );
-        out
+        w.write_all(foot.as_bytes()).map_err(io)
     }
+}
 
-    /// Writes the page to `path`, atomically.
-    pub fn write(&self, path: &Path) -> Result<()> {
-        write_bytes_atomic(path, self.render().as_bytes())
-    }
+/// The markup of SVG figure `n` (its SVG already checked).
+fn svg_figure_markup(caption: &str, svg: &str, n: usize) -> String {
+    format!(
+        "<figure id=\"fig-{n}\">\n{svg}\n<figcaption>Figure {n}. {}</figcaption></figure>\n",
+        escape_html(caption)
+    )
+}
+
+/// Reads and checks an SVG figure file.
+fn read_svg_file(caption: &str, path: &Path) -> Result<String> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        action: "read figure",
+        path: path.to_path_buf(),
+        source,
+    })?;
+    check_svg(caption, &text)
 }
 
 #[cfg(test)]
@@ -471,7 +574,7 @@ mod tests {
             .key_values("", &[("a<b", "c&d")])
             .section("Operability")
             .table("Operability & limits", &t, None);
-        let html = page.render();
+        let html = page.render().unwrap();
         assert!(!html.contains("<script"));
         assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt;"));
         assert!(html.contains("<title>Study &lt;x&gt;</title>"));
@@ -487,7 +590,7 @@ mod tests {
         let t = Table::new(vec![Column::u64("case", (0..50).collect())]).unwrap();
         let mut page = ReportPage::new("p");
         page.table("cases", &t, Some(10));
-        let html = page.render();
+        let html = page.render().unwrap();
         assert_eq!(html.matches("<td class=\"num\">").count(), 10);
         assert!(html.contains("40 more rows not shown (50 in all)"));
     }
@@ -510,8 +613,76 @@ mod tests {
         assert!(page.figure_png("bad", b"GIF89a").is_err());
         let png = crate::render::encode_png(&[0, 0, 0], 1, 1).unwrap();
         page.figure_png("dot", &png).unwrap();
-        let html = page.render();
+        let html = page.render().unwrap();
         assert!(html.contains("data:image/png;base64,iVBORw0KGgo"));
         assert!(html.contains("Figure 2. dot"));
+    }
+
+    #[test]
+    fn the_head_of_a_table_reads_as_the_table_cut() {
+        let all = Table::new(vec![Column::u64("case", (0..50).collect())]).unwrap();
+        let head = Table::new(vec![Column::u64("case", (0..10).collect())]).unwrap();
+        let mut cut = ReportPage::new("p");
+        cut.table("cases", &all, Some(10));
+        let mut by_head = ReportPage::new("p");
+        by_head.table_head("cases", &head, 50);
+        let html = by_head.render().unwrap();
+        assert_eq!(html, cut.render().unwrap());
+        assert!(html.contains("40 more rows not shown (50 in all)"));
+        // A head that is the whole table has no note.
+        let mut whole = ReportPage::new("p");
+        whole.table_head("cases", &head, 10);
+        assert!(!whole.render().unwrap().contains("more rows"));
+    }
+
+    #[test]
+    fn figures_from_files_are_inlined_when_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let svg = |fill: &str| {
+            format!(
+                "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" \
+                 width=\"10\" height=\"10\"><rect fill=\"{fill}\"/></svg>"
+            )
+        };
+        let (a, b) = (dir.path().join("a.svg"), dir.path().join("b.svg"));
+        std::fs::write(&a, svg("red")).unwrap();
+        std::fs::write(&b, svg("blue")).unwrap();
+        // Figures by file and in memory, interleaved with other blocks, give
+        // the same page as the same figures given as text.
+        let mut by_file = ReportPage::new("p");
+        by_file.section("Polars").begin_figures();
+        by_file.figure_svg_file("first", &a).unwrap();
+        by_file.figure_svg("second", &svg("green")).unwrap();
+        by_file.figure_svg_file("third & last", &b).unwrap();
+        by_file.end_figures().section("Inputs").paragraph("after");
+        let mut in_memory = ReportPage::new("p");
+        in_memory.section("Polars").begin_figures();
+        in_memory.figure_svg("first", &svg("red")).unwrap();
+        in_memory.figure_svg("second", &svg("green")).unwrap();
+        in_memory.figure_svg("third & last", &svg("blue")).unwrap();
+        in_memory.end_figures().section("Inputs").paragraph("after");
+        let html = by_file.render().unwrap();
+        assert_eq!(html, in_memory.render().unwrap());
+        assert!(html.contains("Figure 3. third &amp; last"));
+        assert!(!html.contains("<?xml"), "the XML prologue is dropped");
+        let out = dir.path().join("report.html");
+        by_file.write(&out).unwrap();
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), html);
+
+        // Refused when added: a missing file, a file that is not a plain image.
+        assert!(
+            by_file
+                .figure_svg_file("gone", &dir.path().join("x.svg"))
+                .is_err()
+        );
+        let bad = dir.path().join("bad.svg");
+        std::fs::write(&bad, "<svg><script>x()</script></svg>").unwrap();
+        assert!(by_file.figure_svg_file("bad", &bad).is_err());
+        // Refused when written: a file changed into a bad one meanwhile; the
+        // earlier page is left as it was.
+        std::fs::write(&b, "<html></html>").unwrap();
+        assert!(by_file.render().is_err());
+        assert!(by_file.write(&out).is_err());
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), html);
     }
 }

@@ -70,12 +70,13 @@ pub mod atomic;
 pub mod error;
 pub mod html;
 pub mod polar;
+mod polar_cache;
 pub mod render;
 pub mod stream;
 pub mod table;
 pub mod timeseries;
 
-pub use atomic::{write_atomic, write_bytes_atomic};
+pub use atomic::{Durability, write_atomic, write_bytes_atomic};
 pub use error::{Error, Result};
 pub use html::{ReportPage, SummaryItem};
 pub use polar::{Category, Colormap, PolarLayout, PolarPlot, PolarSpec, PolarValues, Sector};

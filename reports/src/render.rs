@@ -15,7 +15,6 @@ use plotters::prelude::{BitMapBackend, DrawingArea, DrawingAreaErrorKind, IntoDr
 use plotters::prelude::{DrawingBackend, SVGBackend};
 use plotters::style::{FontStyle, RGBColor};
 
-use crate::atomic::write_bytes_atomic;
 use crate::error::{Error, Result};
 
 /// The embedded font: DejaVu Sans 2.37 (Debian `fonts-dejavu-core`).
@@ -122,12 +121,21 @@ pub(crate) fn render_png<D: Drawing>(d: &D) -> Result<Vec<u8>> {
 }
 
 /// Encodes an RGB buffer (row-major, 3 bytes a pixel) as PNG.
+///
+/// Lossless, tuned for plots (large flat areas, many repeated rows): the
+/// `png` crate's fast deflate (`fdeflate`) with the "Up" filter on every row,
+/// which for a 900 x 800 polar is about 15% faster and 10% smaller than "Sub"
+/// (the crate's default) and 7 times faster than zlib level 6, whose files
+/// are about half the size (`cargo bench -p reports --bench polar`).
 pub fn encode_png(rgb: &[u8], width: u32, height: u32) -> std::result::Result<Vec<u8>, String> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, width, height);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::Fast);
+        enc.set_filter(png::FilterType::Up);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
         let mut writer = enc.write_header().map_err(|e| e.to_string())?;
         writer.write_image_data(rgb).map_err(|e| e.to_string())?;
         writer.finish().map_err(|e| e.to_string())?;
@@ -139,15 +147,28 @@ pub fn encode_png(rgb: &[u8], width: u32, height: u32) -> std::result::Result<Ve
 /// `<stem>.png` (the extension is appended, so dots in `stem` stay), each
 /// atomically.
 pub(crate) fn write_both<D: Drawing>(d: &D, stem: &Path) -> Result<()> {
-    let svg = render_svg(d)?;
-    let png = render_png(d)?;
+    write_rendered(
+        stem,
+        &render_svg(d)?,
+        &render_png(d)?,
+        crate::atomic::Durability::Synced,
+    )
+}
+
+/// Writes `svg` to `<stem>.svg` and `png` to `<stem>.png`, each atomically.
+pub(crate) fn write_rendered(
+    stem: &Path,
+    svg: &str,
+    png: &[u8],
+    durability: crate::atomic::Durability,
+) -> Result<()> {
     let with_ext = |ext: &str| {
         let mut p = stem.as_os_str().to_owned();
         p.push(ext);
         std::path::PathBuf::from(p)
     };
-    write_bytes_atomic(&with_ext(".svg"), svg.as_bytes())?;
-    write_bytes_atomic(&with_ext(".png"), &png)
+    crate::atomic::write_bytes_atomic_with(&with_ext(".svg"), svg.as_bytes(), durability)?;
+    crate::atomic::write_bytes_atomic_with(&with_ext(".png"), png, durability)
 }
 
 /// A "nice" tick step (1, 2, 2.5 or 5 times a power of ten) giving about

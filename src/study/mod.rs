@@ -5,12 +5,14 @@
 
 pub mod raw;
 
-use crate::case::{KNOT, PersonSpec, raw::RawStability, resolve_person};
+use crate::case::{KNOT, PersonModel, PersonSpec, raw::RawStability, resolve_person};
+use crate::coupled_run::ResolvedLink;
 use crate::error::{Error, Result};
+use crate::models::coupled::{CoupledConfig, CoupledRun, FallAction, LoadConfig};
 use criteria::footprint::Footprint;
 use criteria::sets::{CriteriaSet, CriterionSpec, ShipContext};
 use raw::{RawHeadings, RawStudy};
-use shipmotion::frames::ShVec;
+use shipmotion::frames::{MoVec, ShVec};
 use shipmotion::kinematics::StationFrame;
 use shipmotion::rao::RaoSet;
 use shipmotion::seastate::{Area, ScatterDiagram};
@@ -89,6 +91,8 @@ pub struct Station {
     pub frame: StationFrame,
     /// Indices of the persons evaluated here.
     pub persons: Vec<usize>,
+    /// Indices of the load cases evaluated here.
+    pub loads: Vec<usize>,
     /// Roles that criteria locations select (`bridge`, `fp`, ...), lower case.
     pub roles: Vec<String>,
 }
@@ -109,6 +113,48 @@ pub struct NamedFootprint {
     pub name: String,
     /// The polygon.
     pub polygon: Option<Footprint>,
+}
+
+/// A load a person handles at a station, linked to the person (the seed's
+/// DEPSM environment, evaluated in the time domain only).
+#[derive(Clone, Debug)]
+pub struct StudyLoad {
+    /// The load with its station frame relative to the person's station:
+    /// `position` is the offset of the load's A from the station's A in the
+    /// station's MO axes (m) and `beta` its turn from the station's axes
+    /// (rad). [`StudyLoad::at`] places it at a station.
+    pub config: LoadConfig,
+    /// The link between the person and the load.
+    pub link: ResolvedLink,
+}
+
+impl StudyLoad {
+    /// The load's configuration at `station` (SH from G): offset turned into
+    /// the ship's axes by the station's `beta`, headings added, link point set.
+    pub fn at(&self, station: &StationFrame) -> LoadConfig {
+        let rel = match &self.config {
+            LoadConfig::Slung(s) => s.station,
+            LoadConfig::Cart(c) => c.station,
+        };
+        let offset = station.mo_to_sh * MoVec::from_raw(*rel.position.raw());
+        let frame = StationFrame::new(station.position + offset, station.beta + rel.beta);
+        let mut cfg = self.config.clone();
+        match &mut cfg {
+            LoadConfig::Slung(s) => s.station = frame,
+            LoadConfig::Cart(c) => c.station = frame,
+        }
+        crate::coupled_run::attach_load(&mut cfg, self.link.load_point);
+        cfg
+    }
+}
+
+/// A named load case (`load = None`: the person alone).
+#[derive(Clone, Debug)]
+pub struct LoadCase {
+    /// Unique name.
+    pub name: String,
+    /// The load, when any.
+    pub load: Option<StudyLoad>,
 }
 
 /// A validated study.
@@ -149,6 +195,13 @@ pub struct Study {
     pub persons: Vec<Person>,
     /// Footprints (at least one entry; `polygon = None` when none is given).
     pub footprints: Vec<NamedFootprint>,
+    /// Load cases (at least one entry; a single unloaded case named `none`
+    /// when the study gives no `[[loads]]`).
+    pub loads: Vec<LoadCase>,
+    /// True when the study file lists `[[loads]]` (case ids then name the load).
+    pub loads_given: bool,
+    /// Integration step of the dynamic models (pendulum persons, loads), s.
+    pub dynamics_dt: f64,
     /// Rate method.
     pub method: Method,
     /// Spectral transfer functions.
@@ -224,9 +277,61 @@ impl Study {
         self.conditions.len() * self.headings.len() * self.speeds.len()
     }
 
-    /// Cases evaluated for one condition (stations x their persons x footprints).
+    /// Cases evaluated for one condition (stations x their persons x
+    /// footprints x load cases).
     pub fn cases_per_condition(&self) -> usize {
-        self.stations.iter().map(|s| s.persons.len()).sum::<usize>() * self.footprints.len()
+        self.stations
+            .iter()
+            .map(|s| s.persons.len() * s.loads.len())
+            .sum::<usize>()
+            * self.footprints.len()
+    }
+
+    /// True when the case of `person` with load case `load` needs the
+    /// dynamic models (a pendulum person or a load): it runs through
+    /// [`crate::models::coupled::CoupledRun`] in the time domain.
+    pub fn is_dynamic(&self, person: usize, load: usize) -> bool {
+        matches!(
+            self.persons[person].spec.model,
+            crate::case::PersonModel::Pendulum { .. }
+        ) || self.loads[load].load.is_some()
+    }
+
+    /// The coupled configuration of a dynamic case at `station` over
+    /// `duration` s from `t = 0`. In a sweep a fall never ends the run (a
+    /// rate needs the whole record): falls are counted as `fall` MIIs.
+    pub fn coupled_config(
+        &self,
+        station: &StationFrame,
+        person: usize,
+        load: usize,
+        duration: f64,
+    ) -> Result<CoupledConfig> {
+        let label = self.label();
+        let ld = self.loads[load].load.as_ref();
+        let person_cfg = crate::coupled_run::person_config(
+            &self.persons[person].spec,
+            *station,
+            ld.map(|l| l.link.person_point),
+            &label,
+        )?;
+        Ok(CoupledConfig {
+            start: 0.0,
+            duration,
+            dt: self.dynamics_dt,
+            on_fall: FallAction::Continue,
+            person: Some(person_cfg),
+            load: ld.map(|l| l.at(station)),
+            link: ld.map(|l| l.link.config),
+            ..CoupledConfig::default()
+        })
+    }
+
+    /// The study's file name, or `builtin:default`, for messages.
+    pub fn label(&self) -> PathBuf {
+        self.path
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("builtin:default"))
     }
 }
 
@@ -480,18 +585,92 @@ fn resolve(
             .try_into()
             .map_err(|e| cfg(path, format!("{field}: {e}")))?;
         let spec = resolve_person(&s, path, &field)?;
-        if matches!(spec.model, crate::case::PersonModel::Pendulum { .. }) {
-            return Err(cfg(
-                path,
-                format!(
-                    "{field}.model = \"pendulum\": the sweep evaluates Graham blocks only so far; \
-                     run the pendulum case by case with `mii run`"
-                ),
-            ));
+        if let PersonModel::Pendulum { raw, .. } = &spec.model {
+            if !method.time() {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "{field}.model = \"pendulum\" is a dynamic model: set method = \"time\" \
+                         (or \"both\", where the spectral columns are those of its rigid body)"
+                    ),
+                ));
+            }
+            if raw.on_fall.as_deref() == Some("stop") {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "{field}.on_fall = \"stop\": in a sweep a fall never ends the run (a rate \
+                         needs the whole record) and falls are counted as MIIs; remove on_fall"
+                    ),
+                ));
+            }
         }
         persons.push(Person { name, spec });
     }
     check_unique(path, "persons", persons.iter().map(|p| p.name.as_str()))?;
+    // Load cases.
+    let mut loads = Vec::new();
+    for (i, t) in raw.loads.iter().enumerate() {
+        let mut t = t.clone();
+        let name = match t.remove("name") {
+            Some(toml::Value::String(s)) => s,
+            _ => return Err(cfg(path, format!("loads[{i}]: missing name = \"...\""))),
+        };
+        let field = format!("loads[{name}]");
+        let link = t.remove("link");
+        if t.get("model").and_then(toml::Value::as_str) == Some("none") {
+            if t.len() > 1 || link.is_some() {
+                return Err(cfg(
+                    path,
+                    format!("{field}: model = \"none\" (the unloaded case) takes no other fields"),
+                ));
+            }
+            loads.push(LoadCase { name, load: None });
+            continue;
+        }
+        if !method.time() {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}: loads are dynamic models, evaluated in the time domain: set method = \"time\" or \"both\""
+                ),
+            ));
+        }
+        let link = match link {
+            Some(toml::Value::Table(l)) => {
+                crate::coupled_run::link_config(&l, path, &format!("{field}.link"))?
+            }
+            _ => {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "{field}: missing link = {{ person_point, load_point, stiffness_tension, ... }}: \
+                         a load acts on the person only through its link"
+                    ),
+                ));
+            }
+        };
+        let config = crate::coupled_run::load_config(&t, path, &field)?;
+        loads.push(LoadCase {
+            name,
+            load: Some(StudyLoad { config, link }),
+        });
+    }
+    check_unique(path, "loads", loads.iter().map(|l| l.name.as_str()))?;
+    let loads_given = !loads.is_empty();
+    if loads.is_empty() {
+        loads.push(LoadCase {
+            name: "none".into(),
+            load: None,
+        });
+    }
+    let dynamics_dt = raw.dynamics.as_ref().and_then(|d| d.dt).unwrap_or(0.05);
+    if !(dynamics_dt.is_finite() && dynamics_dt > 0.0 && dynamics_dt < record_s) {
+        return Err(cfg(
+            path,
+            format!("dynamics.dt = {dynamics_dt}: expected 0 < dt < seaway.record_s"),
+        ));
+    }
     // Stations.
     if raw.stations.is_empty() {
         return Err(cfg(
@@ -534,10 +713,34 @@ fn resolve(
                     .collect::<Result<_>>()?
             }
         };
+        let load_idx = match &s.loads {
+            None => (0..loads.len()).collect::<Vec<_>>(),
+            Some(names) => {
+                if names.is_empty() {
+                    return Err(cfg(
+                        path,
+                        format!(
+                            "stations[{}]: loads = [] leaves the station with no case \
+                             (list model = \"none\" for the unloaded case)",
+                            s.name
+                        ),
+                    ));
+                }
+                names
+                    .iter()
+                    .map(|n| {
+                        loads.iter().position(|l| &l.name == n).ok_or_else(|| {
+                            cfg(path, format!("stations[{}]: unknown load {n:?}", s.name))
+                        })
+                    })
+                    .collect::<Result<_>>()?
+            }
+        };
         stations.push(Station {
             name: s.name.clone(),
             frame: StationFrame::new(ShVec::from_array(s.position), s.beta_deg.to_radians()),
             persons: idx,
+            loads: load_idx,
             roles: s
                 .roles
                 .clone()
@@ -653,7 +856,7 @@ fn resolve(
         .as_ref()
         .and_then(|l| l.max_cases)
         .unwrap_or(2_000_000);
-    Ok(Study {
+    let study = Study {
         path: file.map(Path::to_path_buf),
         text: text.to_string(),
         title: raw.title.clone().unwrap_or_else(|| "mii study".into()),
@@ -671,6 +874,9 @@ fn resolve(
         stations,
         persons,
         footprints,
+        loads,
+        loads_given,
+        dynamics_dt,
         method,
         spectral_model,
         seed: raw.seed.unwrap_or(1),
@@ -684,5 +890,36 @@ fn resolve(
         output,
         plots: raw.output.as_ref().and_then(|o| o.plots).unwrap_or(true),
         max_cases,
-    })
+    };
+    check_dynamic_cases(&study, path)?;
+    Ok(study)
+}
+
+/// Build every dynamic (station, person, load) combination once over a
+/// still ship, so a bad pendulum, load or link is refused before any work
+/// starts, with the station, person and load named.
+fn check_dynamic_cases(study: &Study, path: &Path) -> Result<()> {
+    let still = shipmotion::motion::analytic::SineMotion::new(
+        vec![],
+        shipmotion::kinematics::AngleSequence::Xyz,
+    )?;
+    for st in &study.stations {
+        for &p in &st.persons {
+            for &l in &st.loads {
+                let lc = &study.loads[l];
+                if !study.is_dynamic(p, l) {
+                    continue;
+                }
+                let what = format!(
+                    "stations[{}] persons[{}] loads[{}]",
+                    st.name, study.persons[p].name, lc.name
+                );
+                let c = study
+                    .coupled_config(&st.frame, p, l, study.dynamics_dt)
+                    .map_err(|e| cfg(path, format!("{what}: {e}")))?;
+                CoupledRun::new(&c, &still).map_err(|e| cfg(path, format!("{what}: {e}")))?;
+            }
+        }
+    }
+    Ok(())
 }

@@ -39,6 +39,15 @@ pub struct RawStudy {
     /// `[[footprints]]` (default: the person's rectangle from its thresholds).
     #[serde(default)]
     pub footprints: Vec<RawFootprint>,
+    /// `[[loads]]`: `name`, the `[load]` fields of a case (`position` and
+    /// `beta_deg` relative to the station) and `link = { ... }` with the
+    /// `[link]` fields; `model = "none"` is the unloaded case. Kept as tables
+    /// and parsed one by one so errors can name the load.
+    #[serde(default)]
+    pub loads: Vec<toml::Table>,
+    /// `[dynamics]`: settings of the dynamic models (pendulum persons, loads).
+    #[serde(default)]
+    pub dynamics: Option<RawDynamics>,
     /// `[criteria]`.
     #[serde(default)]
     pub criteria: Option<RawCriteria>,
@@ -142,9 +151,21 @@ pub struct RawStudyStation {
     /// Persons to evaluate here (default: all).
     #[serde(default)]
     pub persons: Option<Vec<String>>,
+    /// Load cases to evaluate here (default: all).
+    #[serde(default)]
+    pub loads: Option<Vec<String>>,
     /// Roles criteria locations select (e.g. `bridge`, `fp`).
     #[serde(default)]
     pub roles: Option<Vec<String>>,
+}
+
+/// `[dynamics]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDynamics {
+    /// Integration step of the dynamic models (RK4), s (default 0.05).
+    #[serde(default)]
+    pub dt: Option<f64>,
 }
 
 /// `[[footprints]]`.

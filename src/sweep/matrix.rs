@@ -3,8 +3,9 @@
 //! persons x footprints (the cases of a condition).
 //!
 //! Cases are numbered condition-major, so the cases of one condition are
-//! contiguous and share its motion. Every case has a stable text id built
-//! from its keys, and every condition a seed derived from the study's base
+//! contiguous and share its motion; conditions are numbered speed-major with
+//! the sea condition innermost ([`condition`]). Every case has a stable text
+//! id built from its keys, and every condition a seed derived from the study's base
 //! seed and the condition's keys (not from its position in the matrix), so
 //! adding a station or a heading does not change the records of the others,
 //! and `mii run` with `[motion] generate` reproduces a sweep case exactly.
@@ -14,7 +15,8 @@ use crate::study::Study;
 /// One (sea condition, heading, speed) of a study.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub struct Condition {
-    /// Position in the condition list (sea-major, then heading, then speed).
+    /// Position in the condition list (speed-major, then heading, then sea
+    /// condition: see [`condition`]).
     pub index: usize,
     /// Index into `Study::conditions`.
     pub sea: usize,
@@ -25,7 +27,7 @@ pub struct Condition {
 }
 
 /// One case within a condition.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct CaseKey {
     /// Index into `Study::stations`.
     pub station: usize,
@@ -33,17 +35,29 @@ pub struct CaseKey {
     pub person: usize,
     /// Index into `Study::footprints`.
     pub footprint: usize,
+    /// Index into `Study::loads`.
+    pub load: usize,
 }
 
 /// The condition at `index` (`0..study.conditions_count()`).
+///
+/// The order is speed-major, then heading, with the sea condition fastest:
+/// `index = (speed * n_headings + heading) * n_seas + sea`. With the sea
+/// condition innermost, the sea conditions of one (speed, heading) are
+/// contiguous, so the sweep folds each (case, speed, heading) into its
+/// operability row as soon as its last sea condition has been evaluated,
+/// instead of keeping every case's verdicts until the end. Speed before
+/// heading is the order of `operability.csv` within a case. Case ids and
+/// seeds are built from the keys, not from this position, so the order
+/// changes nothing but the order of the rows of `cases.csv`.
 pub fn condition(study: &Study, index: usize) -> Condition {
-    let nh = study.headings.len();
-    let nv = study.speeds.len();
+    let ns = study.conditions.len().max(1);
+    let nh = study.headings.len().max(1);
     Condition {
         index,
-        sea: index / (nh * nv),
-        heading: (index / nv) % nh,
-        speed: index % nv,
+        sea: index % ns,
+        heading: (index / ns) % nh,
+        speed: index / (ns * nh),
     }
 }
 
@@ -53,28 +67,36 @@ pub fn cases_of(study: &Study) -> Vec<CaseKey> {
     for (s, st) in study.stations.iter().enumerate() {
         for &p in &st.persons {
             for f in 0..study.footprints.len() {
-                out.push(CaseKey {
-                    station: s,
-                    person: p,
-                    footprint: f,
-                });
+                for &l in &st.loads {
+                    out.push(CaseKey {
+                        station: s,
+                        person: p,
+                        footprint: f,
+                        load: l,
+                    });
+                }
             }
         }
     }
     out
 }
 
-/// The stable id of a case, e.g. `ss5/h150/v15/bridge/table1/none`.
+/// The stable id of a case, e.g. `ss5/h150/v15/bridge/table1/none`
+/// (station, person, footprint), with the load case appended when the study
+/// lists `[[loads]]` (`.../bridge/table1/none/tray`).
 pub fn case_id(study: &Study, c: &Condition, k: &CaseKey) -> String {
-    format!(
-        "{}/{}/{}",
+    let mut id = format!(
+        "{}/{}/{}/{}",
         condition_id(study, c),
         study.stations[k.station].name,
-        format_args!(
-            "{}/{}",
-            study.persons[k.person].name, study.footprints[k.footprint].name
-        )
-    )
+        study.persons[k.person].name,
+        study.footprints[k.footprint].name
+    );
+    if study.loads_given {
+        id.push('/');
+        id.push_str(&study.loads[k.load].name);
+    }
+    id
 }
 
 /// The stable id of a condition, e.g. `ss5/h150/v15`.

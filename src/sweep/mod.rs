@@ -18,7 +18,7 @@ pub mod time;
 use crate::error::{Error, Result};
 use crate::models::graham::GrahamBatch;
 use crate::study::Study;
-use criteria::events::Mode;
+use criteria::events::{EventLog, Mode};
 use criteria::indices::IndexScale;
 use criteria::rate::{SpectralConfig, spectral_mii_rates};
 use criteria::sets::{CaseStatistics, Evaluation, ShipContext};
@@ -28,14 +28,16 @@ use shipmotion::response::EncounterGrid;
 use shipmotion::synthesis::{MotionBuffers, SynthesisWorkspace, Synthesizer};
 use spectral::{LinearStation, ShipMoments, point_statistics};
 
-/// The MII modes reported per case, in column order.
-pub const CASE_MODES: [Mode; 6] = [
+/// The MII modes reported per case, in column order (`fall` only for the
+/// dynamic person models, in the time domain).
+pub const CASE_MODES: [Mode; 7] = [
     Mode::Slide,
     Mode::TipFrontal,
     Mode::TipSagittal,
     Mode::Yaw,
     Mode::Footprint,
     Mode::LiftOff,
+    Mode::Fall,
 ];
 
 /// Encounter-frequency spacing of the spectral method's wave components,
@@ -57,7 +59,7 @@ pub fn spectral_grid(study: &Study, speed: usize) -> Result<EncounterGrid> {
 pub struct MethodRates {
     /// By mode, in [`CASE_MODES`] order (`None`: the mode does not apply,
     /// e.g. footprint without a polygon).
-    pub by_mode: [Option<f64>; 6],
+    pub by_mode: [Option<f64>; CASE_MODES.len()],
     /// Total.
     pub total: f64,
     /// 95% interval of the total (time domain only).
@@ -175,7 +177,11 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         } else {
             Some(0.0)
         };
-        if study.method.spectral() && study.spectral_model == crate::study::SpectralModel::GrahamLfe
+        if study.loads[k.load].load.is_some() {
+            // A load acts through its link, a nonlinear dynamic coupling:
+            // time domain only (the spectral columns stay empty).
+        } else if study.method.spectral()
+            && study.spectral_model == crate::study::SpectralModel::GrahamLfe
         {
             r.spectral = Some(graham_lfe_rates(&comps, &st.frame, person, g));
         } else if study.method.spectral() {
@@ -232,46 +238,106 @@ fn time_method(
     let synth = Synthesizer::new(study.record_s, study.dt)?;
     let comps =
         crate::seaway::condition_components(study, c.sea, c.heading, c.speed, synth.grid())?;
-    let tcases: Vec<time::TimeCase<'_>> = cases
+    // Graham cases run together through the batch; dynamic ones (pendulum
+    // persons, loads) each through its coupled run over the same record.
+    let (dynamic, graham): (Vec<usize>, Vec<usize>) =
+        (0..cases.len()).partition(|&i| study.is_dynamic(cases[i].person, cases[i].load));
+    let tcases: Vec<time::TimeCase<'_>> = graham
         .iter()
-        .zip(of_case)
-        .map(|(k, &b)| time::TimeCase {
-            batch_index: b,
-            footprint: study.footprints[k.footprint].polygon.as_ref(),
-            thresholds: study.persons[k.person].spec.thresholds,
+        .map(|&i| time::TimeCase {
+            batch_index: of_case[i],
+            footprint: study.footprints[cases[i].footprint].polygon.as_ref(),
+            thresholds: study.persons[cases[i].person].spec.thresholds,
         })
         .collect();
     let mut ws = SynthesisWorkspace::new();
     let mut buf = MotionBuffers::new();
-    let mut counts = vec![([0u64; 6], 0u64); cases.len()];
-    let mut duration = 0.0;
+    // Per case: counts by mode, total events, seconds simulated.
+    let mut counts = vec![([0u64; CASE_MODES.len()], 0u64, 0.0f64); cases.len()];
+    let mut dcases: Option<Vec<Result<time::DynamicCase<'_>>>> = None;
     for k in 0..study.seeds {
         let seed = matrix::condition_seed(study, c, k);
         synth.motions_into(&comps, seed, &mut ws, &mut buf)?;
         let record: Vec<_> = (0..buf.len()).map(|i| buf.sample(i, synth.dt())).collect();
-        let logs = time::run_record(
-            batch,
-            &tcases,
-            &record,
-            shipmotion::kinematics::AngleSequence::Xyz,
-        )?;
-        duration += logs.first().map_or(0.0, |l| l.log.duration());
-        for (acc, l) in counts.iter_mut().zip(&logs) {
+        let add = |acc: &mut ([u64; CASE_MODES.len()], u64, f64), log: &EventLog| {
             for (m, mode) in CASE_MODES.iter().enumerate() {
-                acc.0[m] += l.log.count(*mode);
+                acc.0[m] += log.count(*mode);
             }
-            acc.1 += l.log.total.len() as u64;
+            acc.1 += log.total.len() as u64;
+            acc.2 += log.duration();
+        };
+        if !tcases.is_empty() {
+            let logs = time::run_record(
+                batch,
+                &tcases,
+                &record,
+                shipmotion::kinematics::AngleSequence::Xyz,
+            )?;
+            for (&i, l) in graham.iter().zip(&logs) {
+                add(&mut counts[i], &l.log);
+            }
+        }
+        if dynamic.is_empty() {
+            continue;
+        }
+        let span = record.last().map_or(0.0, |s| s.t) - record.first().map_or(0.0, |s| s.t);
+        let dc = dcases.get_or_insert_with(|| {
+            dynamic
+                .iter()
+                .map(|&i| {
+                    let k = &cases[i];
+                    Ok(time::DynamicCase {
+                        config: study.coupled_config(
+                            &study.stations[k.station].frame,
+                            k.person,
+                            k.load,
+                            span,
+                        )?,
+                        footprint: study.footprints[k.footprint].polygon.as_ref(),
+                        thresholds: study.persons[k.person].spec.thresholds,
+                    })
+                })
+                .collect()
+        });
+        let motion = shipmotion::motion::tabulated::TabulatedMotion::new(
+            &shipmotion::motion::MotionRecord {
+                sequence: shipmotion::kinematics::AngleSequence::Xyz,
+                samples: record,
+                derivatives: shipmotion::motion::DerivativeOrigin::Exact,
+            },
+        )?;
+        let outcomes: Vec<Result<time::DynamicOutcome>> = dc
+            .par_iter()
+            .with_max_len(1)
+            .map(|d| match d {
+                Ok(d) => time::run_dynamic(d, &motion),
+                Err(e) => Err(Error::Config {
+                    path: study.label(),
+                    message: e.to_string(),
+                }),
+            })
+            .collect();
+        for (&i, o) in dynamic.iter().zip(outcomes) {
+            match o {
+                Ok(o) => add(&mut counts[i], &o.log),
+                Err(e) => {
+                    out[i].error.get_or_insert(format!("dynamic model: {e}"));
+                }
+            }
         }
     }
-    for ((r, (by, total)), k) in out.iter_mut().zip(counts).zip(cases) {
+    for (i, (r, (by, total, duration))) in out.iter_mut().zip(counts).enumerate() {
+        if r.error.is_some() {
+            continue;
+        }
+        let k = &cases[i];
         let per = |n: u64| n as f64 / duration * 60.0;
         let has_fp = study.footprints[k.footprint].polygon.is_some();
-        let by_mode = std::array::from_fn(|m| {
-            if CASE_MODES[m] == Mode::Footprint && !has_fp {
-                None
-            } else {
-                Some(per(by[m]))
-            }
+        let is_dyn = study.is_dynamic(k.person, k.load);
+        let by_mode = std::array::from_fn(|m| match CASE_MODES[m] {
+            Mode::Footprint if !has_fp => None,
+            Mode::Fall if !is_dyn => None,
+            _ => Some(per(by[m])),
         });
         let est =
             criteria::events::RateEstimate::from_count(total, duration).map_err(Error::from)?;
@@ -385,6 +451,7 @@ pub fn graham_lfe_rates(
         None,
         None,
         Some(lift_off),
+        None,
     ];
     MethodRates {
         by_mode,
@@ -399,11 +466,29 @@ pub fn graham_lfe_rates(
 pub struct SweepOptions {
     /// Run shard `k` of `n` (1-based) only.
     pub shard: Option<(usize, usize)>,
-    /// Conditions per block (default: 8 per thread).
+    /// Conditions per block (default: [`default_block`]).
     pub block: Option<usize>,
 }
 
-/// The conditions of a (shard of a) study, in order.
+/// Cases per thread in one block of [`run_blocks`] by default: 32
+/// conditions per thread at the default study's 20 cases per condition
+/// (measured on 2 threads: as fast as one block of all 720 conditions, while
+/// blocks of 16 conditions are 2% slower). A block's results are all in
+/// memory at once (about 1.5 kB per case, and two blocks while the sink
+/// takes one), so blocks are sized by cases, not conditions: a study with
+/// many stations gets fewer conditions per block, and the memory of a
+/// block stays bounded.
+pub const BLOCK_CASES_PER_THREAD: usize = 640;
+
+/// The default number of conditions per block on `threads` threads:
+/// [`BLOCK_CASES_PER_THREAD`] cases per thread, at least one condition.
+pub fn default_block(study: &Study, threads: usize) -> usize {
+    (BLOCK_CASES_PER_THREAD * threads.max(1) / study.cases_per_condition().max(1)).max(1)
+}
+
+/// The conditions of a (shard of a) study, in order (see
+/// [`matrix::condition`]: speed-major, the sea condition innermost; a shard
+/// keeps every `n`-th of them, so that order too).
 pub fn conditions(study: &Study, shard: Option<(usize, usize)>) -> Vec<Condition> {
     (0..study.conditions_count())
         .filter(|i| shard.is_none_or(|(k, n)| i % n == k - 1))
@@ -411,33 +496,51 @@ pub fn conditions(study: &Study, shard: Option<(usize, usize)>) -> Vec<Condition
         .collect()
 }
 
-/// Run a study: `sink` receives each block's results in condition order.
+/// Run a study: `sink` receives the results of each condition in
+/// condition order, one condition per call (its cases in
+/// [`matrix::cases_of`] order).
+///
+/// The conditions are evaluated in blocks ([`SweepOptions::block`],
+/// default [`default_block`]); within a block every condition is a separate
+/// task (`with_max_len(1)`), so an idle thread can always steal the next
+/// condition and the pool waits only for the block's last condition. The
+/// sink takes a block's results while the pool evaluates the next block
+/// (`rayon::join`), so writing rows does not leave the pool idle; at most
+/// two blocks of results are in memory. Each condition is computed
+/// independently of the others and the results are handed on in order, so
+/// they are the same, bit for bit, for any number of threads and any block
+/// size.
 pub fn run_blocks(
     study: &Study,
     opts: &SweepOptions,
-    mut sink: impl FnMut(&[CaseResult]) -> Result<()>,
+    mut sink: impl FnMut(&[CaseResult]) -> Result<()> + Send,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<()> {
     let conds = conditions(study, opts.shard);
     let cases = matrix::cases_of(study);
     let block = opts
         .block
-        .unwrap_or(8 * rayon::current_num_threads())
+        .unwrap_or_else(|| default_block(study, rayon::current_num_threads()))
         .max(1);
-    for chunk in conds.chunks(block) {
-        let results: Vec<Vec<CaseResult>> = chunk
+    let evaluate = |chunk: &[Condition]| -> Vec<Vec<CaseResult>> {
+        chunk
             .par_iter()
+            .with_max_len(1)
             .map(|c| {
                 let r = evaluate_condition(study, c, &cases);
                 progress(1);
                 r
             })
-            .collect();
-        for r in &results {
-            sink(r)?;
-        }
+            .collect()
+    };
+    let mut done: Vec<Vec<CaseResult>> = Vec::new();
+    for chunk in conds.chunks(block) {
+        let (sunk, next) =
+            rayon::join(|| done.iter().try_for_each(|r| sink(r)), || evaluate(chunk));
+        sunk?;
+        done = next;
     }
-    Ok(())
+    done.iter().try_for_each(|r| sink(r))
 }
 
 pub use output::cli_sweep;

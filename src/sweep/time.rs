@@ -1,15 +1,21 @@
 //! The time-domain MII method for one condition: a synthesized record of
 //! the ship's motion through every station's Graham block at once (one
-//! [`GrahamBatch`]), indices and events per case. (The RMS statistics the
-//! criteria see are the spectral ones, the expectation of the record's.)
+//! [`GrahamBatch`]), indices and events per case; and the dynamic cases
+//! (pendulum persons, persons with a load) through their coupled run over
+//! the same record. (The RMS statistics the criteria see are the spectral
+//! ones, the expectation of the record's.)
 
+use crate::coupled_run::PersonEvents;
 use crate::error::{Error, Result};
+use crate::models::coupled::{CoupledConfig, CoupledRun, Row, Sink};
 use crate::models::graham::GrahamBatch;
+use crate::models::stepper::Event;
 use criteria::events::{EventConfig, EventDetector, EventLog, ModeSample, ModeSet};
 use criteria::footprint::Footprint;
 use criteria::indices::{IndexScale, Indices, Reaction};
 use criteria::thresholds::Thresholds;
 use shipmotion::kinematics::{AngleSequence, ShipMotionSample, ShipState};
+use shipmotion::motion::MotionSource;
 
 /// One case of the condition as the time-domain loop sees it.
 #[derive(Clone, Debug)]
@@ -65,4 +71,58 @@ pub fn run_record(
         .into_iter()
         .map(|d| Ok(TimeOutcome { log: d.finish()? }))
         .collect()
+}
+
+/// A dynamic case of the condition (a pendulum person, or a person with a
+/// load): the coupled run's configuration and what its events need.
+#[derive(Clone, Debug)]
+pub struct DynamicCase<'a> {
+    /// The coupled run (person at the station, load and link when any).
+    pub config: CoupledConfig,
+    /// The person's footprint polygon, when any.
+    pub footprint: Option<&'a Footprint>,
+    /// The person's thresholds (raw index units).
+    pub thresholds: Thresholds,
+}
+
+/// What one record gives one dynamic case.
+#[derive(Clone, Debug)]
+pub struct DynamicOutcome {
+    /// The person's events (falls included, as `fall`-mode MIIs).
+    pub log: EventLog,
+    /// Falls reported by the person model.
+    pub falls: usize,
+}
+
+struct EventSink<'a> {
+    events: PersonEvents<'a>,
+}
+
+impl Sink for EventSink<'_> {
+    fn row(&mut self, r: &Row) -> Result<()> {
+        if let Some(out) = &r.person {
+            self.events.row(r.t, &out.reaction)?;
+        }
+        Ok(())
+    }
+    fn event(&mut self, e: &Event) -> Result<()> {
+        self.events.event(e);
+        Ok(())
+    }
+}
+
+/// Run one dynamic case over the record `motion` (the coupled dynamics
+/// integrated at the configuration's step, the ship's motion interpolated
+/// between the record's samples).
+pub fn run_dynamic(case: &DynamicCase<'_>, motion: &dyn MotionSource) -> Result<DynamicOutcome> {
+    let mut run = CoupledRun::new(&case.config, motion)?;
+    let mut sink = EventSink {
+        events: PersonEvents::new(case.thresholds, case.footprint, 0.0)?,
+    };
+    run.run(&mut sink)?;
+    let (log, falls) = sink.events.finish()?;
+    Ok(DynamicOutcome {
+        log,
+        falls: falls.len(),
+    })
 }

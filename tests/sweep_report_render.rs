@@ -1,0 +1,331 @@
+//! End to end: run a tiny study with `mii-sweep` (plots on), open the
+//! `report.html` it wrote in headless Chromium, and check the rendered DOM
+//! holds the study's polar SVG figures, its operability table and its
+//! inputs, and that the screenshot is not blank and shows the polars' cell
+//! colours.
+//!
+//! Chromium is found and run as in the `reports` crate's browser test
+//! (`reports/tests/report_browser.rs`): `$CHROMIUM`, else `chromium`,
+//! `chromium-browser`, `google-chrome` or `google-chrome-stable` on `PATH`.
+//! Same policy too: when the browser is missing the test fails if `CI` is
+//! set, and is skipped with a notice otherwise.
+
+use std::collections::HashSet;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const WINDOW: (u32, u32) = (1280, 2200);
+
+/// The tiny study: 3 stations x 4 headings x 2 speeds x 2 sea states = 48
+/// cases, spectral method. The comment line checks that the inputs are
+/// escaped in the page.
+const STUDY: &str = r#"
+title = "Render check: tiny frigate study"
+headings_deg = { from = 0.0, to = 270.0, step = 90.0 }
+method = "spectral"
+seed = 3
+
+# inputs <check> & co
+[ship]
+rao = "builtin:frigate"
+lpp = 124.5
+speeds_kn = [0.0, 15.0]
+
+[seaway]
+area = "north-atlantic"
+sea_states = [4, 6]
+
+[[stations]]
+name = "bridge"
+position = [22.0, 0.0, 14.0]
+roles = ["bridge"]
+
+[[stations]]
+name = "flight-deck"
+position = [-50.0, 0.0, 5.5]
+
+[[stations]]
+name = "bow"
+position = [55.0, 0.0, 8.5]
+
+[criteria]
+set = "stanag4154"
+
+[output]
+dir = "study-out"
+plots = true
+"#;
+
+const STATIONS: [&str; 3] = ["bridge", "flight-deck", "bow"];
+
+/// The browser to use: `$CHROMIUM`, else the first of the usual names on
+/// `PATH` (as in `reports/tests/report_browser.rs`).
+fn find_chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    let path = std::env::var_os("PATH")?;
+    for dir in std::env::split_paths(&path) {
+        for name in [
+            "chromium",
+            "chromium-browser",
+            "google-chrome",
+            "google-chrome-stable",
+        ] {
+            let p = dir.join(name);
+            if p.is_file() {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// Runs the browser headless on `page` with `extra` arguments, stdout to a
+/// file; kills it after two minutes (as in `reports/tests/report_browser.rs`).
+fn run_chromium(chromium: &Path, page: &Path, extra: &[String], work: &Path) -> String {
+    let profile = tempfile::tempdir_in(work).unwrap();
+    let stdout_path = work.join(format!("stdout-{}.txt", extra.len()));
+    let stderr_path = work.join(format!("stderr-{}.txt", extra.len()));
+    let mut child = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-dev-shm-usage",
+            "--disable-extensions",
+            "--mute-audio",
+            "--hide-scrollbars",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .arg(format!("--window-size={},{}", WINDOW.0, WINDOW.1))
+        .args(extra)
+        .arg(format!("file://{}", page.display()))
+        .current_dir(work)
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&stdout_path).unwrap())
+        .stderr(std::fs::File::create(&stderr_path).unwrap())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start {}: {e}", chromium.display()));
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!(
+                "chromium did not finish in 120 s; stderr:\n{}",
+                std::fs::read_to_string(&stderr_path).unwrap_or_default()
+            );
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert!(
+        status.success(),
+        "chromium failed ({status}); stderr:\n{}",
+        std::fs::read_to_string(&stderr_path).unwrap_or_default()
+    );
+    std::fs::read_to_string(&stdout_path).unwrap()
+}
+
+/// Runs the study in `dir` with the `mii-sweep` binary; returns the output
+/// folder.
+fn run_study(dir: &Path) -> PathBuf {
+    let study = dir.join("study.toml");
+    std::fs::write(&study, STUDY).unwrap();
+    let out = dir.join("result");
+    let o = Command::new(env!("CARGO_BIN_EXE_mii-sweep"))
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .expect("mii-sweep starts");
+    assert!(
+        o.status.success(),
+        "mii-sweep failed: {}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
+}
+
+/// The `#RRGGBB` fills of the `<polygon>` elements (the polar cells) in
+/// `markup`, as RGB.
+fn polygon_fills(markup: &str) -> HashSet<[u8; 3]> {
+    let mut fills = HashSet::new();
+    for element in markup.split("<polygon").skip(1) {
+        let element = &element[..element.find('>').unwrap_or(element.len())];
+        let Some(at) = element.find("fill=\"#") else {
+            continue;
+        };
+        let hex = &element[at + 7..];
+        if hex.len() >= 6 {
+            let byte = |k: usize| u8::from_str_radix(&hex[2 * k..2 * k + 2], 16);
+            if let (Ok(r), Ok(g), Ok(b)) = (byte(0), byte(1), byte(2)) {
+                fills.insert([r, g, b]);
+            }
+        }
+    }
+    fills
+}
+
+#[test]
+fn sweep_report_renders_in_headless_chromium() {
+    let Some(chromium) = find_chromium() else {
+        if std::env::var_os("CI").is_some() {
+            panic!(
+                "CI is set but no Chromium was found: install the Debian package `chromium` \
+                 (apt-get install -y chromium) or set CHROMIUM to the browser"
+            );
+        }
+        eprintln!(
+            "NOTICE: sweep_report_renders_in_headless_chromium skipped: no chromium on PATH \
+             (apt-get install -y chromium); it fails instead when CI is set"
+        );
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_study(dir.path());
+    let page = out.join("report.html");
+    let html = std::fs::read_to_string(&page).expect("the sweep wrote report.html");
+    // Self-contained: no reference outside the page (the SVG namespaces
+    // aside), no script, no stylesheet link.
+    let no_ns = html
+        .replace("xmlns=\"http://www.w3.org/2000/svg\"", "")
+        .replace("xmlns:xlink=\"http://www.w3.org/1999/xlink\"", "");
+    assert!(
+        !no_ns.contains("://"),
+        "the page refers to something outside itself"
+    );
+    assert!(!html.contains("<script") && !html.contains("<link"));
+
+    // The DOM as rendered.
+    let dom = run_chromium(&chromium, &page, &["--dump-dom".to_string()], dir.path());
+    assert!(
+        dom.contains("Render check: tiny frigate study"),
+        "no study title in the DOM"
+    );
+
+    // The polars: one inline SVG figure per station (all criteria), drawn
+    // in the colours of the sweep's plots/<station>__all.svg.
+    assert_eq!(
+        dom.matches("<svg").count(),
+        STATIONS.len(),
+        "one inline polar SVG per station"
+    );
+    assert_eq!(dom.matches("<figure").count(), STATIONS.len());
+    let fills = polygon_fills(&dom);
+    assert!(fills.len() >= 2, "polar cells in the DOM: {fills:?}");
+    for st in STATIONS {
+        let title = format!("{st}: limiting Hs (all criteria)");
+        assert!(dom.contains(&title), "polar title {title:?} in the DOM");
+        assert!(
+            dom.contains(&format!("{st}: limiting Hs, all criteria</figcaption>")),
+            "{st}: figure caption"
+        );
+        let file = std::fs::read_to_string(out.join("plots").join(format!("{st}__all.svg")))
+            .expect("the polar's SVG file");
+        let file_fills = polygon_fills(&file);
+        assert!(!file_fills.is_empty(), "{st}: cells in the SVG file");
+        assert!(
+            file_fills.is_subset(&fills),
+            "{st}: the file's cell colours are in the page"
+        );
+    }
+    assert!(dom.contains("Limiting Hs (m)"), "polar legend text");
+
+    // The operability table: the header of operability.csv, and one row per
+    // line of it (the report shows up to 2000).
+    let csv = std::fs::read_to_string(out.join("operability.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let rows = lines.filter(|l| !l.is_empty()).count();
+    // One row per (station, person, footprint, speed, heading).
+    assert!(
+        rows > 0 && rows % (STATIONS.len() * 4 * 2) == 0 && rows <= 2000,
+        "{rows} operability rows"
+    );
+    assert!(dom.contains("<table"), "no table in the DOM");
+    let table = &dom[dom.find("<table").unwrap()..];
+    let table = &table[..table.find("</table>").expect("a closed table")];
+    for name in &header {
+        assert!(
+            table.contains(&format!("<th>{}</th>", name.trim_matches('"'))),
+            "column {name} in the table"
+        );
+    }
+    assert_eq!(
+        table.matches("<tr>").count(),
+        rows + 1,
+        "header and {rows} rows"
+    );
+    for st in STATIONS {
+        assert!(
+            table.contains(&format!("<td>{st}</td>")),
+            "{st} in the table"
+        );
+    }
+
+    // The study's inputs, verbatim and escaped.
+    assert!(dom.contains("<pre>"), "the study file in a <pre>");
+    assert!(
+        dom.contains("# inputs &lt;check&gt; &amp; co"),
+        "escaped input"
+    );
+    assert!(dom.contains("rao = \"builtin:frigate\""), "the ship's RAOs");
+    assert!(dom.contains("sea_states = [4, 6]"));
+
+    // The screenshot is the window's size and not blank, and shows the
+    // polars' cells in their colours.
+    let shot = dir.path().join("shot.png");
+    run_chromium(
+        &chromium,
+        &page,
+        &[format!("--screenshot={}", shot.display())],
+        dir.path(),
+    );
+    let bytes = std::fs::read(&shot).expect("no screenshot written");
+    let mut reader = png::Decoder::new(Cursor::new(bytes)).read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), WINDOW);
+    let channels = match info.color_type {
+        png::ColorType::Rgb => 3,
+        png::ColorType::Rgba => 4,
+        other => panic!("unexpected colour type {other:?}"),
+    };
+    let n = (info.width * info.height) as usize;
+    let mut colours = HashSet::new();
+    let mut inked = 0usize;
+    let mut cell_pixels = 0usize;
+    for k in 0..n {
+        let p = &buf[k * channels..k * channels + 3];
+        colours.insert([p[0], p[1], p[2]]);
+        if p.iter().any(|&c| c < 240) {
+            inked += 1;
+        }
+        if fills
+            .iter()
+            .any(|f| f.iter().zip(p).all(|(a, b)| a.abs_diff(*b) <= 2))
+        {
+            cell_pixels += 1;
+        }
+    }
+    let ink = inked as f64 / n as f64;
+    assert!(ink > 0.05, "screenshot nearly blank: {ink:.3} inked");
+    assert!(colours.len() > 100, "only {} colours", colours.len());
+    assert!(
+        cell_pixels > 20_000,
+        "polar cells on screen: {cell_pixels} pixels of the cells' colours"
+    );
+}
