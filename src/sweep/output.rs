@@ -1113,8 +1113,10 @@ mod cost {
     /// Time domain, per condition and record on one thread: components,
     /// synthesis, samples, s.
     pub const TIME_RECORD_S: f64 = 0.0035;
-    /// Time domain, per Graham case and record sample on one thread, s.
-    pub const TIME_CASE_SAMPLE_S: f64 = 1.0e-7;
+    /// Time domain, per Graham case and record sample on one thread, s
+    /// (`sweep_time_parts/whole_condition_1t`: 19.4-21.5 ms for 20 cases
+    /// of 18 000 samples).
+    pub const TIME_CASE_SAMPLE_S: f64 = 5.0e-8;
     /// Time domain, per dynamic case (pendulum person) and RK4 step with
     /// the ship states and the station transfer (`pendulum_step` bench), s.
     pub const DYNAMIC_STEP_S: f64 = 1.1e-6;
@@ -1664,7 +1666,8 @@ mod tests {
     /// default study without plots 1.18 s on 1 thread and 0.67 s on 2, with
     /// plots 1.76 s and 1.05 s; 10x headings without plots 12.2 s and 6.7 s;
     /// peak memory 46-47 MB and the same within a few MB for 10x the cases;
-    /// the time domain 58 MB with 18 000-sample records on 2 threads.
+    /// the time domain 7.4-7.7 s and 57 MB with 18 000-sample records on 2
+    /// threads.
     #[test]
     fn estimates_match_the_measured_runs() {
         let mut s = Study::builtin_default().unwrap();
@@ -1705,7 +1708,8 @@ mod tests {
         let mut time = s.clone();
         time.method = crate::study::Method::Time;
         let e = estimate(&time, 2);
-        assert!(close(e.memory_mb, 58.0), "time domain: {e:?}");
+        assert!(close(e.memory_mb, 57.3), "time domain: {e:?}");
+        assert!(close(e.seconds, 7.6), "time domain: {e:?}");
         assert!(
             e.memory_mb > estimate(&time, 1).memory_mb,
             "record buffers per thread"
