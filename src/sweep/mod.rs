@@ -1,13 +1,13 @@
 //! The batch engine behind `mii-sweep`.
 //!
-//! A study's conditions (sea condition x heading x speed) are processed in
-//! blocks: each block is one `par_iter` over its conditions (rayon), each
-//! condition builds its wave components once, synthesizes its records once
-//! (time-domain method) and evaluates every station, person and footprint of
-//! the condition from them. Blocks are written to `cases.csv` in condition
-//! order as they finish, so memory does not grow with the number of cases
-//! (only a compact verdict per case is kept for the operability tables), and
-//! the output is the same, byte for byte, for any number of threads.
+//! A study's conditions (sea condition x heading x speed) are processed as
+//! one rayon task each, a bounded window of them at a time ([`run_blocks`]);
+//! each condition builds its wave components once, synthesizes its records
+//! once (time-domain method) and evaluates every station, person and
+//! footprint of the condition from them. Results are written to `cases.csv`
+//! in condition order as they finish, so memory does not grow with the
+//! number of cases (the operability tables fold each case in as it comes),
+//! and the output is the same, byte for byte, for any number of threads.
 //! A failing case becomes a row with its reason; the sweep goes on.
 
 pub mod matrix;
@@ -466,24 +466,25 @@ pub fn graham_lfe_rates(
 pub struct SweepOptions {
     /// Run shard `k` of `n` (1-based) only.
     pub shard: Option<(usize, usize)>,
-    /// Conditions per block (default: [`default_block`]).
+    /// Conditions in flight at most: started and not yet handed to the
+    /// sink (default: [`default_block`]).
     pub block: Option<usize>,
 }
 
-/// Cases per thread in one block of [`run_blocks`] by default: 32
-/// conditions per thread at the default study's 20 cases per condition
-/// (measured on 2 threads: as fast as one block of all 720 conditions, while
-/// blocks of 16 conditions are 2% slower). A block's results are all in
-/// memory at once (about 1.5 kB per case, and two blocks while the sink
-/// takes one), so blocks are sized by cases, not conditions: a study with
-/// many stations gets fewer conditions per block, and the memory of a
-/// block stays bounded.
+/// Cases per thread in flight in [`run_blocks`] by default: 32 conditions
+/// per thread at the default study's 20 cases per condition. The results of
+/// the conditions in flight are in memory at once (about 1.5 kB per case),
+/// so the window is sized by cases, not conditions: a study with many
+/// stations gets fewer conditions in flight, and memory stays bounded.
 pub const BLOCK_CASES_PER_THREAD: usize = 640;
 
-/// The default number of conditions per block on `threads` threads:
-/// [`BLOCK_CASES_PER_THREAD`] cases per thread, at least one condition.
+/// The default number of conditions in flight on `threads` threads:
+/// [`BLOCK_CASES_PER_THREAD`] cases per thread, and at least two conditions
+/// per thread so that every thread has work whatever the size of a
+/// condition.
 pub fn default_block(study: &Study, threads: usize) -> usize {
-    (BLOCK_CASES_PER_THREAD * threads.max(1) / study.cases_per_condition().max(1)).max(1)
+    let threads = threads.max(1);
+    (BLOCK_CASES_PER_THREAD * threads / study.cases_per_condition().max(1)).max(2 * threads)
 }
 
 /// The conditions of a (shard of a) study, in order (see
@@ -496,51 +497,118 @@ pub fn conditions(study: &Study, shard: Option<(usize, usize)>) -> Vec<Condition
         .collect()
 }
 
+/// What a condition's task hands back: its results, or its panic.
+type Slot = Option<std::thread::Result<Vec<CaseResult>>>;
+
+/// The results of the conditions in flight, by position modulo the window.
+struct Window {
+    slots: std::sync::Mutex<Vec<Slot>>,
+    ready: std::sync::Condvar,
+}
+
+impl Window {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<Slot>> {
+        // A task never panics while holding the lock; take it anyway.
+        self.slots
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// A task's result for slot `k`.
+    fn put(&self, k: usize, r: std::thread::Result<Vec<CaseResult>>) {
+        self.lock()[k] = Some(r);
+        self.ready.notify_all();
+    }
+
+    /// Waits for slot `k`, running pending conditions of the pool meanwhile.
+    fn take(&self, k: usize) -> std::thread::Result<Vec<CaseResult>> {
+        loop {
+            if let Some(r) = self.lock()[k].take() {
+                return r;
+            }
+            if rayon::yield_now() != Some(rayon::Yield::Executed) {
+                // Nothing to run here: the result is on its way from another
+                // thread (the timeout only guards against a missed wake-up).
+                let slots = self.lock();
+                if slots[k].is_none() {
+                    let wait = std::time::Duration::from_millis(1);
+                    drop(self.ready.wait_timeout(slots, wait));
+                }
+            }
+        }
+    }
+}
+
 /// Run a study: `sink` receives the results of each condition in
 /// condition order, one condition per call (its cases in
 /// [`matrix::cases_of`] order).
 ///
-/// The conditions are evaluated in blocks ([`SweepOptions::block`],
-/// default [`default_block`]); within a block every condition is a separate
-/// task (`with_max_len(1)`), so an idle thread can always steal the next
-/// condition and the pool waits only for the block's last condition. The
-/// sink takes a block's results while the pool evaluates the next block
-/// (`rayon::join`), so writing rows does not leave the pool idle; at most
-/// two blocks of results are in memory. Each condition is computed
-/// independently of the others and the results are handed on in order, so
-/// they are the same, bit for bit, for any number of threads and any block
-/// size.
+/// Every condition is its own rayon task, and at most a window of
+/// [`SweepOptions::block`] conditions (default [`default_block`]) is in
+/// flight: started and not yet handed to the sink. The calling thread hands
+/// the results to `sink` in order as they arrive and, while it waits for
+/// the next one, runs pending conditions itself. A thread that finishes a
+/// condition takes the next one at once, so the pool never waits for a
+/// block to finish, and the sink's work overlaps the evaluation. Memory:
+/// the results of the window. Each condition is computed independently of
+/// the others and the results are handed on in order, so they are the
+/// same, bit for bit, for any number of threads and any window. A panic in
+/// a condition is resumed here once the conditions in flight are done; an
+/// error of the sink stops the sweep (the conditions in flight finish and
+/// are dropped).
 pub fn run_blocks(
     study: &Study,
     opts: &SweepOptions,
-    mut sink: impl FnMut(&[CaseResult]) -> Result<()> + Send,
+    mut sink: impl FnMut(&[CaseResult]) -> Result<()>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<()> {
     let conds = conditions(study, opts.shard);
     let cases = matrix::cases_of(study);
-    let block = opts
+    let window = opts
         .block
         .unwrap_or_else(|| default_block(study, rayon::current_num_threads()))
         .max(1);
-    let evaluate = |chunk: &[Condition]| -> Vec<Vec<CaseResult>> {
-        chunk
-            .par_iter()
-            .with_max_len(1)
-            .map(|c| {
-                let r = evaluate_condition(study, c, &cases);
-                progress(1);
-                r
-            })
-            .collect()
+    let slots = Window {
+        slots: std::sync::Mutex::new((0..window).map(|_| None).collect()),
+        ready: std::sync::Condvar::new(),
     };
-    let mut done: Vec<Vec<CaseResult>> = Vec::new();
-    for chunk in conds.chunks(block) {
-        let (sunk, next) =
-            rayon::join(|| done.iter().try_for_each(|r| sink(r)), || evaluate(chunk));
-        sunk?;
-        done = next;
+    let (slots, cases) = (&slots, &cases);
+    let mut outcome = Ok(());
+    let mut panic = None;
+    rayon::in_place_scope_fifo(|scope| {
+        let mut started = 0;
+        for i in 0..conds.len() {
+            // Slot `started % window` was emptied when condition
+            // `started - window` (< i) went to the sink.
+            while started < conds.len() && started < i + window {
+                let (c, k) = (&conds[started], started % window);
+                scope.spawn_fifo(move |_| {
+                    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        evaluate_condition(study, c, cases)
+                    }));
+                    progress(1);
+                    slots.put(k, r);
+                });
+                started += 1;
+            }
+            match slots.take(i % window) {
+                Ok(r) => {
+                    if let Err(e) = sink(&r) {
+                        outcome = Err(e);
+                        break;
+                    }
+                }
+                Err(p) => {
+                    panic = Some(p);
+                    break;
+                }
+            }
+        }
+    });
+    if let Some(p) = panic {
+        std::panic::resume_unwind(p);
     }
-    done.iter().try_for_each(|r| sink(r))
+    outcome
 }
 
 pub use output::cli_sweep;

@@ -1717,6 +1717,109 @@ mod tests {
         assert!(e.seconds > estimate(&s, 2).seconds, "{e:?}");
     }
 
+    /// What `run_blocks` hands to the sink: per condition, its index and
+    /// per case the key and the bits of the spectral total.
+    fn sunk(
+        study: &Study,
+        threads: usize,
+        block: Option<usize>,
+    ) -> Vec<(usize, Vec<(CaseKey, u64)>)> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut out = vec![];
+        let opts = SweepOptions { block, shard: None };
+        pool.install(|| {
+            run_blocks(
+                study,
+                &opts,
+                |rs| {
+                    assert!(rs.iter().all(|r| r.condition == rs[0].condition));
+                    out.push((
+                        rs[0].condition,
+                        rs.iter()
+                            .map(|r| {
+                                let total = r.spectral.as_ref().map_or(0.0, |m| m.total);
+                                (r.key.unwrap(), total.to_bits())
+                            })
+                            .collect(),
+                    ));
+                    Ok(())
+                },
+                &|_| {},
+            )
+        })
+        .unwrap();
+        out
+    }
+
+    #[test]
+    fn conditions_reach_the_sink_in_order_for_any_threads_and_window() {
+        let mut s = small_study();
+        s.stations.truncate(3);
+        let reference = sunk(&s, 1, Some(1));
+        let order: Vec<usize> = conditions(&s, None).iter().map(|c| c.index).collect();
+        assert_eq!(reference.iter().map(|r| r.0).collect::<Vec<_>>(), order);
+        let keys = matrix::cases_of(&s);
+        for (_, cases) in &reference {
+            assert_eq!(cases.iter().map(|c| c.0).collect::<Vec<_>>(), keys);
+        }
+        assert!(
+            reference.iter().flat_map(|r| &r.1).any(|c| c.1 != 0),
+            "some rates"
+        );
+        for threads in [1, 2, 3] {
+            for block in [Some(1), Some(2), Some(5), None] {
+                assert_eq!(
+                    sunk(&s, threads, block),
+                    reference,
+                    "{threads} threads, window {block:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn an_error_of_the_sink_stops_the_sweep() {
+        let mut s = small_study();
+        s.stations.truncate(2);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let mut calls = 0;
+        let r = pool.install(|| {
+            run_blocks(
+                &s,
+                &SweepOptions::default(),
+                |_| {
+                    calls += 1;
+                    if calls == 3 {
+                        Err(Error::Internal("stop".into()))
+                    } else {
+                        Ok(())
+                    }
+                },
+                &|_| {},
+            )
+        });
+        assert!(matches!(r, Err(Error::Internal(m)) if m == "stop"));
+        assert_eq!(calls, 3);
+    }
+
+    #[test]
+    fn the_default_window_keeps_every_thread_busy() {
+        let mut s = small_study();
+        assert_eq!(s.cases_per_condition(), 5);
+        assert_eq!(crate::sweep::default_block(&s, 2), 256);
+        // 2 000 cases per condition: still two conditions per thread.
+        let st = s.stations[0].clone();
+        s.stations = (0..2000).map(|_| st.clone()).collect();
+        assert_eq!(crate::sweep::default_block(&s, 2), 4);
+        assert_eq!(crate::sweep::default_block(&s, 3), 6);
+    }
+
     #[test]
     fn a_small_study_leaves_exactly_its_outputs() {
         let mut s = small_study();
