@@ -18,7 +18,7 @@ const CG_HEIGHT: f64 = 0.9;
 const IXX: f64 = 47.2;
 const GRAVITY: f64 = 9.81;
 
-/// The columns DESIGN.md gives for a Graham run, in order.
+/// The columns docs/formats.md ("timeseries.csv") gives for a Graham run, in order.
 const TIMESERIES_HEADER: &str =
     "t,Fx,Fy,Fz,Mx,My,Mz,slide,tip_frontal,tip_sagittal,yaw,cop_x,cop_y,footprint_margin";
 
@@ -161,7 +161,7 @@ fn read_json(path: &Path) -> Value {
 fn check_run_outputs(dir: &Path, footprint: bool) -> (Vec<String>, Vec<Vec<f64>>, Value) {
     let ts = dir.join("timeseries.csv");
     let text = std::fs::read_to_string(&ts).expect("timeseries.csv is written");
-    // The person's columns of DESIGN.md first; dynamic models and loads add
+    // The person's columns of docs/formats.md first; dynamic models and loads add
     // their own named channels after them (qi, load_*, cart_*, link_force).
     let first = text.lines().next().unwrap_or_default();
     assert!(

@@ -597,8 +597,8 @@ fn slung_load_conserves_energy_rk4_fourth_order() {
     );
 }
 
-/// The seed's joint does work at second order in the angles (MODELS.md):
-/// a large free swing changes the energy by far more than the integration
+/// The seed's joint does work at second order in the angles (docs/models.md,
+/// section "Pendulum"): a large free swing changes the energy by far more than the integration
 /// error, which is what makes the ideal joint the default.
 #[test]
 fn seed_joint_is_not_workless() {

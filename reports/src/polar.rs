@@ -1,7 +1,8 @@
 //! Operability polar plots: one value per (wave heading, ship speed) cell,
 //! drawn as filled sectors, with a colour scale.
 //!
-//! Conventions (DESIGN.md): the wave heading `mu` is the direction the waves
+//! Conventions (docs/conventions.md, sections "Wave heading" and "Polar
+//! plots"): the wave heading `mu` is the direction the waves
 //! travel, measured from the ship's x axis (forward) towards y (port);
 //! 180 deg = head seas, 0 = following, 90 = beam seas from starboard. The
 //! polar shows the ship from above, bow up, waves coming from the plotted
@@ -147,7 +148,7 @@ pub struct PolarSpec {
     pub title: String,
     /// Second line under the title (criterion, sea area); may be empty.
     pub subtitle: String,
-    /// Wave headings `mu` of the cells (deg, DESIGN.md convention), distinct
+    /// Wave headings `mu` of the cells (deg; docs/conventions.md, "Wave heading"), distinct
     /// in [0, 360]; 360 is the same as 0. With `symmetric`, within [0, 180].
     pub headings_deg: Vec<f64>,
     /// Ship speeds of the cells (kn), >= 0, strictly increasing.
@@ -196,7 +197,7 @@ pub struct PolarLayout {
 }
 
 impl PolarLayout {
-    /// Pixel position of wave heading `mu_deg` (DESIGN.md convention) at ship
+    /// Pixel position of wave heading `mu_deg` (docs/conventions.md) at ship
     /// speed `speed_kn`: screen angle `180 - mu` clockwise from up, so
     /// `x = cx + r sin(mu)`, `y = cy + r cos(mu)` (y down): 180 is straight
     /// up, 0 straight down, 90 (waves from starboard) to the right.

@@ -74,7 +74,7 @@ impl fmt::Display for ColumnKind {
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct ColumnSpec {
     /// Column name: non-empty, no comma, quote, CR or LF (so CSV headers never
-    /// need quoting). Units go in the name (`speed_kn`, `hs_m`), DESIGN.md.
+    /// need quoting). Units go in the name (`speed_kn`, `hs_m`; docs/conventions.md, "Units").
     pub name: String,
     /// Type of the values.
     pub kind: ColumnKind,

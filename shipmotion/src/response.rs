@@ -73,7 +73,7 @@
 //!   gravity pulls towards starboard and the deck pushes towards port: `+g
 //!   roll` along y. Tested against the full kinematics of
 //!   [`crate::kinematics`] at small amplitude.
-//! - Graham's force estimators per unit mass at a station (REFERENCE.md),
+//! - Graham's force estimators per unit mass at a station (docs/references.md),
 //!   in the station's model axes MO (turned by `beta` about z; `beta = 0` is
 //!   the published form): `LFE = f_y - (h/3) roll''`,
 //!   `LoFE = f_x + (h/3) pitch''`, `VFE = g + f_z` (the linear part `f_z` is
@@ -95,7 +95,7 @@ use std::sync::OnceLock;
 /// docs; also at most twice the grid spacing).
 pub const MAX_COMPONENT_WIDTH: f64 = 0.01;
 
-/// Graham's default CG height of a standing person, m (REFERENCE.md).
+/// Graham's default CG height of a standing person, m (recalled; docs/references.md).
 pub const GRAHAM_DEFAULT_CG_HEIGHT_M: f64 = 0.91;
 
 /// An encounter-frequency grid: bins `k = 1 ..= max_bin` at `k * spacing`
@@ -244,7 +244,7 @@ pub struct SeawayCondition<'a> {
     pub spreading: Option<&'a Spreading>,
     /// The ship's RAOs (for this speed).
     pub rao: &'a RaoSet,
-    /// Mean wave heading `mu`, rad (DESIGN.md: direction the waves travel,
+    /// Mean wave heading `mu`, rad (docs/conventions.md: direction the waves travel,
     /// from ship x towards y; `pi` head seas).
     pub heading: f64,
     /// Ship speed, m/s.
@@ -261,7 +261,7 @@ pub struct SeawayCondition<'a> {
 pub struct WaveComponent {
     /// Representative wave frequency, rad/s (where the RAO was evaluated).
     pub omega: f64,
-    /// Wave heading of the component's direction, rad (DESIGN.md convention).
+    /// Wave heading of the component's direction, rad (docs/conventions.md).
     pub heading: f64,
     /// Encounter frequency magnitude, rad/s: exactly `bin * spacing`.
     pub omega_e: f64,
@@ -960,7 +960,7 @@ mod tests {
             let f = c.specific_force(&p);
             assert_relative_eq!((f.y - (acc.y + r * g)).norm(), 0.0, epsilon = 1e-12);
             assert_relative_eq!((f.x - (acc.x - q * g)).norm(), 0.0, epsilon = 1e-12);
-            // Graham with beta = 0 is REFERENCE.md's formula.
+            // Graham with beta = 0 is the published formula (docs/references.md).
             let h = 0.91;
             let gr = c.graham(&StationFrame::new(p, 0.0), h);
             let roll_acc = -r * c.omega_e * c.omega_e;

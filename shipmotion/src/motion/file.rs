@@ -1,5 +1,6 @@
 //! The motion file: a text table of the motion of the ship reference point G
-//! (the seed's "experimental motion provider" format, `DESIGN.md`).
+//! (the seed's "experimental motion provider" format; docs/formats.md, section
+//! "Motion file").
 //!
 //! ```text
 //! # comments anywhere after '#'

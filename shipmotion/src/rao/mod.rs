@@ -1,7 +1,7 @@
 //! Response amplitude operators (RAOs): the ship's linear 6-DOF response to a
 //! regular wave of unit amplitude, on a grid of wave frequency and heading.
 //!
-//! # Convention (DESIGN.md; every importer converts to it)
+//! # Convention (docs/conventions.md, "RAO phase convention"; every importer converts to it)
 //!
 //! - Motions of the ship reference point G: surge `x`, sway `y`, heave `z`
 //!   (m per m of wave amplitude), roll, pitch, yaw (rad per m of wave
@@ -195,7 +195,7 @@ impl RaoSet {
     ///
     /// - `omegas`: wave frequencies, rad/s, strictly ascending, > 0 (at
     ///   least two);
-    /// - `headings`: wave headings, rad (DESIGN.md convention), any order,
+    /// - `headings`: wave headings, rad (docs/conventions.md), any order,
     ///   any branch (normalised to `[0, 2 pi)`), distinct;
     /// - `values`: RAOs in the toolkit's convention, heading-major:
     ///   `values[ih * omegas.len() + iw]` is the RAO at `headings[ih]`,
@@ -497,7 +497,7 @@ impl RaoSet {
     }
 
     /// The complex RAO vector at wave frequency `omega` (rad/s) and heading
-    /// `mu` (rad, DESIGN.md convention), interpolated bilinearly in real and
+    /// `mu` (rad, docs/conventions.md), interpolated bilinearly in real and
     /// imaginary parts (module docs).
     ///
     /// Returns per unit wave amplitude: m/m for surge, sway, heave and rad/m
