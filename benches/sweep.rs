@@ -154,7 +154,7 @@ fn bench_spectral(c: &mut Criterion) {
             k += 1;
             let out = tmp.path().join(format!("np{k}"));
             let o = p2
-                .install(|| run_study(&study, &out, &SweepOptions::default(), &|_| {}))
+                .install(|| run_study(&study, &out, true, &SweepOptions::default(), &|_| {}))
                 .expect("run_study");
             std::fs::remove_dir_all(&out).expect("cleanup");
             black_box(o.cases)
@@ -167,7 +167,7 @@ fn bench_spectral(c: &mut Criterion) {
             k += 1;
             let out = tmp.path().join(format!("wp{k}"));
             let o = p2
-                .install(|| run_study(&with_plots, &out, &SweepOptions::default(), &|_| {}))
+                .install(|| run_study(&with_plots, &out, true, &SweepOptions::default(), &|_| {}))
                 .expect("run_study");
             std::fs::remove_dir_all(&out).expect("cleanup");
             black_box(o.cases)

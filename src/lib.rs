@@ -1,20 +1,25 @@
 //! `mii`: motion-induced interruptions of a ship's crew.
 //!
-//! The postural and load models ([`models`]); the case file of one coupled
-//! run ([`case`]) and its execution ([`run`]); the study ([`study`]) and the
-//! batch engine ([`sweep`]) behind `mii-sweep`; the glue to the ship-motion
-//! crate ([`seaway`]); output folders ([`output`]); the command line ([`cli`]).
+//! Layers, each using only those above it:
+//! [`models`] (the person and load kernels, one stepping interface) <-
+//! [`spec`] (person, load and link tables to model configurations) <-
+//! [`case`] and [`study`] (the input files, validated) <- [`seaway`] (ship
+//! motion of a study's conditions) and [`detect`] (reaction -> indices ->
+//! events) <- [`run`] (`mii run`) and [`sweep`] (the batch engine of
+//! `mii-sweep`) <- [`cli`] (the command line; the only module that knows
+//! clap, anyhow and indicatif). [`outdir`] writes output folders;
+//! [`import`] reads the source report's legacy input files.
 
 pub mod case;
 pub mod cli;
-pub mod coupled_run;
+pub mod detect;
 pub mod error;
-pub mod legacy_case;
+pub mod import;
 pub mod models;
-pub mod output;
+pub mod outdir;
 pub mod run;
 pub mod seaway;
-pub mod seaway_rao;
+pub mod spec;
 pub mod study;
 pub mod sweep;
 

@@ -20,7 +20,7 @@ use mii::models::coupled::{
     LoadConfig, PersonConfig, Row, RowFn,
 };
 use mii::models::graham::GrahamBlock;
-use mii::models::legacy::read_psm3d;
+use mii::import::psm3d::read_psm3d;
 use mii::models::link::{LinkConfig, LinkMode};
 use mii::models::pendulum::{AnkleController, PendulumConfig};
 use mii::models::slung::SlungLoadConfig;

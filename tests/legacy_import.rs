@@ -1,6 +1,7 @@
 //! `mii import-psm3d`: the seed's sample psm3d.inp becomes a case that runs.
 
-use mii::case::{Case, PersonModel};
+use mii::case::Case;
+use mii::spec::person::PersonModel;
 use std::process::Command;
 
 #[test]
@@ -21,11 +22,11 @@ fn seed_sample_imports_into_a_case_that_runs() {
             && (c.station.position.z() - 6.44).abs() < 1e-12
     );
     let p = c.person.as_ref().unwrap();
-    let PersonModel::Pendulum { block, raw } = &p.model else {
+    let PersonModel::Pendulum(pendulum) = &p.model else {
         panic!("a pendulum")
     };
-    assert!((block.mass - 78.0).abs() < 1e-12 && (block.cg.z() - 0.9).abs() < 1e-12);
-    let g = raw.controller_gains.as_ref().unwrap();
+    assert!((pendulum.mass - 78.0).abs() < 1e-12 && (pendulum.cg.z() - 0.9).abs() < 1e-12);
+    let g = pendulum.controller.as_ref().unwrap();
     assert!((g.ak[0] - 2472.22).abs() < 1e-9 && (g.ac[1] - 1972.22).abs() < 1e-9);
     let out = dir.path().join("out");
     let st = Command::new(env!("CARGO_BIN_EXE_mii"))

@@ -8,7 +8,7 @@ use mii::models::graham::GrahamBatch;
 use mii::study::{Method, SeaCondition, Study};
 use mii::sweep::matrix::{Condition, cases_of};
 use mii::sweep::spectral::{LinearStation, ShipMoments};
-use mii::sweep::{CASE_MODES, conditions, evaluate_condition};
+use mii::sweep::{conditions, evaluate_condition};
 use shipmotion::kinematics::ShipState;
 use shipmotion::spectrum::Spectrum;
 use shipmotion::synthesis::Synthesizer;
@@ -134,7 +134,7 @@ fn spectral_and_time_rates_agree_in_linear_seas() {
                 assert!(r.error.is_none(), "{:?}", r.error);
                 let (sp, tm) = (r.spectral.as_ref().unwrap(), r.time.as_ref().unwrap());
                 let minutes = s.record_s * f64::from(s.seeds) / 60.0;
-                for (m, mode) in CASE_MODES.iter().enumerate() {
+                for (m, mode) in Mode::ALL.iter().enumerate() {
                     if *mode == Mode::Footprint || *mode == Mode::LiftOff {
                         continue;
                     }

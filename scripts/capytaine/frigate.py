@@ -4,7 +4,7 @@
 Writes shipmotion/data/rao/frigate.nc (committed, embedded in the crate by
 `shipmotion::rao::builtin`; rerun this script to regenerate it) and prints a summary.
 
-Ship: a generic frigate of about Halifax-class size (REFERENCE.md: Lpp 124.5 m, beam 16.4 m
+Ship: a generic frigate of about Halifax-class size (docs/references.md, "Benchmark ships": Lpp 124.5 m, beam 16.4 m
 (14.8 m waterline), draught 4.98 m, displacement about 4 750 t). It is NOT the Halifax hull
 (whose lines are not public): a parametric hull of those main dimensions, with
 - waterline half-breadth (B/2) W(xi), xi = 2x/Lpp in [-1, 1]: forebody W = 1 - xi^1.8 (fine

@@ -8,7 +8,7 @@ fn main() -> ExitCode {
     match mii::cli::sweep(args) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", mii::cli::sweep::report(&e));
             ExitCode::FAILURE
         }
     }

@@ -1,25 +1,26 @@
 //! The case file of one coupled run, in two stages: [`raw`] mirrors the TOML
 //! as written; [`Case::load`] / [`resolve`] validate it into SI-only values
-//! that the run uses without further checks.
+//! that the run uses without further checks. The person, load and link
+//! tables are resolved by [`crate::spec`], shared with the study file.
 
 pub mod raw;
 
 use crate::error::{Error, Result};
-use crate::models::graham::{ExternalForce, GrahamBlock};
-use criteria::footprint::Footprint;
-use criteria::indices::IndexScale;
-use criteria::thresholds::Thresholds;
-use nalgebra::{Matrix3, Vector3};
-use raw::{RawCase, RawInertia, RawMotion, RawStability};
-use shipmotion::frames::{InVec, MoVec, ShVec};
+use crate::models::coupled::{CouplingScheme, FallAction, Integrator, LoadConfig};
+use crate::models::stepper::Dopri5Control;
+use crate::spec::load::{ResolvedLink, attach_load, link_config, load_config};
+use crate::spec::person::{PersonSpec, resolve_person};
+use crate::spec::{Defaults, explain_toml_error, finite, finite_positive, read_input};
+use raw::{RawCase, RawMotion};
+use shipmotion::frames::ShVec;
 use shipmotion::kinematics::{AngleSequence, Dof, StationFrame};
 use std::path::{Path, PathBuf};
 
-/// Knots to m/s.
-pub const KNOT: f64 = 1852.0 / 3600.0;
+pub use crate::spec::KNOT;
 
-/// The seed's gravity, m/s^2 (Table 1), the default of case files.
-pub const SEED_GRAVITY: f64 = 9.81;
+/// The default largest number of output steps of a run (`[limits]
+/// max_steps`): about 2 GB of `timeseries.csv`.
+pub const DEFAULT_MAX_STEPS: u64 = 10_000_000;
 
 /// A validated case.
 #[derive(Clone, Debug)]
@@ -36,10 +37,12 @@ pub struct Case {
     pub person: Option<PersonSpec>,
     /// Event detection.
     pub events: EventSettings,
-    /// The raw `[load]` and `[link]` tables, resolved by the coupled run.
-    pub load: Option<toml::Table>,
-    /// See [`Case::load`].
-    pub link: Option<toml::Table>,
+    /// The load, when the case has one (its link point set from `[link]`).
+    pub load: Option<LoadConfig>,
+    /// The link between person and load, when given.
+    pub link: Option<ResolvedLink>,
+    /// The defaults applied to fields the file left out.
+    pub defaults: Defaults,
 }
 
 /// `[run]`, resolved.
@@ -53,6 +56,12 @@ pub struct RunSettings {
     pub dt: f64,
     /// Output folder.
     pub output: PathBuf,
+    /// Integrator of the dynamic models.
+    pub integrator: Integrator,
+    /// Coupling scheme of person, link and load.
+    pub coupling: CouplingScheme,
+    /// Largest number of output steps accepted.
+    pub max_steps: u64,
 }
 
 impl RunSettings {
@@ -102,6 +111,8 @@ pub enum MotionSpec {
         degrees: bool,
         /// Its angle sequence.
         sequence: AngleSequence,
+        /// Column order when the file has no header row.
+        columns: Option<Vec<String>>,
     },
     /// Sums of sines.
     Sines(Vec<SineSpec>),
@@ -118,43 +129,8 @@ pub enum MotionSpec {
     },
     /// A generated seaway.
     Generate(GenerateSpec),
-}
-
-/// The person model of a case.
-#[derive(Clone, Debug)]
-pub struct PersonSpec {
-    /// Which model and its own parameters.
-    pub model: PersonModel,
-    /// Stance polygon (MO from A), when given.
-    pub footprint: Option<Footprint>,
-    /// MII thresholds.
-    pub thresholds: Thresholds,
-    /// A constant external force, when given.
-    pub external_force: Option<ExternalForce>,
-}
-
-/// The person models.
-#[derive(Clone, Debug)]
-pub enum PersonModel {
-    /// The quasi-static Graham block.
-    Graham(GrahamBlock),
-    /// The spatial inverted pendulum: the block's mass properties and the
-    /// pendulum's own `[stability]` fields, resolved by the pendulum model.
-    Pendulum {
-        /// Mass properties (inertia in LO, CG in LO).
-        block: GrahamBlock,
-        /// The raw stability table for the pendulum-specific fields.
-        raw: Box<RawStability>,
-    },
-}
-
-impl PersonModel {
-    /// The mass properties.
-    pub fn block(&self) -> &GrahamBlock {
-        match self {
-            Self::Graham(b) | Self::Pendulum { block: b, .. } => b,
-        }
-    }
+    /// A still ship.
+    Still,
 }
 
 /// `[events]`, resolved.
@@ -173,47 +149,27 @@ impl Default for EventSettings {
 impl Case {
     /// Read and resolve a case file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = read_input(path)?;
         Self::from_str(&text, path)
     }
 
     /// Resolve case text; `path` names it in messages and anchors relative paths.
     pub fn from_str(text: &str, path: &Path) -> Result<Self> {
-        let raw: RawCase = toml::from_str(text).map_err(|e| config(path, e.to_string()))?;
+        let raw: RawCase = toml::from_str(text).map_err(|e| config(path, explain_toml_error(&e)))?;
         resolve(raw, path)
+    }
+
+    /// What a fall of the person does (`stability.on_fall`; default stop).
+    pub fn fall_action(&self) -> FallAction {
+        self.person
+            .as_ref()
+            .and_then(|p| p.on_fall)
+            .unwrap_or(FallAction::Stop)
     }
 }
 
 fn config(path: &Path, message: impl Into<String>) -> Error {
-    Error::Config {
-        path: path.to_owned(),
-        message: message.into(),
-    }
-}
-
-fn finite_positive(path: &Path, field: &str, v: f64, unit: &str) -> Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(config(
-            path,
-            format!("{field} = {v}: expected a positive finite value in {unit}"),
-        ))
-    }
-}
-
-fn finite(path: &Path, field: &str, v: &[f64]) -> Result<()> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(config(
-            path,
-            format!("{field}: expected finite numbers, got {v:?}"),
-        ))
-    }
+    Error::config(path, message)
 }
 
 /// Validate a raw case.
@@ -230,11 +186,60 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
     if let Some(s) = raw.run.start {
         finite(path, "run.start", &[s])?;
     }
+    let mut defaults = Defaults::default();
+    let max_steps = raw
+        .limits
+        .as_ref()
+        .and_then(|l| l.max_steps)
+        .unwrap_or(DEFAULT_MAX_STEPS);
+    let steps = duration / dt;
+    if steps > max_steps as f64 {
+        return Err(config(
+            path,
+            format!(
+                "run.duration / run.dt = {steps:.3e} output steps, more than the limit of {max_steps} \
+                 ([limits] max_steps): about {:.1e} GB of timeseries.csv and {:.0} s at 1 us a \
+                 step; raise [limits] max_steps to run it anyway",
+                steps * 200.0 / 1e9,
+                steps * 1e-6
+            ),
+        ));
+    }
+    let output = match raw.run.output {
+        Some(o) => PathBuf::from(o),
+        None => {
+            defaults.note("run.output", "out/run");
+            PathBuf::from("out/run")
+        }
+    };
+    let integrator = match raw.run.integrator.as_deref() {
+        None | Some("rk4") => Integrator::Rk4,
+        Some("dopri5") => Integrator::Dopri5(Dopri5Control::default()),
+        Some(other) => {
+            return Err(config(
+                path,
+                format!("run.integrator = {other:?}: expected \"rk4\" or \"dopri5\""),
+            ));
+        }
+    };
+    let coupling = match raw.run.coupling.as_deref() {
+        None | Some("stage") => CouplingScheme::StageForce,
+        Some("held") => CouplingScheme::HeldForce,
+        Some(other) => {
+            return Err(config(
+                path,
+                format!("run.coupling = {other:?}: expected \"stage\" or \"held\""),
+            ));
+        }
+    };
     let run = RunSettings {
         start: raw.run.start,
         duration,
         dt,
-        output: PathBuf::from(raw.run.output.unwrap_or_else(|| "out/run".into())),
+        output,
+        integrator,
+        coupling,
+        max_steps,
     };
     let motion = resolve_motion(&raw.motion, path, base)?;
     let station = match &raw.station {
@@ -254,7 +259,7 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
         }
     };
     let person = match &raw.stability {
-        Some(s) => Some(resolve_person(s, path, "stability")?),
+        Some(s) => Some(resolve_person(s, path, "stability", &mut defaults)?),
         None => None,
     };
     if person.is_none() && raw.load.is_none() {
@@ -278,6 +283,25 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
         },
         None => EventSettings::default(),
     };
+    let link = raw
+        .link
+        .as_ref()
+        .map(|l| link_config(l, path, "link", &mut defaults))
+        .transpose()?;
+    let mut load = raw
+        .load
+        .as_ref()
+        .map(|l| load_config(l, path, "load", &mut defaults))
+        .transpose()?;
+    if let (Some(l), Some(ld)) = (&link, load.as_mut()) {
+        attach_load(ld, l.load_point);
+    }
+    if link.is_some() && !(person.is_some() && load.is_some()) {
+        return Err(config(
+            path,
+            "[link] joins a person and a load: the case needs both [stability] and [load]",
+        ));
+    }
     Ok(Case {
         path: path.to_owned(),
         run,
@@ -285,8 +309,9 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
         station,
         person,
         events,
-        load: raw.load,
-        link: raw.link,
+        load,
+        link,
+        defaults,
     })
 }
 
@@ -305,27 +330,38 @@ fn resolve_motion(m: &RawMotion, path: &Path, base: &Path) -> Result<MotionSpec>
         m.sines.is_some(),
         m.sweep.is_some(),
         m.generate.is_some(),
+        m.still.is_some(),
     ];
     match given.iter().filter(|g| **g).count() {
         1 => {}
         0 => {
             return Err(config(
                 path,
-                "[motion]: expected one of file, sines, sweep, generate",
+                "[motion]: expected one of file, sines, sweep, generate, still",
             ));
         }
         _ => {
             return Err(config(
                 path,
-                "[motion]: give only one of file, sines, sweep, generate",
+                "[motion]: give only one of file, sines, sweep, generate, still",
             ));
         }
     }
-    if m.file.is_none() && (m.angles.is_some() || m.units.is_some()) {
+    if m.file.is_none() && (m.angles.is_some() || m.units.is_some() || m.columns.is_some()) {
         return Err(config(
             path,
-            "motion.angles and motion.units apply only to motion.file",
+            "motion.angles, motion.units and motion.columns apply only to motion.file",
         ));
+    }
+    match m.still {
+        Some(true) => return Ok(MotionSpec::Still),
+        Some(false) => {
+            return Err(config(
+                path,
+                "motion.still = false: give the motion instead (file, sines, sweep or generate)",
+            ));
+        }
+        None => {}
     }
     if let Some(f) = &m.file {
         let sequence = match m.angles.as_deref().unwrap_or("xyz") {
@@ -352,6 +388,7 @@ fn resolve_motion(m: &RawMotion, path: &Path, base: &Path) -> Result<MotionSpec>
             path: base.join(f),
             degrees,
             sequence,
+            columns: m.columns.clone(),
         });
     }
     if let Some(sines) = &m.sines {
@@ -420,101 +457,4 @@ fn resolve_motion(m: &RawMotion, path: &Path, base: &Path) -> Result<MotionSpec>
         speed_kn: g.speed_kn,
         seed: g.seed.unwrap_or(1),
     }))
-}
-
-/// Resolve a `[stability]` table (also used by the study's `[[persons]]`);
-/// `field` prefixes names in messages.
-pub fn resolve_person(s: &RawStability, path: &Path, field: &str) -> Result<PersonSpec> {
-    let err = |e: Error| config(path, e.to_string());
-    let mass = s.mass.unwrap_or(78.0);
-    let inertia = match &s.inertia {
-        None => Matrix3::from_diagonal(&Vector3::new(47.2, 47.2, 1.0)),
-        Some(RawInertia::Diagonal(d)) => Matrix3::from_diagonal(&Vector3::from(*d)),
-        Some(RawInertia::Full(m)) => Matrix3::from_fn(|i, j| m[i][j]),
-    };
-    let cg = MoVec::from_array(s.cg.unwrap_or([0.0, 0.0, 0.9]));
-    let gravity = s.gravity.unwrap_or(SEED_GRAVITY);
-    let block = GrahamBlock::new(mass, inertia, cg, gravity, field).map_err(err)?;
-    let pendulum_fields = [
-        ("joint", s.joint.is_some()),
-        ("joint_stiffness", s.joint_stiffness.is_some()),
-        ("joint_damping", s.joint_damping.is_some()),
-        ("controller_gains", s.controller_gains.is_some()),
-        ("joint_limits_deg", s.joint_limits_deg.is_some()),
-        ("torque_limits", s.torque_limits.is_some()),
-        ("initial_deg", s.initial_deg.is_some()),
-        ("initial_rate_deg", s.initial_rate_deg.is_some()),
-        ("locked", s.locked.is_some()),
-        ("fall_angle_deg", s.fall_angle_deg.is_some()),
-        ("on_fall", s.on_fall.is_some()),
-    ];
-    let model = match s.model.as_str() {
-        "graham" => {
-            if let Some((name, _)) = pendulum_fields.iter().find(|(_, given)| *given) {
-                return Err(config(
-                    path,
-                    format!("{field}.{name} applies only to model = \"pendulum\", not \"graham\""),
-                ));
-            }
-            PersonModel::Graham(block.clone())
-        }
-        "pendulum" => PersonModel::Pendulum {
-            block: block.clone(),
-            raw: Box::new(s.clone()),
-        },
-        other => {
-            return Err(config(
-                path,
-                format!(
-                    "{field}.model = {other:?}: unknown model; expected \"graham\" or \"pendulum\""
-                ),
-            ));
-        }
-    };
-    let footprint = match &s.footprint {
-        Some(v) => {
-            Some(Footprint::new(v).map_err(|e| config(path, format!("{field}.footprint: {e}")))?)
-        }
-        None => None,
-    };
-    let thresholds = resolve_thresholds(s, block.cg.z(), path, field)?;
-    let external_force = match &s.external_force {
-        Some(e) => {
-            finite(
-                path,
-                &format!("{field}.external_force"),
-                &[e.force, e.point].concat(),
-            )?;
-            Some(ExternalForce {
-                force: InVec::from_array(e.force),
-                point: MoVec::from_array(e.point),
-            })
-        }
-        None => None,
-    };
-    Ok(PersonSpec {
-        model,
-        footprint,
-        thresholds,
-        external_force,
-    })
-}
-
-fn resolve_thresholds(s: &RawStability, h: f64, path: &Path, field: &str) -> Result<Thresholds> {
-    // Graham's l/h presets turned into metres for the block's CG height.
-    let d = IndexScale::over_height(h.max(1e-3))
-        .and_then(|over| Thresholds::graham().rescaled(over, IndexScale::raw()))
-        .map_err(|e| config(path, format!("{field}.thresholds: {e}")))?;
-    let t = match &s.thresholds {
-        None => d,
-        Some(t) => Thresholds {
-            slide: t.slide.unwrap_or(d.slide),
-            tip_frontal: t.tip_frontal.unwrap_or(d.tip_frontal),
-            tip_sagittal: t.tip_sagittal.unwrap_or(d.tip_sagittal),
-            yaw: t.yaw.unwrap_or(d.yaw),
-        },
-    };
-    t.validate()
-        .map_err(|e| config(path, format!("{field}.thresholds: {e}")))?;
-    Ok(t)
 }

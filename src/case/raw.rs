@@ -1,9 +1,10 @@
 //! The case file as written (`mii run case.toml`): serde structs mirroring
-//! `DESIGN.md`, in the user's units (degrees where a name ends in `_deg`).
+//! the file (docs/formats.md, "Case file"), in the user's units (degrees where a name ends in `_deg`).
 //! Unknown fields are refused so a misspelt name is an error, not a silent
 //! default. [`super::resolve()`] turns this into a validated, SI-only
 //! [`super::Case`].
 
+use crate::spec::raw::{RawLink, RawLoad, RawStability};
 use serde::Deserialize;
 
 /// The whole case file.
@@ -22,10 +23,13 @@ pub struct RawCase {
     pub stability: Option<RawStability>,
     /// `[load]`: an optional load model.
     #[serde(default)]
-    pub load: Option<toml::Table>,
+    pub load: Option<RawLoad>,
     /// `[link]`: an optional link between person and load.
     #[serde(default)]
-    pub link: Option<toml::Table>,
+    pub link: Option<RawLink>,
+    /// `[limits]`: guards against runs that would not finish.
+    #[serde(default)]
+    pub limits: Option<RawCaseLimits>,
     /// `[events]`: event detection settings.
     #[serde(default)]
     pub events: Option<RawEvents>,
@@ -45,9 +49,27 @@ pub struct RawRun {
     /// Start time, s (default 0, or the first sample of a motion file).
     #[serde(default)]
     pub start: Option<f64>,
+    /// Integrator of the dynamic models: `rk4` (default, fixed step `dt`)
+    /// or `dopri5` (adaptive, landing on every output time).
+    #[serde(default)]
+    pub integrator: Option<String>,
+    /// Coupling of person, link and load: `stage` (default: the link force
+    /// re-evaluated in every integrator stage) or `held` (computed once per
+    /// step and held, as a co-simulation exchanging once per step).
+    #[serde(default)]
+    pub coupling: Option<String>,
 }
 
-/// `[motion]`: exactly one of `file`, `sines`, `sweep`, `generate`.
+/// `[limits]` of a case.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCaseLimits {
+    /// Refuse runs of more output steps than this (default 10 000 000).
+    #[serde(default)]
+    pub max_steps: Option<u64>,
+}
+
+/// `[motion]`: exactly one of `file`, `sines`, `sweep`, `generate`, `still`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawMotion {
@@ -69,6 +91,14 @@ pub struct RawMotion {
     /// A generated seaway.
     #[serde(default)]
     pub generate: Option<RawGenerate>,
+    /// `still = true`: the ship does not move (a still deck).
+    #[serde(default)]
+    pub still: Option<bool>,
+    /// Column order of a motion file without a header row (the source
+    /// report's `motion.inp` layout), e.g. `["t", "x", "y", "z", "roll",
+    /// "pitch", "yaw"]`.
+    #[serde(default)]
+    pub columns: Option<Vec<String>>,
 }
 
 /// One sine component: `q = amplitude sin(omega t + phase)`.
@@ -127,118 +157,6 @@ pub struct RawStation {
     /// Model axes turned from SH about K, deg.
     #[serde(default)]
     pub beta_deg: f64,
-}
-
-/// `[stability]`: the person model. Pendulum-only fields are refused for the
-/// Graham block when resolving.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawStability {
-    /// `graham` or `pendulum`.
-    pub model: String,
-    /// kg (default 78, the seed's Table 1).
-    #[serde(default)]
-    pub mass: Option<f64>,
-    /// Inertia about the CG, MO (LO for the pendulum) axes, kg m^2: a 3x3
-    /// matrix or its diagonal (default diag(47.2, 47.2, 1)).
-    #[serde(default)]
-    pub inertia: Option<RawInertia>,
-    /// CG from A, MO (LO for the pendulum), m (default (0, 0, 0.9)).
-    #[serde(default)]
-    pub cg: Option<[f64; 3]>,
-    /// m/s^2 (default 9.81, the seed's value).
-    #[serde(default)]
-    pub gravity: Option<f64>,
-    /// Stance polygon, `[x, y]` vertices in MO from A, m.
-    #[serde(default)]
-    pub footprint: Option<Vec<[f64; 2]>>,
-    /// MII thresholds (defaults: Graham's, scaled by the CG height).
-    #[serde(default)]
-    pub thresholds: Option<RawThresholds>,
-    /// A constant external force on the person.
-    #[serde(default)]
-    pub external_force: Option<RawExternalForce>,
-    /// Pendulum: `ideal` (default) or `seed`.
-    #[serde(default)]
-    pub joint: Option<String>,
-    /// Pendulum: passive joint stiffness about x and y, N m/rad.
-    #[serde(default)]
-    pub joint_stiffness: Option<[f64; 2]>,
-    /// Pendulum: passive joint damping about x and y, N m s/rad.
-    #[serde(default)]
-    pub joint_damping: Option<[f64; 2]>,
-    /// Pendulum: ankle controller gains on the total angle.
-    #[serde(default)]
-    pub controller_gains: Option<RawGains>,
-    /// Pendulum: joint range, `[[min, max], [min, max]]`, deg.
-    #[serde(default)]
-    pub joint_limits_deg: Option<[[f64; 2]; 2]>,
-    /// Pendulum: ankle torque limits, N m.
-    #[serde(default)]
-    pub torque_limits: Option<[f64; 2]>,
-    /// Pendulum: initial joint angles, deg.
-    #[serde(default)]
-    pub initial_deg: Option<[f64; 2]>,
-    /// Pendulum: initial joint rates, deg/s.
-    #[serde(default)]
-    pub initial_rate_deg: Option<[f64; 2]>,
-    /// Pendulum: lock flags per joint axis.
-    #[serde(default)]
-    pub locked: Option<[bool; 2]>,
-    /// Pendulum: inclination beyond which the person has fallen, deg.
-    #[serde(default)]
-    pub fall_angle_deg: Option<f64>,
-    /// Pendulum: `stop` (default) or `continue` after a fall.
-    #[serde(default)]
-    pub on_fall: Option<String>,
-}
-
-/// An inertia tensor as a full matrix or its diagonal.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
-pub enum RawInertia {
-    /// Full 3x3, row by row.
-    Full([[f64; 3]; 3]),
-    /// Principal moments.
-    Diagonal([f64; 3]),
-}
-
-/// `thresholds = { slide, tip_frontal, tip_sagittal, yaw }`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawThresholds {
-    /// Friction coefficient (dimensionless).
-    #[serde(default)]
-    pub slide: Option<f64>,
-    /// Half stance width, m (limit of |Mx|/Fz).
-    #[serde(default)]
-    pub tip_frontal: Option<f64>,
-    /// Half stance length, m (limit of |My|/Fz).
-    #[serde(default)]
-    pub tip_sagittal: Option<f64>,
-    /// Stance radius times friction, m (limit of |Mz|/Fz).
-    #[serde(default)]
-    pub yaw: Option<f64>,
-}
-
-/// A constant external force.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawExternalForce {
-    /// Force, IN axes, N.
-    pub force: [f64; 3],
-    /// Point of application, MO (LO for the pendulum) from A, m.
-    pub point: [f64; 3],
-}
-
-/// Ankle controller gains per joint axis.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawGains {
-    /// Stiffness on the total angle, N m/rad.
-    pub ak: [f64; 2],
-    /// Damping on the total angle rate, N m s/rad.
-    pub ac: [f64; 2],
 }
 
 /// `[events]`.

@@ -1,5 +1,5 @@
 //! CRT3D: the two-body cart on the deck, derived from first principles
-//! (`MODELS.md`; the seed's eq. 76-79 `T_TOMO` is not a rotation matrix).
+//! (docs/models.md, section "Cart"; the seed's eq. 76-79 `T_TOMO` is not a rotation matrix).
 //!
 //! # Model
 //!

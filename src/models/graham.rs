@@ -4,7 +4,7 @@
 //! A rigid block of mass `m`, inertia `I` about its CG (MO axes) and CG at `r`
 //! from the station point A (MO), optionally loaded by an external force
 //! `F_ext` (IN components) applied at `c` (MO, from A). The deck's reaction on
-//! the block at A, in MO components (`MODELS.md`, derived from Newton and Euler
+//! the block at A, in MO components (docs/models.md, "Graham block"; derived from Newton and Euler
 //! about the CG):
 //!
 //! ```text

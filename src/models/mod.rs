@@ -1,10 +1,9 @@
 //! The postural-stability and load models of the seed report, derived as
-//! `MODELS.md` describes.
+//! docs/models.md describes (derivations, verification, the seed's equation defects).
 
 pub mod cart;
 pub mod coupled;
 pub mod graham;
-pub mod legacy;
 pub mod link;
 pub mod pendulum;
 pub mod slung;

@@ -1,5 +1,5 @@
 //! PSM3D: the spatial inverted pendulum (two joint DOFs, integrated in time),
-//! derived as `MODELS.md` does, not from the seed's printed equations.
+//! derived as docs/models.md ("Pendulum") does, not from the seed's printed equations.
 //!
 //! # Model
 //!
@@ -21,7 +21,7 @@
 //!         + (J q'' + J' q') x c + w_r x (w_r x c)        (am = S^T a_m, wm = S^T w_m)
 //! ```
 //!
-//! (`a_B` is `MODELS.md`'s CG acceleration with every term taken to LO;
+//! (`a_B` is the CG acceleration of docs/models.md with every term taken to LO;
 //! `S^T (u x S c) = (S^T u) x c`.)
 //!
 //! Dynamics: Newton `m a_B = Q F + F_ext - m g Z` gives the deck force

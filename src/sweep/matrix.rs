@@ -10,6 +10,7 @@
 //! adding a station or a heading does not change the records of the others,
 //! and `mii run` with `[motion] generate` reproduces a sweep case exactly.
 
+use crate::seaway::seed::{fmt_num, record_seed};
 use crate::study::Study;
 
 /// One (sea condition, heading, speed) of a study.
@@ -110,41 +111,6 @@ pub fn condition_id(study: &Study, c: &Condition) -> String {
     )
 }
 
-fn fmt_num(x: f64) -> String {
-    // Shortest round-trip form: 150 -> "150", 7.5 -> "7.5".
-    format!("{x}")
-}
-
-/// FNV-1a, 64 bit: a stable hash of text (independent of platform and Rust
-/// version, unlike `std`'s hasher).
-pub fn fnv1a(text: &str) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.as_bytes() {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
-/// SplitMix64 finaliser: spreads the bits of a hash.
-pub fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-/// The random-phase seed of record `k` (0-based) of a condition with the
-/// given keys, from the study's base seed.
-pub fn record_seed(base: u64, sea_label: &str, heading_deg: f64, speed_kn: f64, k: u32) -> u64 {
-    mix(base
-        ^ fnv1a(&format!(
-            "{sea_label}|{}|{}|{k}",
-            fmt_num(heading_deg),
-            fmt_num(speed_kn)
-        )))
-}
-
 /// The seed of record `k` of condition `c`.
 pub fn condition_seed(study: &Study, c: &Condition, k: u32) -> u64 {
     record_seed(
@@ -154,26 +120,4 @@ pub fn condition_seed(study: &Study, c: &Condition, k: u32) -> u64 {
         study.speeds_kn[c.speed],
         k,
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fnv1a_known_values() {
-        // Published FNV-1a 64 test vectors.
-        assert_eq!(fnv1a(""), 0xcbf2_9ce4_8422_2325);
-        assert_eq!(fnv1a("a"), 0xaf63_dc4c_8601_ec8c);
-        assert_eq!(fnv1a("foobar"), 0x8594_4171_f739_67e8);
-    }
-
-    #[test]
-    fn seeds_depend_on_keys_not_positions() {
-        let a = record_seed(1, "5", 150.0, 15.0, 0);
-        assert_eq!(a, record_seed(1, "5", 150.0, 15.0, 0));
-        assert_ne!(a, record_seed(1, "5", 165.0, 15.0, 0));
-        assert_ne!(a, record_seed(2, "5", 150.0, 15.0, 0));
-        assert_ne!(a, record_seed(1, "5", 150.0, 15.0, 1));
-    }
 }

@@ -10,6 +10,7 @@
 //! and the output is the same, byte for byte, for any number of threads.
 //! A failing case becomes a row with its reason; the sweep goes on.
 
+pub mod cost;
 pub mod matrix;
 pub mod output;
 pub mod spectral;
@@ -28,18 +29,6 @@ use shipmotion::response::EncounterGrid;
 use shipmotion::synthesis::{MotionBuffers, SynthesisWorkspace, Synthesizer};
 use spectral::{LinearStation, ShipMoments, point_statistics};
 
-/// The MII modes reported per case, in column order (`fall` only for the
-/// dynamic person models, in the time domain).
-pub const CASE_MODES: [Mode; 7] = [
-    Mode::Slide,
-    Mode::TipFrontal,
-    Mode::TipSagittal,
-    Mode::Yaw,
-    Mode::Footprint,
-    Mode::LiftOff,
-    Mode::Fall,
-];
-
 /// Encounter-frequency spacing of the spectral method's wave components,
 /// rad/s (fine enough that roll resonance peaks are resolved).
 pub const SPECTRAL_D_OMEGA_E: f64 = 0.004;
@@ -57,9 +46,9 @@ pub fn spectral_grid(study: &Study, speed: usize) -> Result<EncounterGrid> {
 /// MII rates of one case by one method (per minute).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MethodRates {
-    /// By mode, in [`CASE_MODES`] order (`None`: the mode does not apply,
+    /// By mode, in [`Mode::ALL`] order (`None`: the mode does not apply,
     /// e.g. footprint without a polygon).
-    pub by_mode: [Option<f64>; CASE_MODES.len()],
+    pub by_mode: [Option<f64>; Mode::ALL.len()],
     /// Total.
     pub total: f64,
     /// 95% interval of the total (time domain only).
@@ -136,7 +125,7 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         .iter()
         .map(|&(s, p)| {
             (
-                study.persons[p].spec.model.block().clone(),
+                study.persons[p].spec.model.block(),
                 study.stations[s].frame,
             )
         })
@@ -185,12 +174,15 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         {
             r.spectral = Some(graham_lfe_rates(&comps, &st.frame, person, g));
         } else if study.method.spectral() {
-            let lin = LinearStation::new(&batch, of_case[i]);
+            let mut lin = LinearStation::new(&batch, of_case[i]);
+            if let Some(e) = &person.external_force {
+                lin.add_external_force(e, &st.frame);
+            }
             let rm = lin.reaction_moments(&moments);
             let rates = spectral_rates(&rm, person.thresholds, fp);
             match rates {
                 Ok(rates) => {
-                    let by_mode = CASE_MODES.map(|m| rates.get(m));
+                    let by_mode = Mode::ALL.map(|m| rates.get(m));
                     r.spectral = Some(MethodRates {
                         by_mode,
                         total: rates.total_upper_bound,
@@ -248,19 +240,23 @@ fn time_method(
             batch_index: of_case[i],
             footprint: study.footprints[cases[i].footprint].polygon.as_ref(),
             thresholds: study.persons[cases[i].person].spec.thresholds,
+            external: study.persons[cases[i].person]
+                .spec
+                .external_force
+                .map(|e| (e, study.stations[cases[i].station].frame)),
         })
         .collect();
     let mut ws = SynthesisWorkspace::new();
     let mut buf = MotionBuffers::new();
     // Per case: counts by mode, total events, seconds simulated.
-    let mut counts = vec![([0u64; CASE_MODES.len()], 0u64, 0.0f64); cases.len()];
+    let mut counts = vec![([0u64; Mode::ALL.len()], 0u64, 0.0f64); cases.len()];
     let mut dcases: Option<Vec<Result<time::DynamicCase<'_>>>> = None;
     for k in 0..study.seeds {
         let seed = matrix::condition_seed(study, c, k);
         synth.motions_into(&comps, seed, &mut ws, &mut buf)?;
         let record: Vec<_> = (0..buf.len()).map(|i| buf.sample(i, synth.dt())).collect();
-        let add = |acc: &mut ([u64; CASE_MODES.len()], u64, f64), log: &EventLog| {
-            for (m, mode) in CASE_MODES.iter().enumerate() {
+        let add = |acc: &mut ([u64; Mode::ALL.len()], u64, f64), log: &EventLog| {
+            for (m, mode) in Mode::ALL.iter().enumerate() {
                 acc.0[m] += log.count(*mode);
             }
             acc.1 += log.total.len() as u64;
@@ -292,7 +288,7 @@ fn time_method(
                             k.person,
                             k.load,
                             span,
-                        )?,
+                        ),
                         footprint: study.footprints[k.footprint].polygon.as_ref(),
                         thresholds: study.persons[k.person].spec.thresholds,
                     })
@@ -334,7 +330,7 @@ fn time_method(
         let per = |n: u64| n as f64 / duration * 60.0;
         let has_fp = study.footprints[k.footprint].polygon.is_some();
         let is_dyn = study.is_dynamic(k.person, k.load);
-        let by_mode = std::array::from_fn(|m| match CASE_MODES[m] {
+        let by_mode = std::array::from_fn(|m| match Mode::ALL[m] {
             Mode::Footprint if !has_fp => None,
             Mode::Fall if !is_dyn => None,
             _ => Some(per(by[m])),
@@ -409,7 +405,7 @@ pub fn spectral_rates(
 }
 
 /// Spectral MII rates from Graham's force estimators per unit mass at the
-/// station (the published preset, REFERENCE.md): tipping in the frontal
+/// station (the published preset, docs/references.md): tipping in the frontal
 /// plane when `|LFE/VFE| > l/h`, sagittal when `|LoFE/VFE| > l/h`, sliding
 /// when `|LFE/VFE| > mu` (lateral, as published), lift-off when `VFE < 0`;
 /// `h` is the block's CG height and `l/h` the thresholds over it. Each
@@ -419,7 +415,7 @@ pub fn spectral_rates(
 pub fn graham_lfe_rates(
     comps: &shipmotion::response::SeawayComponents,
     station: &shipmotion::kinematics::StationFrame,
-    person: &crate::case::PersonSpec,
+    person: &crate::spec::person::PersonSpec,
     g: f64,
 ) -> MethodRates {
     let h = person.model.block().cg.z().max(1e-6);
@@ -611,4 +607,17 @@ pub fn run_blocks(
     outcome
 }
 
-pub use output::cli_sweep;
+
+/// Parse `--shard K/N` (1 <= K <= N).
+pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let bad = || Error::config("--shard", format!("{s:?}: expected K/N with 1 <= K <= N"));
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}

@@ -132,6 +132,40 @@ impl LinearStation {
         Self { map, mean }
     }
 
+    /// Add a constant external force `F_ext` (IN) at point `p` (MO from A)
+    /// of a station turned by `beta`: the reaction gains `-f`, `-p x f` with
+    /// `f = Rz(beta)^T R^T F_ext`. To first order in the ship's angles
+    /// `theta = (roll, pitch, yaw)`, `R^T F = F + F x theta`, so the mean
+    /// gains `-Rz^T F` (and its moment) and the fluctuation gains
+    /// `-Rz^T (F x theta)` (and its moment) on the ship vector's angle
+    /// entries `v[6..9]`.
+    pub fn add_external_force(
+        &mut self,
+        e: &crate::models::graham::ExternalForce,
+        frame: &shipmotion::kinematics::StationFrame,
+    ) {
+        let rz_t = frame.mo_to_sh.matrix().transpose();
+        let fin = *e.force.raw();
+        let p = *e.point.raw();
+        let f0 = rz_t * fin;
+        let m0 = p.cross(&f0);
+        for r in 0..3 {
+            self.mean[r] -= f0[r];
+            self.mean[3 + r] -= m0[r];
+        }
+        // d(F x theta)/d theta_k = F x e_k.
+        for k in 0..3 {
+            let mut ek = nalgebra::Vector3::zeros();
+            ek[k] = 1.0;
+            let df = rz_t * fin.cross(&ek);
+            let dm = p.cross(&df);
+            for r in 0..3 {
+                self.map[(r, 6 + k)] -= df[r];
+                self.map[(3 + r, 6 + k)] -= dm[r];
+            }
+        }
+    }
+
     /// The reaction's mean and spectral-moment matrices in a condition.
     pub fn reaction_moments(&self, m: &ShipMoments) -> ReactionMoments {
         let to6 = |s: &SMatrix<f64, 9, 9>| -> Matrix6<f64> { self.map * s * self.map.transpose() };
@@ -195,5 +229,43 @@ pub fn point_statistics(m: &ShipMoments, p: [f64; 3]) -> PointStatistics {
         lateral_acc_rms: rms(&row(1)),
         longitudinal_acc_rms: rms(&row(0)),
         vertical_acc_omega: if vz0 > 0.0 { (vz2 / vz0).sqrt() } else { 0.0 },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::graham::{ExternalForce, GrahamBlock};
+    use approx::assert_relative_eq;
+    use shipmotion::frames::{InVec, ShVec, rot_x, rot_y, rot_z};
+    use shipmotion::kinematics::StationFrame;
+
+    /// The linearised external force matches the exact `-Rz^T R^T F` (and
+    /// its moment) to second order in the ship's angles.
+    #[test]
+    fn external_force_linearisation_matches_the_exact_rotation() {
+        let frame = StationFrame::new(ShVec::new(-20.0, 3.0, 5.0), 0.5);
+        let batch = GrahamBatch::new(&[(GrahamBlock::default(), frame)]).unwrap();
+        let base = LinearStation::new(&batch, 0);
+        let mut lin = base.clone();
+        let e = ExternalForce {
+            force: InVec::new(30.0, -12.0, -50.0),
+            point: MoVec::new(0.3, 0.1, 1.0),
+        };
+        lin.add_external_force(&e, &frame);
+        for (scale, tol) in [(1e-3, 1e-4), (1e-4, 1e-6)] {
+            let theta = [0.7 * scale, -0.4 * scale, 0.9 * scale];
+            let r = rot_x(theta[0]) * rot_y(theta[1]) * rot_z(theta[2]);
+            let f = frame.mo_to_sh.matrix().transpose() * (r.transpose() * e.force.raw());
+            let m = e.point.raw().cross(&f);
+            for i in 0..6 {
+                let exact = if i < 3 { -f[i] } else { -m[i - 3] };
+                let mut linear = lin.mean[i] - base.mean[i];
+                for k in 0..3 {
+                    linear += (lin.map[(i, 6 + k)] - base.map[(i, 6 + k)]) * theta[k];
+                }
+                assert_relative_eq!(linear, exact, epsilon = tol * 60.0);
+            }
+        }
     }
 }

@@ -5,16 +5,16 @@
 //! the same record. (The RMS statistics the criteria see are the spectral
 //! ones, the expectation of the record's.)
 
-use crate::coupled_run::PersonEvents;
-use crate::error::{Error, Result};
+use crate::detect::PersonEvents;
+use crate::error::Result;
 use crate::models::coupled::{CoupledConfig, CoupledRun, Row, Sink};
-use crate::models::graham::GrahamBatch;
+use crate::models::graham::{ExternalForce, GrahamBatch};
 use crate::models::stepper::Event;
-use criteria::events::{EventConfig, EventDetector, EventLog, ModeSample, ModeSet};
+use criteria::events::EventLog;
 use criteria::footprint::Footprint;
-use criteria::indices::{IndexScale, Indices, Reaction};
+use criteria::indices::Reaction;
 use criteria::thresholds::Thresholds;
-use shipmotion::kinematics::{AngleSequence, ShipMotionSample, ShipState};
+use shipmotion::kinematics::{AngleSequence, ShipMotionSample, ShipState, StationFrame};
 use shipmotion::motion::MotionSource;
 
 /// One case of the condition as the time-domain loop sees it.
@@ -26,6 +26,9 @@ pub struct TimeCase<'a> {
     pub footprint: Option<&'a Footprint>,
     /// Its thresholds (raw index units).
     pub thresholds: Thresholds,
+    /// The person's constant external force (IN) at its point (MO from A),
+    /// and the station it acts at, when the person has one.
+    pub external: Option<(ExternalForce, StationFrame)>,
 }
 
 /// What one record gives one case.
@@ -44,14 +47,7 @@ pub fn run_record(
 ) -> Result<Vec<TimeOutcome>> {
     let mut detectors = cases
         .iter()
-        .map(|c| {
-            EventDetector::new(EventConfig {
-                thresholds: c.thresholds,
-                min_gap: 0.0,
-                total_modes: ModeSet::ALL,
-            })
-            .map_err(Error::from)
-        })
+        .map(|c| PersonEvents::new(c.thresholds, c.footprint, 0.0))
         .collect::<Result<Vec<_>>>()?;
     let mut reactions = vec![Reaction::default(); batch.len()];
     for s in record {
@@ -59,18 +55,34 @@ pub fn run_record(
         let shared = batch.shared(&ship);
         batch.evaluate_into(&shared, &mut reactions);
         for (c, det) in cases.iter().zip(detectors.iter_mut()) {
-            let ix = Indices::compute(&reactions[c.batch_index], IndexScale::raw(), c.footprint)
-                .map_err(|e| Error::NonFinite {
-                    quantity: e.to_string(),
-                    t: s.t,
-                })?;
-            det.push(s.t, &ModeSample::from_indices(&ix, false))?;
+            let mut r = reactions[c.batch_index];
+            if let Some((e, frame)) = &c.external {
+                add_external_force(&mut r, e, frame, &ship);
+            }
+            det.sample(s.t, &r)?;
         }
     }
     detectors
         .into_iter()
-        .map(|d| Ok(TimeOutcome { log: d.finish()? }))
+        .map(|d| Ok(TimeOutcome { log: d.finish()?.0 }))
         .collect()
+}
+
+/// Add a constant external force (IN, at a point fixed in MO) to a batch
+/// reaction: with `f = Q^T F_ext` (MO), the deck carries `-f` less and the
+/// moment at A changes by `-p x f` (the block's reaction, as
+/// [`crate::models::graham::GrahamBlock::reaction`] computes it directly).
+pub fn add_external_force(
+    r: &mut Reaction,
+    e: &ExternalForce,
+    frame: &StationFrame,
+    ship: &ShipState,
+) {
+    let f = frame
+        .mo_to_sh
+        .inverse_apply(&ship.rotation.inverse_apply(&e.force));
+    r.force = r.force - f;
+    r.moment = r.moment - e.point.cross(&f);
 }
 
 /// A dynamic case of the condition (a pendulum person, or a person with a
@@ -101,7 +113,7 @@ struct EventSink<'a> {
 impl Sink for EventSink<'_> {
     fn row(&mut self, r: &Row) -> Result<()> {
         if let Some(out) = &r.person {
-            self.events.row(r.t, &out.reaction)?;
+            self.events.sample(r.t, &out.reaction)?;
         }
         Ok(())
     }

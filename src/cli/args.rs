@@ -1,12 +1,7 @@
-//! The command-line front end shared by the `mii` and `mii-sweep` binaries:
-//! argument parsing (clap), progress on stderr, exit codes. Errors here are
-//! `anyhow` (this is the application edge); everything below is typed.
+//! The command-line arguments of `mii` and `mii-sweep` (clap).
 
-use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 /// `mii`: motion-induced interruptions of a ship's crew.
 #[derive(Debug, Parser)]
@@ -22,7 +17,7 @@ pub struct Cli {
 pub enum Command {
     /// One coupled run of a case file: timeseries.csv, events.csv, summary.json.
     Run(RunArgs),
-    /// Write a ship-motion file (DESIGN.md format) for one seaway condition.
+    /// Write a ship-motion file (docs/formats.md, "Motion file") for one seaway condition.
     Motion(MotionArgs),
     /// Print the STANAG 4194 / Bales sea-state table of an area.
     Seastates(SeastatesArgs),
@@ -41,7 +36,7 @@ pub struct ImportArgs {
     #[arg(long)]
     pub motion: Option<PathBuf>,
     /// Run duration, s.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 60.0)]
     pub duration: f64,
     /// The case file to write.
     #[arg(long)]
@@ -59,6 +54,10 @@ pub struct RunArgs {
     /// No progress or notices on stderr.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Replace the files an earlier run wrote in the output folder (any
+    /// other file there is left alone).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `mii motion`.
@@ -67,25 +66,25 @@ pub struct MotionArgs {
     /// The study file whose ship and sea are used (`builtin:default` or omitted: the built-in study).
     pub study: Option<PathBuf>,
     /// Sea state number of the study's area.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub sea_state: u32,
     /// Wave heading, deg (180 = head seas, 90 = beam seas from starboard).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub heading_deg: f64,
     /// Ship speed, kn.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed_kn: f64,
     /// Random-phase seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub seed: u64,
     /// Write the motion of this station's point instead of G.
     #[arg(long)]
     pub station: Option<String>,
     /// Record length, s (default: the study's record_s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Time step, s (default: the study's dt).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// The file to write.
     #[arg(long)]
@@ -117,7 +116,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
     /// Print the case count and estimated time and memory, run nothing.
     #[arg(long)]
@@ -128,7 +127,9 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-    /// Run even when the study exceeds its case limit.
+    /// Replace the files an earlier sweep wrote in the output folder (any
+    /// other file there is left alone), and run even when the study
+    /// exceeds its case limit.
     #[arg(long)]
     pub force: bool,
     /// Run only shard K of N (`K/N`, 1-based) of the case matrix.
@@ -136,70 +137,3 @@ pub struct SweepArgs {
     pub shard: Option<String>,
 }
 
-/// Dispatch a parsed `mii` command line.
-pub fn run(cli: Cli) -> Result<ExitCode> {
-    match cli.command {
-        Command::Run(a) => run_case(a),
-        Command::Motion(a) => motion(a),
-        Command::Seastates(a) => seastates(a),
-        Command::Sweep(a) => sweep(a),
-        Command::ImportPsm3d(a) => {
-            let text =
-                crate::legacy_case::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;
-            crate::output::write_atomic(&a.out, text.as_bytes())?;
-            Ok(ExitCode::SUCCESS)
-        }
-    }
-}
-
-/// A progress bar on stderr (hidden when quiet or not a terminal).
-pub fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(len);
-    pb.set_style(
-        ProgressStyle::with_template("{bar:40} {percent:>3}% elapsed {elapsed} left {eta} {msg}")
-            .expect("static template"),
-    );
-    pb
-}
-
-struct BarProgress(ProgressBar);
-
-impl crate::run::Progress for BarProgress {
-    fn update(&self, fraction: f64) {
-        self.0.set_position((fraction * 1000.0).round() as u64);
-    }
-}
-
-fn run_case(a: RunArgs) -> Result<ExitCode> {
-    let case = crate::case::Case::load(&a.case)?;
-    let pb = progress_bar(1000, a.quiet);
-    let outcome = crate::run::run_case(&case, a.out.as_deref(), &BarProgress(pb.clone()));
-    pb.finish_and_clear();
-    let outcome = outcome?;
-    if !a.quiet {
-        for n in &outcome.notices {
-            eprintln!("notice: {n}");
-        }
-        eprintln!("wrote {}", outcome.output.display());
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn motion(a: MotionArgs) -> Result<ExitCode> {
-    crate::seaway::write_motion_command(&a)?;
-    Ok(ExitCode::SUCCESS)
-}
-
-fn seastates(a: SeastatesArgs) -> Result<ExitCode> {
-    let text = crate::seaway::seastate_table(&a.area, a.json)?;
-    print!("{text}");
-    Ok(ExitCode::SUCCESS)
-}
-
-/// Run `mii-sweep`.
-pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
-    crate::sweep::cli_sweep(&a).context("sweep failed")
-}

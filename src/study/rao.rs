@@ -1,5 +1,6 @@
-//! The study's `[ship] rao` table forms: an RAO file
-//! (`{ file, format = "wamit4" | "csv" | "capytaine", length_scale, cg }`).
+//! The study's `[ship] rao`: the built-in frigate, an RAO file
+//! (`{ file, format = "wamit4" | "csv" | "capytaine", length_scale, cg }`)
+//! or the closed-form estimate from main particulars.
 
 use crate::error::{Error, Result};
 use shipmotion::rao::RaoSet;
@@ -9,10 +10,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 fn cfg(path: &Path, message: impl Into<String>) -> Error {
-    Error::Config {
-        path: path.to_owned(),
-        message: message.into(),
-    }
+    Error::config(path, message)
 }
 
 fn num(t: &toml::Table, key: &str, path: &Path) -> Result<Option<f64>> {
@@ -66,7 +64,7 @@ fn particulars(
     let mut sets = Vec::new();
     for v in speeds_kn {
         let opts = EstimateOptions {
-            speed: v * crate::case::KNOT,
+            speed: v * crate::spec::KNOT,
             ..EstimateOptions::default()
         };
         sets.push(Arc::new(
@@ -86,7 +84,7 @@ fn particulars(
 /// Resolve `{ file, format, ... }` or `{ particulars = { ... } }`. RAOs read from a file are the same for
 /// every speed (zero-speed panel-code results used at the encounter
 /// frequency).
-pub fn resolve_rao_table(
+fn resolve_rao_table(
     t: &toml::Table,
     speeds_kn: &[f64],
     path: &Path,
@@ -180,3 +178,36 @@ pub fn resolve_rao_table(
     let label = format!("{} ({format}, {})", file.display(), set.fidelity().label());
     Ok((vec![Arc::new(set)], label))
 }
+
+/// The study's `[ship] rao` value: `"builtin:frigate"`, a file table
+/// `{ file, format, length_scale }`, or `{ particulars = { ... } }`. Returns
+/// the RAO set per speed and a label for reports.
+pub fn resolve_rao(
+    value: &toml::Value,
+    speeds_kn: &[f64],
+    path: &Path,
+    base: &Path,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    match value {
+        toml::Value::String(s) if s == "builtin:frigate" => {
+            let set = RaoSet::builtin_frigate();
+            let label = format!("built-in generic frigate ({})", set.fidelity().label());
+            Ok((vec![Arc::new(set)], label))
+        }
+        toml::Value::String(s) => Err(cfg(
+            path,
+            format!(
+                "ship.rao = {s:?}: expected \"builtin:frigate\", {{ file = ..., format = ... }} or {{ particulars = {{ ... }} }}"
+            ),
+        )),
+        toml::Value::Table(t) => resolve_rao_table(t, speeds_kn, path, base),
+        other => Err(cfg(
+            path,
+            format!(
+                "ship.rao: expected a string or a table, got {}",
+                other.type_str()
+            ),
+        )),
+    }
+}
+

@@ -1,62 +1,23 @@
-//! Glue between a study and the `shipmotion` crate: the study's RAO source,
-//! the wave components of a condition, generated motion records (for
+//! Glue between a study and the `shipmotion` crate: the wave components of
+//! a condition, the motion record of G for a condition and seed (for
 //! `mii run` with `[motion] generate`, `mii motion` and the time-domain
-//! sweep), and the sea-state table of `mii seastates`.
+//! sweep), the random-phase seeds ([`seed`]), and the sea-state table of
+//! `mii seastates`.
 
-use crate::case::{Case, GenerateSpec};
-use crate::cli::MotionArgs;
+pub mod seed;
+
 use crate::error::{Error, Result};
-use crate::run::PreparedMotion;
 use crate::study::Study;
-use crate::sweep::matrix::record_seed;
+use seed::record_seed;
 use shipmotion::kinematics::{ShipMotionSample, ShipState};
-use shipmotion::motion::file::{AngleUnits, write_motion_file};
-use shipmotion::motion::tabulated::TabulatedMotion;
 use shipmotion::motion::{DerivativeOrigin, MotionRecord};
-use shipmotion::rao::RaoSet;
 use shipmotion::response::{SeawayComponents, SeawayCondition, WaveBand};
 use shipmotion::seastate::Area;
 use shipmotion::synthesis::Synthesizer;
 use std::path::Path;
-use std::sync::Arc;
 
 fn cfg(path: &Path, message: impl Into<String>) -> Error {
-    Error::Config {
-        path: path.to_owned(),
-        message: message.into(),
-    }
-}
-
-/// The study's `[ship] rao` value: `"builtin:frigate"`, a file table
-/// `{ file, format, length_scale }`, or `{ particulars = { ... } }`. Returns
-/// the RAO set per speed and a label for reports.
-pub fn resolve_rao(
-    value: &toml::Value,
-    speeds_kn: &[f64],
-    path: &Path,
-    base: &Path,
-) -> Result<(Vec<Arc<RaoSet>>, String)> {
-    match value {
-        toml::Value::String(s) if s == "builtin:frigate" => {
-            let set = RaoSet::builtin_frigate();
-            let label = format!("built-in generic frigate ({})", set.fidelity().label());
-            Ok((vec![Arc::new(set)], label))
-        }
-        toml::Value::String(s) => Err(cfg(
-            path,
-            format!(
-                "ship.rao = {s:?}: expected \"builtin:frigate\", {{ file = ..., format = ... }} or {{ particulars = {{ ... }} }}"
-            ),
-        )),
-        toml::Value::Table(t) => crate::seaway_rao::resolve_rao_table(t, speeds_kn, path, base),
-        other => Err(cfg(
-            path,
-            format!(
-                "ship.rao: expected a string or a table, got {}",
-                other.type_str()
-            ),
-        )),
-    }
+    Error::config(path, message)
 }
 
 /// The wave components of condition `(sea, heading, speed)` of a study on
@@ -137,7 +98,7 @@ pub fn single_condition(
     s.headings_deg = vec![heading_deg];
     s.headings = vec![heading_deg.to_radians()];
     s.speeds_kn = vec![speed_kn];
-    s.speeds = vec![speed_kn * crate::case::KNOT];
+    s.speeds = vec![speed_kn * crate::spec::KNOT];
     s.raos = vec![if v == usize::MAX {
         study.raos[0].clone()
     } else {
@@ -182,7 +143,8 @@ pub fn condition_record(
     Ok(synth.motion_record(&comps, seed)?)
 }
 
-fn load_study(spec: Option<&Path>) -> Result<Study> {
+/// The built-in default study (`None` or `builtin:default`) or a study file.
+pub fn load_study(spec: Option<&Path>) -> Result<Study> {
     match spec {
         None => Study::builtin_default(),
         Some(p) if p.as_os_str() == "builtin:default" => Study::builtin_default(),
@@ -190,41 +152,67 @@ fn load_study(spec: Option<&Path>) -> Result<Study> {
     }
 }
 
-/// `[motion] generate` of a case: a synthesized record through a tabulated
-/// (exact at the record's samples) source.
-pub fn generated_motion(g: &GenerateSpec, case: &Case) -> Result<PreparedMotion> {
-    let mut study = load_study(g.study.as_deref())?;
+/// A seaway record to generate: a study's condition and base seed.
+#[derive(Clone, Copy, Debug)]
+pub struct GenerateRequest<'a> {
+    /// The study file (`None`: the built-in default study).
+    pub study: Option<&'a Path>,
+    /// Sea-state number of the study's area.
+    pub sea_state: u32,
+    /// Wave heading, deg.
+    pub heading_deg: f64,
+    /// Ship speed, kn.
+    pub speed_kn: f64,
+    /// The study's base seed.
+    pub seed: u64,
+}
+
+/// A generated record of G and what the user should be told about it.
+#[derive(Clone, Debug)]
+pub struct GeneratedRecord {
+    /// The record.
+    pub record: MotionRecord,
+    /// Notices (a longer record than the sweep's; low-fidelity RAOs).
+    pub notices: Vec<String>,
+    /// A description for the run's summary.
+    pub description: String,
+}
+
+/// The record of G for a generated seaway covering at least `duration` s:
+/// the sweep's own record for that condition when it is long enough.
+pub fn generated_record(g: &GenerateRequest<'_>, duration: f64) -> Result<GeneratedRecord> {
+    let mut study = load_study(g.study)?;
     let mut notices = vec![];
     // A record of N = round(record_s / dt) samples covers 0 .. (N - 1) dt.
     let covered = ((study.record_s / study.dt).round() - 1.0) * study.dt;
-    if case.run.duration > covered + 1e-9 * covered {
+    if duration > covered + 1e-9 * covered {
         // Longer runs need longer records (same dt): a different record from
         // the sweep's, which the user is told.
-        study.record_s = case.run.duration + study.dt;
+        study.record_s = duration + study.dt;
         notices.push(format!(
-            "run.duration {} s is longer than the study's record ({covered} s): a longer record was \
-             synthesized, so this run does not reproduce the sweep's case (use run.duration <= {covered})",
-            case.run.duration
+            "run.duration {duration} s is longer than the study's record ({covered} s): a longer record was \
+             synthesized, so this run does not reproduce the sweep's case (use run.duration <= {covered})"
         ));
     }
     let record = condition_record(&study, g.sea_state, g.heading_deg, g.speed_kn, g.seed)?;
     if study.rao(0).fidelity().is_low_fidelity() {
         notices.push(format!("{}: low-fidelity RAO estimate", study.rao_label));
     }
-    Ok(PreparedMotion {
-        source: Box::new(TabulatedMotion::new(&record)?),
+    let description = format!(
+        "generated seaway: sea state {} of {}, heading {} deg, {} kn, base seed {} ({} samples at {} s, {})",
+        g.sea_state,
+        study.area_label,
+        g.heading_deg,
+        g.speed_kn,
+        g.seed,
+        record.samples.len(),
+        study.dt,
+        study.rao_label
+    );
+    Ok(GeneratedRecord {
+        record,
         notices,
-        description: format!(
-            "generated seaway: sea state {} of {}, heading {} deg, {} kn, base seed {} ({} samples at {} s, {})",
-            g.sea_state,
-            study.area_label,
-            g.heading_deg,
-            g.speed_kn,
-            g.seed,
-            record.samples.len(),
-            study.dt,
-            study.rao_label
-        ),
+        description,
     })
 }
 
@@ -251,29 +239,42 @@ pub fn record_at_point(record: &MotionRecord, p: shipmotion::frames::ShVec) -> M
     }
 }
 
-/// `mii motion`.
-pub fn write_motion_command(a: &MotionArgs) -> Result<()> {
-    let mut study = load_study(a.study.as_deref())?;
+/// What `mii motion` writes: a condition's record of G, or of a station's
+/// point.
+#[derive(Clone, Debug)]
+pub struct MotionRequest<'a> {
+    /// The condition and seed.
+    pub condition: GenerateRequest<'a>,
+    /// Write the motion of this station's point instead of G.
+    pub station: Option<&'a str>,
+    /// Record length, s (default: the study's `record_s`).
+    pub duration: Option<f64>,
+    /// Time step, s (default: the study's `dt`).
+    pub dt: Option<f64>,
+}
+
+/// The record `mii motion` writes.
+pub fn motion_record(a: &MotionRequest<'_>) -> Result<MotionRecord> {
+    let mut study = load_study(a.condition.study)?;
     if let Some(d) = a.duration {
         study.record_s = d;
     }
     if let Some(dt) = a.dt {
         study.dt = dt;
     }
-    let record = condition_record(&study, a.sea_state, a.heading_deg, a.speed_kn, a.seed)?;
-    let record = match &a.station {
+    crate::study::check_record(&study.label(), study.record_s, study.dt, "--duration", "--dt")?;
+    let c = &a.condition;
+    let record = condition_record(&study, c.sea_state, c.heading_deg, c.speed_kn, c.seed)?;
+    Ok(match a.station {
         None => record,
         Some(name) => {
             let st = study
                 .stations
                 .iter()
-                .find(|s| &s.name == name)
+                .find(|s| s.name == name)
                 .ok_or_else(|| {
                     cfg(
-                        study
-                            .path
-                            .as_deref()
-                            .unwrap_or(Path::new("builtin:default")),
+                        &study.label(),
                         format!(
                             "--station {name:?}: no such station (stations: {})",
                             study
@@ -287,9 +288,7 @@ pub fn write_motion_command(a: &MotionArgs) -> Result<()> {
                 })?;
             record_at_point(&record, st.frame.position)
         }
-    };
-    write_motion_file(&a.out, &record, AngleUnits::Rad)?;
-    Ok(())
+    })
 }
 
 /// The table of `mii seastates`.
@@ -310,7 +309,7 @@ pub fn seastate_table(area: &str, json: bool) -> Result<String> {
                 serde_json::json!({
                     "sea_state": r.label(),
                     "hs_min_m": r.hs_min_m, "hs_max_m": r.hs_max_m, "hs_mean_m": r.hs_mean_m,
-                    "wind_mean_kn": r.wind_mean_m_s.map(|w| w / crate::case::KNOT),
+                    "wind_mean_kn": r.wind_mean_m_s.map(|w| w / crate::spec::KNOT),
                     "probability": r.probability,
                     "probability_is_upper_bound": r.probability_is_upper_bound,
                     "tp_min_s": r.tp_min_s, "tp_max_s": r.tp_max_s, "tp_modal_s": r.tp_modal_s,
@@ -338,7 +337,7 @@ pub fn seastate_table(area: &str, json: bool) -> Result<String> {
             opt(r.hs_mean_m),
             opt(r
                 .wind_mean_m_s
-                .map(|w| (w / crate::case::KNOT * 10.0).round() / 10.0)),
+                .map(|w| (w / crate::spec::KNOT * 10.0).round() / 10.0)),
             format!(
                 "{}{}",
                 if r.probability_is_upper_bound {

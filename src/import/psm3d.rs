@@ -35,9 +35,13 @@
 //! 1                      output selection (screen, file)
 //! ```
 //!
-//! Numbers follow Fortran: `d`/`D` exponents (`1.d6`), `r*v` repeat counts,
-//! comma or blank separators; a record's values end at its first non-numeric
-//! token (the label); a record with too few values continues on the next line.
+//! The records are read by [`super::fortran`]: numbers follow Fortran
+//! (`d`/`D` exponents as in `1.d6`, `r*v` repeat counts, comma or blank
+//! separators); a record's values end at its first non-numeric token (the
+//! label); a record with too few values continues on the next line. The
+//! scan damage of the report's printed sample (`1 .`, `0.0.0.0.`,
+//! `6.44dO`) is repaired as described there, so the sample imports as
+//! printed.
 //!
 //! Interpretation choices, since the seed does not define them:
 //!
@@ -55,12 +59,13 @@
 //! * The fall inclination keeps the [`PendulumConfig`] default; the file has
 //!   none.
 
+use super::fortran::Records;
 use crate::error::{Error, Result};
 use crate::models::pendulum::{AnkleController, PendulumConfig};
 use nalgebra::Matrix3;
 use shipmotion::frames::{LoVec, ShVec};
 use shipmotion::kinematics::{AngleSequence, StationFrame};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// What a `psm3d.inp` holds, mapped to SI and to the model configuration.
 #[derive(Clone, Debug, PartialEq)]
@@ -111,8 +116,8 @@ pub fn parse_psm3d(text: &str, origin: &Path) -> Result<LegacyPsm3d> {
         row1[0], row1[1], row1[2], row1[1], row2[0], row2[1], row1[2], row2[1], row3[0],
     );
     let rab = r.numbers(3, "Rab(x,y,z), the CG from A (m)")?;
-    let stiffness = r.diagonal("jointStiffness(2,2)")?;
-    let damping = r.diagonal("jointDamping(2,2)")?;
+    let stiffness = diagonal(&mut r, "jointStiffness(2,2)")?;
+    let damping = diagonal(&mut r, "jointDamping(2,2)")?;
     let lim = r.numbers(4, "jointLimits(2,2) (deg)")?;
     let tl = r.numbers(4, "jointTorqueLimits(2,2) (N m)")?;
     let gains = r.numbers(4, "controllerGains(2,2)")?;
@@ -177,164 +182,21 @@ pub fn parse_psm3d(text: &str, origin: &Path) -> Result<LegacyPsm3d> {
     })
 }
 
-/// Record-by-record reader with line numbers for messages.
-struct Records<'a> {
-    lines: Vec<&'a str>,
-    next: usize,
-    last_line: usize,
-    origin: PathBuf,
-}
-
-/// Parse one Fortran list-directed token: `v` or `r*v`, with `d`/`D`
-/// exponents. `None` for a non-numeric token (a label).
-fn fortran_values(tok: &str) -> Option<Vec<f64>> {
-    let parse = |s: &str| -> Option<f64> {
-        let s = s.replace(['d', 'D'], "e");
-        if !s.starts_with(|c: char| c.is_ascii_digit() || c == '.' || c == '-' || c == '+') {
-            return None;
-        }
-        s.parse::<f64>().ok().filter(|v| v.is_finite())
-    };
-    if let Some((r, v)) = tok.split_once('*') {
-        let count: usize = r.parse().ok().filter(|c| *c > 0)?;
-        let value = parse(v)?;
-        return Some(vec![value; count]);
+/// A `(2,2)` stiffness/damping matrix `[xx xy yx yy]`: its diagonal; the
+/// coupling terms must be zero.
+fn diagonal(r: &mut Records<'_>, what: &str) -> Result<[f64; 2]> {
+    let v = r.numbers(4, what)?;
+    if v[1] != 0.0 || v[2] != 0.0 {
+        return Err(r.error(format!(
+            "{what} = [{} {} {} {}]: coupled (off-diagonal) joint terms are not modelled; \
+             expected 0 for the 2nd and 3rd values",
+            v[0], v[1], v[2], v[3]
+        )));
     }
-    parse(tok).map(|v| vec![v])
-}
-
-impl<'a> Records<'a> {
-    fn new(text: &'a str, origin: &Path) -> Self {
-        Self {
-            lines: text.lines().collect(),
-            next: 0,
-            last_line: 0,
-            origin: origin.to_path_buf(),
-        }
+    if v[0] < 0.0 || v[3] < 0.0 {
+        return Err(r.error(format!("{what}: expected non-negative values")));
     }
-
-    fn error(&self, message: String) -> Error {
-        Error::Config {
-            path: self.origin.clone(),
-            message: format!("line {}: {message}", self.last_line),
-        }
-    }
-
-    /// The next non-blank line.
-    fn line(&mut self, what: &str) -> Result<&'a str> {
-        while self.next < self.lines.len() {
-            let l = self.lines[self.next];
-            self.next += 1;
-            self.last_line = self.next;
-            if !l.trim().is_empty() {
-                return Ok(l);
-            }
-        }
-        self.last_line = self.lines.len();
-        Err(self.error(format!("the file ends before {what}")))
-    }
-
-    /// A `*** ... ***` header containing `keyword`.
-    fn section(&mut self, keyword: &str) -> Result<()> {
-        let l = self.line(&format!("the '*** {keyword} ***' section"))?;
-        let t = l.trim();
-        if t.starts_with("***") && t.to_ascii_lowercase().contains(keyword) {
-            Ok(())
-        } else {
-            Err(self.error(format!(
-                "expected the '*** {keyword} ... ***' section header, found '{t}'"
-            )))
-        }
-    }
-
-    /// `n` numbers, from this record and, if it has no label, the next ones.
-    fn numbers(&mut self, n: usize, what: &str) -> Result<Vec<f64>> {
-        let mut out = Vec::with_capacity(n);
-        loop {
-            let l = self.line(what)?;
-            let mut labelled = false;
-            for tok in l
-                .split(|c: char| c.is_whitespace() || c == ',')
-                .filter(|t| !t.is_empty())
-            {
-                if out.len() == n {
-                    break;
-                }
-                match fortran_values(tok) {
-                    Some(v) => out.extend(v),
-                    None => {
-                        labelled = true;
-                        break;
-                    }
-                }
-            }
-            if out.len() >= n {
-                out.truncate(n);
-                return Ok(out);
-            }
-            if labelled || l.trim().starts_with("***") {
-                return Err(self.error(format!(
-                    "expected {n} numbers for {what}, found {} before '{}'",
-                    out.len(),
-                    l.trim()
-                )));
-            }
-        }
-    }
-
-    fn integers(&mut self, n: usize, what: &str) -> Result<Vec<i64>> {
-        let v = self.numbers(n, what)?;
-        self.to_integers(&v, what)
-    }
-
-    /// Between 1 and `n` integers from one record.
-    fn integers_up_to(&mut self, n: usize, what: &str) -> Result<Vec<i64>> {
-        let l = self.line(what)?;
-        let mut v = Vec::new();
-        for tok in l
-            .split(|c: char| c.is_whitespace() || c == ',')
-            .filter(|t| !t.is_empty())
-        {
-            match fortran_values(tok) {
-                Some(x) if v.len() < n => v.extend(x),
-                _ => break,
-            }
-        }
-        v.truncate(n);
-        if v.is_empty() {
-            return Err(self.error(format!("expected at least one number for {what}")));
-        }
-        self.to_integers(&v, what)
-    }
-
-    fn to_integers(&self, v: &[f64], what: &str) -> Result<Vec<i64>> {
-        v.iter()
-            .map(|x| {
-                if x.fract() == 0.0 && x.abs() < 1e9 {
-                    Ok(*x as i64)
-                } else {
-                    Err(self.error(format!("{x} for {what}; expected an integer")))
-                }
-            })
-            .collect()
-    }
-
-    /// A `(2,2)` stiffness/damping matrix `[xx xy yx yy]`: its diagonal; the
-    /// coupling terms must be zero.
-    fn diagonal(&mut self, what: &str) -> Result<[f64; 2]> {
-        let v = self.numbers(4, what)?;
-        if v[1] != 0.0 || v[2] != 0.0 {
-            return Err(self.error(format!(
-                "{what} = [{} {} {} {}]: coupled (off-diagonal) joint terms are not modelled; \
-                 expected 0 for the 2nd and 3rd values",
-                v[0], v[1], v[2], v[3]
-            )));
-        }
-        if v[0] < 0.0 || v[3] < 0.0 {
-            return Err(self.error(format!("{what}: expected non-negative values")));
-        }
-        Ok([v[0], v[3]])
-    }
+    Ok([v[0], v[3]])
 }
 
 #[cfg(test)]
@@ -369,17 +231,6 @@ psm3d.inp test file (11/03/19) run title
 *** Output parameters ***
 1 output selection (screen,file)
 ";
-
-    #[test]
-    fn fortran_numbers() {
-        assert_eq!(fortran_values("1.d6"), Some(vec![1e6]));
-        assert_eq!(fortran_values("-1.D-2"), Some(vec![-0.01]));
-        assert_eq!(fortran_values("3*0."), Some(vec![0.0; 3]));
-        assert_eq!(fortran_values(".5"), Some(vec![0.5]));
-        assert_eq!(fortran_values("mass"), None);
-        assert_eq!(fortran_values("dof"), None);
-        assert_eq!(fortran_values("Rab(x,y,z)"), None);
-    }
 
     #[test]
     fn sample_imports() {
@@ -432,5 +283,18 @@ psm3d.inp test file (11/03/19) run title
         let split = SAMPLE.replace("-50. 2. 6.44d0 rAGsh", "-50. 2.\n6.44d0 rAGsh");
         let l = parse_psm3d(&split, Path::new("x.inp")).unwrap();
         assert_relative_eq!(l.pendulum.station.position.z(), 6.44);
+    }
+
+    /// Figure C.2 as the scan printed it: `1 .`, `0.0.0.0.`, `6.44dO`.
+    #[test]
+    fn the_printed_sample_imports() {
+        let printed = SAMPLE
+            .replace("\n1.\n", "\n1 .\n")
+            .replace("0. 0. 0. 0. joint", "0.0.0.0. joint")
+            .replace("6.44d0", "6.44dO");
+        assert!(printed.contains("6.44dO") && printed.contains("\n1 .\n"));
+        let a = parse_psm3d(&printed, Path::new("psm3d.inp")).unwrap();
+        let b = parse_psm3d(SAMPLE, Path::new("psm3d.inp")).unwrap();
+        assert_eq!(a, b);
     }
 }

@@ -1,0 +1,79 @@
+//! The command-line front end shared by the `mii` and `mii-sweep` binaries:
+//! argument parsing (clap, [`args`]), progress on stderr ([`progress`]),
+//! exit codes. Errors here are `anyhow` (this is the application edge);
+//! everything below is typed. The only module that knows clap, anyhow and
+//! indicatif.
+
+pub mod args;
+pub mod progress;
+pub mod sweep;
+
+pub use args::{
+    Cli, Command, ImportArgs, MotionArgs, RunArgs, SeastatesArgs, SweepArgs,
+};
+pub use sweep::sweep;
+
+use anyhow::Result;
+use std::process::ExitCode;
+
+/// Dispatch a parsed `mii` command line.
+pub fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Run(a) => run_case(a),
+        Command::Motion(a) => motion(a),
+        Command::Seastates(a) => seastates(a),
+        Command::Sweep(a) => sweep(a),
+        Command::ImportPsm3d(a) => {
+            let text = crate::import::case::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;
+            crate::outdir::write_atomic(&a.out, text.as_bytes())?;
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn run_case(a: RunArgs) -> Result<ExitCode> {
+    let case = crate::case::Case::load(&a.case)?;
+    let pb = progress::bar(1000, a.quiet);
+    let outcome = crate::run::run_case(
+        &case,
+        a.out.as_deref(),
+        a.force,
+        &progress::BarProgress(pb.clone()),
+    );
+    pb.finish_and_clear();
+    let outcome = outcome?;
+    if !a.quiet {
+        for n in &outcome.notices {
+            eprintln!("notice: {n}");
+        }
+        eprintln!("wrote {}", outcome.output.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn motion(a: MotionArgs) -> Result<ExitCode> {
+    let record = crate::seaway::motion_record(&crate::seaway::MotionRequest {
+        condition: crate::seaway::GenerateRequest {
+            study: a.study.as_deref(),
+            sea_state: a.sea_state,
+            heading_deg: a.heading_deg,
+            speed_kn: a.speed_kn,
+            seed: a.seed,
+        },
+        station: a.station.as_deref(),
+        duration: a.duration,
+        dt: a.dt,
+    })?;
+    shipmotion::motion::file::write_motion_file(
+        &a.out,
+        &record,
+        shipmotion::motion::file::AngleUnits::Rad,
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn seastates(a: SeastatesArgs) -> Result<ExitCode> {
+    let text = crate::seaway::seastate_table(&a.area, a.json)?;
+    print!("{text}");
+    Ok(ExitCode::SUCCESS)
+}

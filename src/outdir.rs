@@ -1,0 +1,383 @@
+//! Output folders: a command writes only inside its output folder, never
+//! deletes or replaces a file it did not write, and replaces its own
+//! earlier output atomically, file by file.
+//!
+//! # The rules
+//!
+//! * The folder may be missing (it is created) or empty.
+//! * A folder that holds anything is refused unless the caller says
+//!   `replace` (`--force`). Then only the files an earlier run of the
+//!   toolkit wrote there, as listed in its manifest
+//!   ([`MANIFEST`], `.mii-manifest.json`), are replaced; every other file is
+//!   left alone, and a new output that would overwrite a file the manifest
+//!   does not list is refused, naming it.
+//! * Files are written into a staging folder inside the output folder
+//!   (`.mii-staging-<pid>`). On [`OutputDir::commit`] the earlier outputs
+//!   are moved aside (`.mii-old-<pid>`), the new ones renamed into place,
+//!   the manifest replaced (write to a temporary name, then rename) and the
+//!   old ones removed. A failed run removes its staging folder (and the
+//!   output folder, when the run created it and it is empty again).
+//! * One run at a time: a lock file (`.mii-lock`, holding the process id)
+//!   refuses a second run into the same folder while the first is alive. A
+//!   lock, staging or old-output folder left by a killed run is removed
+//!   (it holds only this toolkit's files) and reported as a notice.
+
+use crate::error::{Error, Result};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The manifest of an output folder: the files (relative paths) the
+/// toolkit wrote there.
+pub const MANIFEST: &str = ".mii-manifest.json";
+/// The lock file of a folder being written.
+pub const LOCK: &str = ".mii-lock";
+const STAGING_PREFIX: &str = ".mii-staging-";
+const OLD_PREFIX: &str = ".mii-old-";
+
+fn io(path: &Path, source: std::io::Error) -> Error {
+    Error::io(path, source)
+}
+
+/// A folder being written: files go to a staging folder inside it until
+/// [`OutputDir::commit`].
+#[derive(Debug)]
+pub struct OutputDir {
+    target: PathBuf,
+    staging: PathBuf,
+    created_target: bool,
+    committed: bool,
+    /// What the user should be told (stale folders of killed runs removed).
+    pub notices: Vec<String>,
+}
+
+/// The manifest file's content.
+#[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
+struct Manifest {
+    /// What wrote the folder.
+    writer: String,
+    /// The files, relative to the folder, `/`-separated.
+    files: Vec<String>,
+}
+
+fn read_manifest(target: &Path) -> Result<Option<Manifest>> {
+    let p = target.join(MANIFEST);
+    match std::fs::read_to_string(&p) {
+        Ok(t) => serde_json::from_str(&t).map(Some).map_err(|e| {
+            Error::config(
+                &p,
+                format!("unreadable manifest of an earlier output ({e}): remove it by hand"),
+            )
+        }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(io(&p, e)),
+    }
+}
+
+/// Every file below `dir` (relative, `/`-separated), sorted.
+fn list_files(dir: &Path) -> Result<Vec<String>> {
+    let mut out = Vec::new();
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        let here = dir.join(&rel);
+        for e in std::fs::read_dir(&here).map_err(|e| io(&here, e))? {
+            let e = e.map_err(|e| io(&here, e))?;
+            let r = rel.join(e.file_name());
+            if e.file_type().map_err(|x| io(&e.path(), x))?.is_dir() {
+                stack.push(r);
+            } else {
+                out.push(r.to_string_lossy().replace('\\', "/"));
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+fn pid_alive(pid: u32) -> bool {
+    // Linux and most Unixes: a live process has /proc/<pid>; elsewhere,
+    // assume alive (the lock must then be removed by hand).
+    if Path::new("/proc/self").exists() {
+        Path::new(&format!("/proc/{pid}")).exists()
+    } else {
+        true
+    }
+}
+
+impl OutputDir {
+    /// Start writing the folder `target` (created with its parents when
+    /// missing). `replace`: an existing output of the toolkit may be
+    /// replaced (see the module's rules).
+    pub fn create(target: &Path, replace: bool) -> Result<Self> {
+        if target.exists() && !target.is_dir() {
+            return Err(Error::config(
+                target,
+                "output path exists and is not a folder: expected a folder (or a new name)",
+            ));
+        }
+        let created_target = !target.exists();
+        std::fs::create_dir_all(target).map_err(|e| io(target, e))?;
+        let mut notices = Vec::new();
+        let lock = target.join(LOCK);
+        take_lock(&lock, &mut notices)?;
+        let mut dir = Self {
+            target: target.to_owned(),
+            staging: target.join(format!("{STAGING_PREFIX}{}", std::process::id())),
+            created_target,
+            committed: false,
+            notices,
+        };
+        dir.clean_stale()?;
+        let existing: Vec<String> = list_files(target)?
+            .into_iter()
+            .filter(|f| f != LOCK)
+            .collect();
+        if !existing.is_empty() && !replace {
+            return Err(Error::config(
+                target,
+                format!(
+                    "output folder exists and is not empty ({} files, e.g. {}): choose a new \
+                     folder, or add --force to replace the files an earlier mii run wrote there \
+                     (any other file is left alone)",
+                    existing.len(),
+                    existing[0]
+                ),
+            ));
+        }
+        std::fs::create_dir(&dir.staging).map_err(|e| io(&dir.staging, e))?;
+        Ok(dir)
+    }
+
+    /// Removes staging and old-output folders of killed runs (named with
+    /// this toolkit's prefixes and holding only its files), with a notice.
+    fn clean_stale(&mut self) -> Result<()> {
+        for e in std::fs::read_dir(&self.target).map_err(|e| io(&self.target, e))? {
+            let e = e.map_err(|e| io(&self.target, e))?;
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with(STAGING_PREFIX) || name.starts_with(OLD_PREFIX) {
+                let p = e.path();
+                std::fs::remove_dir_all(&p).map_err(|x| io(&p, x))?;
+                self.notices.push(format!(
+                    "removed {} left by an interrupted run",
+                    p.display()
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Where to write files now (the staging folder).
+    pub fn path(&self) -> &Path {
+        &self.staging
+    }
+
+    /// The final folder.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// A file inside the folder being written.
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.staging.join(name)
+    }
+
+    /// Move the finished files into place, replacing the earlier output's
+    /// files (and only those), and write the manifest. `writer` names the
+    /// command for the manifest.
+    pub fn commit(mut self, writer: &str) -> Result<PathBuf> {
+        let new = list_files(&self.staging)?;
+        let old = read_manifest(&self.target)?.unwrap_or_default();
+        let old_set: std::collections::BTreeSet<&str> = old.files.iter().map(String::as_str).collect();
+        // Refuse to overwrite what the earlier run did not write.
+        for f in &new {
+            let p = self.target.join(f);
+            if p.exists() && !old_set.contains(f.as_str()) {
+                return Err(Error::config(
+                    &p,
+                    "exists and was not written by mii (not in the folder's .mii-manifest.json): \
+                     refusing to overwrite it; move it away or choose another output folder",
+                ));
+            }
+        }
+        // Earlier outputs aside, new ones in, manifest, old ones removed.
+        let aside = self
+            .target
+            .join(format!("{OLD_PREFIX}{}", std::process::id()));
+        for f in &old.files {
+            let from = self.target.join(f);
+            if from.exists() {
+                let to = aside.join(f);
+                if let Some(parent) = to.parent() {
+                    std::fs::create_dir_all(parent).map_err(|e| io(parent, e))?;
+                }
+                std::fs::rename(&from, &to).map_err(|e| io(&from, e))?;
+            }
+        }
+        for f in &new {
+            let to = self.target.join(f);
+            if let Some(parent) = to.parent() {
+                std::fs::create_dir_all(parent).map_err(|e| io(parent, e))?;
+            }
+            let from = self.staging.join(f);
+            std::fs::rename(&from, &to).map_err(|e| io(&to, e))?;
+        }
+        let manifest = Manifest {
+            writer: format!("{writer} {}", env!("CARGO_PKG_VERSION")),
+            files: new,
+        };
+        let text = serde_json::to_string_pretty(&manifest)
+            .map_err(|e| Error::Internal(format!("manifest: {e}")))?;
+        reports::write_bytes_atomic(&self.target.join(MANIFEST), (text + "\n").as_bytes())?;
+        if aside.exists() {
+            std::fs::remove_dir_all(&aside).map_err(|e| io(&aside, e))?;
+        }
+        // Empty folders left by the earlier output's files (e.g. plots/).
+        for f in &old.files {
+            let mut p = self.target.join(f);
+            while p.pop() && p != self.target {
+                if std::fs::remove_dir(&p).is_err() {
+                    break;
+                }
+            }
+        }
+        std::fs::remove_dir_all(&self.staging).map_err(|e| io(&self.staging, e))?;
+        self.committed = true;
+        let _ = std::fs::remove_file(self.target.join(LOCK));
+        Ok(self.target.clone())
+    }
+}
+
+impl Drop for OutputDir {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.staging);
+            let _ = std::fs::remove_file(self.target.join(LOCK));
+            if self.created_target {
+                // Only when empty again: never a folder holding anything.
+                let _ = std::fs::remove_dir(&self.target);
+            }
+        }
+    }
+}
+
+/// Take the folder's lock: refuse while another live run holds it; take
+/// over (with a notice) a lock whose process is gone.
+fn take_lock(lock: &Path, notices: &mut Vec<String>) -> Result<()> {
+    for _ in 0..2 {
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(lock)
+        {
+            Ok(mut f) => {
+                writeln!(f, "{}", std::process::id()).map_err(|e| io(lock, e))?;
+                return Ok(());
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                let holder = std::fs::read_to_string(lock)
+                    .ok()
+                    .and_then(|t| t.trim().parse::<u32>().ok());
+                match holder {
+                    Some(pid) if pid_alive(pid) && pid != std::process::id() => {
+                        return Err(Error::config(
+                            lock.parent().unwrap_or(lock),
+                            format!(
+                                "another mii run (process {pid}) is writing this folder: wait \
+                                 for it to finish or choose another output folder"
+                            ),
+                        ));
+                    }
+                    _ => {
+                        std::fs::remove_file(lock).map_err(|e| io(lock, e))?;
+                        notices.push(format!(
+                            "removed the lock {} of a run that is no longer alive",
+                            lock.display()
+                        ));
+                    }
+                }
+            }
+            Err(e) => return Err(io(lock, e)),
+        }
+    }
+    Err(Error::config(
+        lock,
+        "could not take the output folder's lock",
+    ))
+}
+
+/// A CSV file written row by row with a fixed header; every value must be
+/// finite (a NaN or infinity is an error naming the column and time).
+pub struct CsvStream {
+    path: PathBuf,
+    out: BufWriter<File>,
+    columns: Vec<String>,
+    line: String,
+}
+
+impl CsvStream {
+    /// Create the file and write its header.
+    pub fn create(path: &Path, columns: Vec<String>) -> Result<Self> {
+        let f = File::create(path).map_err(|e| io(path, e))?;
+        let mut out = BufWriter::with_capacity(1 << 16, f);
+        writeln!(out, "{}", columns.join(",")).map_err(|e| io(path, e))?;
+        Ok(Self {
+            path: path.to_owned(),
+            out,
+            columns,
+            line: String::with_capacity(256),
+        })
+    }
+
+    /// The header.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Append one row of numbers (as many as columns).
+    pub fn row(&mut self, values: &[f64]) -> Result<()> {
+        use std::fmt::Write as _;
+        debug_assert_eq!(values.len(), self.columns.len());
+        self.line.clear();
+        for (i, v) in values.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(Error::NonFinite {
+                    quantity: format!("{} in {}", self.columns[i], self.path.display()),
+                    t: values[0],
+                });
+            }
+            if i > 0 {
+                self.line.push(',');
+            }
+            let _ = write!(self.line, "{v}");
+        }
+        self.line.push('\n');
+        self.out
+            .write_all(self.line.as_bytes())
+            .map_err(|e| io(&self.path, e))
+    }
+
+    /// Append one row of already formatted fields.
+    pub fn text_row(&mut self, fields: &[String]) -> Result<()> {
+        writeln!(self.out, "{}", fields.join(",")).map_err(|e| io(&self.path, e))
+    }
+
+    /// Flush and close.
+    pub fn finish(mut self) -> Result<()> {
+        self.out.flush().map_err(|e| io(&self.path, e))
+    }
+}
+
+/// Write `value` as pretty JSON to `path`.
+pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Error::Config {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    std::fs::write(path, text + "\n").map_err(|e| io(path, e))
+}
+
+/// Write `bytes` to `path` atomically (temporary name in the same folder,
+/// then rename; nothing is left behind on error).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    Ok(reports::write_bytes_atomic(path, bytes)?)
+}

@@ -1,0 +1,105 @@
+//! The estimated cost (wall-clock time, peak memory) of running a study,
+//! from constants measured on the reference machine: what `--dry-run`
+//! prints and what the case-count guard quotes.
+
+use super::matrix;
+use crate::study::Study;
+
+/// Cost constants of [`estimate`], measured on the reference machine (2
+/// cores, release build; `docs/performance.md`, "Memory" and the
+/// `sweep_*` benches).
+pub mod constants {
+    /// Spectral method, per condition on one thread: wave components and
+    /// ship moments, s.
+    pub const SPECTRAL_CONDITION_S: f64 = 4.5e-4;
+    /// Spectral method, per case on one thread: reaction moments, rates,
+    /// criteria, s.
+    pub const SPECTRAL_CASE_S: f64 = 5.3e-5;
+    /// Time domain, per condition and record on one thread: components,
+    /// synthesis, samples, s.
+    pub const TIME_RECORD_S: f64 = 0.0035;
+    /// Time domain, per Graham case and record sample on one thread, s
+    /// (`sweep_time_parts/whole_condition_1t`: 19.4-21.5 ms for 20 cases
+    /// of 18 000 samples).
+    pub const TIME_CASE_SAMPLE_S: f64 = 5.0e-8;
+    /// Time domain, per dynamic case (pendulum person) and RK4 step with
+    /// the ship states and the station transfer (`pendulum_step` bench), s.
+    pub const DYNAMIC_STEP_S: f64 = 1.1e-6;
+    /// The same with a slung load and its link, s.
+    pub const DYNAMIC_LOAD_STEP_S: f64 = 3.3e-6;
+    /// Per case, outside the pool's parallel work: CSV row, operability
+    /// fold, Parquet conversion, s.
+    pub const OUTPUT_CASE_S: f64 = 0.9e-5;
+    /// One polar plot (PNG and SVG), drawing, on one thread, s.
+    pub const POLAR_DRAW_S: f64 = 3.2e-3;
+    /// One polar plot, writing its two files (each synced), s: this part
+    /// hardly gains from a second thread.
+    pub const POLAR_WRITE_S: f64 = 1.2e-3;
+    /// Peak resident memory of a spectral sweep, set by the Parquet
+    /// conversion at the end and independent of the case count, MB.
+    pub const BASE_MB: f64 = 46.5;
+    /// Parquet row-group metadata kept until the file is finished, per
+    /// case, MB.
+    pub const PARQUET_MB_PER_CASE: f64 = 1.0e-5;
+    /// Time domain: record and synthesis buffers per sample and thread, MB.
+    pub const RECORD_MB_PER_SAMPLE: f64 = 3.8e-4;
+}
+
+/// The estimated cost of running a study.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// Wall-clock time, s.
+    pub seconds: f64,
+    /// Peak resident memory, MB.
+    pub memory_mb: f64,
+}
+
+/// Estimated wall-clock time and peak memory of `study` on `threads`
+/// threads, from the constants of [`cost`]: the engine's per-condition
+/// work spread over the threads, the per-case output work, the polars, and
+/// a memory peak that does not grow with the number of cases (a constant,
+/// the Parquet metadata, and the time domain's record buffers per thread).
+pub fn estimate(study: &Study, threads: usize) -> Estimate {
+    use constants::*;
+    let threads = threads.max(1) as f64;
+    let conditions = study.conditions_count() as f64;
+    let cases = matrix::cases_of(study);
+    let n_cases = cases.len() as f64;
+    let samples = (study.record_s / study.dt).round().max(1.0);
+    let seeds = f64::from(study.seeds);
+    let mut per_condition = 0.0;
+    if study.method.spectral() {
+        per_condition += SPECTRAL_CONDITION_S + SPECTRAL_CASE_S * n_cases;
+    }
+    if study.method.time() {
+        let steps = (study.record_s / study.dynamics_dt).round().max(1.0);
+        let per_record: f64 = cases
+            .iter()
+            .map(|k| {
+                if !study.is_dynamic(k.person, k.load) {
+                    TIME_CASE_SAMPLE_S * samples
+                } else if study.loads[k.load].load.is_some() {
+                    DYNAMIC_LOAD_STEP_S * steps
+                } else {
+                    DYNAMIC_STEP_S * steps
+                }
+            })
+            .sum();
+        per_condition += seeds * (TIME_RECORD_S + per_record);
+    }
+    let polars = if study.plots {
+        (study.stations.len() * (1 + study.criteria.criteria.len())) as f64
+    } else {
+        0.0
+    };
+    let total_cases = conditions * n_cases;
+    let seconds = conditions * per_condition / threads
+        + total_cases * OUTPUT_CASE_S
+        + polars * (POLAR_DRAW_S / threads + POLAR_WRITE_S);
+    let mut memory_mb = BASE_MB + PARQUET_MB_PER_CASE * total_cases;
+    if study.method.time() {
+        memory_mb += RECORD_MB_PER_SAMPLE * samples * threads;
+    }
+    Estimate { seconds, memory_mb }
+}
+

@@ -1,0 +1,113 @@
+//! `cases.csv` / `cases.parquet`: the schema and one row per case.
+
+use super::*;
+
+/// The schema of `cases.csv` / `cases.parquet`.
+pub fn case_schema() -> Result<TableSchema> {
+    use ColumnKind::*;
+    let mut cols = vec![
+        ColumnSpec::new("case_id", Str),
+        ColumnSpec::new("condition_id", Str),
+        ColumnSpec::new("sea_state", Str),
+        ColumnSpec::new("hs_m", F64),
+        ColumnSpec::new("tp_s", F64),
+        ColumnSpec::new("probability", F64),
+        ColumnSpec::new("heading_deg", F64),
+        ColumnSpec::new("speed_kn", F64),
+        ColumnSpec::new("station", Str),
+        ColumnSpec::new("person", Str),
+        ColumnSpec::new("footprint", Str),
+        ColumnSpec::new("load", Str),
+        ColumnSpec::new("method", Str),
+        ColumnSpec::new("seed", U64),
+    ];
+    for m in Mode::ALL {
+        cols.push(ColumnSpec::nullable(
+            format!("mii_per_min_{}", m.name()),
+            F64,
+        ));
+    }
+    cols.extend([
+        ColumnSpec::nullable("mii_per_min_total", F64),
+        ColumnSpec::nullable("spectral_mii_per_min_total", F64),
+        ColumnSpec::nullable("time_mii_per_min_total", F64),
+        ColumnSpec::nullable("time_mii_ci95_low", F64),
+        ColumnSpec::nullable("time_mii_ci95_high", F64),
+        ColumnSpec::nullable("time_mii_events", U64),
+        ColumnSpec::nullable("roll_rms_deg", F64),
+        ColumnSpec::nullable("pitch_rms_deg", F64),
+        ColumnSpec::nullable("vertical_acc_rms_m_s2", F64),
+        ColumnSpec::nullable("lateral_acc_rms_m_s2", F64),
+        ColumnSpec::nullable("longitudinal_acc_rms_m_s2", F64),
+        ColumnSpec::nullable("msi_percent", F64),
+        ColumnSpec::new("pass", Bool),
+        ColumnSpec::nullable("limiting_criterion", Str),
+        ColumnSpec::nullable("worst_ratio", F64),
+        ColumnSpec::new("rao_fidelity", Str),
+        ColumnSpec::nullable("error", Str),
+    ]);
+    Ok(TableSchema::new(cols)?)
+}
+
+pub(crate) fn opt(v: Option<f64>) -> Value<'static> {
+    v.map_or(Value::Null, Value::F64)
+}
+
+/// Write one case row.
+pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) -> Result<()> {
+    let c = matrix::condition(study, r.condition);
+    let k = r.key.expect("cases carry keys");
+    let sea = &study.conditions[c.sea];
+    let id = matrix::case_id(study, &c, &k);
+    let cid = matrix::condition_id(study, &c);
+    let seed = matrix::condition_seed(study, &c, 0);
+    let primary = r.primary();
+    let worst = r.evaluation.worst();
+    let failed = r.error.is_some();
+    let fidelity = study.rao(c.speed).fidelity().label();
+    let ok = |v: f64| if failed { Value::Null } else { Value::F64(v) };
+    let mut row: Vec<Value<'_>> = vec![
+        Value::Str(&id),
+        Value::Str(&cid),
+        Value::Str(&sea.label),
+        Value::F64(sea.hs),
+        Value::F64(sea.tp),
+        Value::F64(sea.probability),
+        Value::F64(study.headings_deg[c.heading]),
+        Value::F64(study.speeds_kn[c.speed]),
+        Value::Str(&study.stations[k.station].name),
+        Value::Str(&study.persons[k.person].name),
+        Value::Str(&study.footprints[k.footprint].name),
+        Value::Str(&study.loads[k.load].name),
+        Value::Str(study.method.name()),
+        Value::U64(seed),
+    ];
+    for m in 0..Mode::ALL.len() {
+        row.push(opt(primary.and_then(|p| p.by_mode[m])));
+    }
+    let ci = r.time.as_ref().and_then(|t| t.ci95);
+    row.extend([
+        opt(primary.map(|p| p.total)),
+        opt(r.spectral.as_ref().map(|s| s.total)),
+        opt(r.time.as_ref().map(|s| s.total)),
+        opt(ci.map(|c| c.0)),
+        opt(ci.map(|c| c.1)),
+        r.time
+            .as_ref()
+            .and_then(|t| t.events)
+            .map_or(Value::Null, Value::U64),
+        // A failed case has no statistics: blank, never a misleading 0.
+        ok(r.stats.roll_rms.to_degrees()),
+        ok(r.stats.pitch_rms.to_degrees()),
+        ok(r.stats.vertical_acc_rms),
+        ok(r.stats.lateral_acc_rms),
+        ok(r.longitudinal_acc_rms),
+        if failed { Value::Null } else { opt(r.stats.msi_percent) },
+        Value::Bool(!failed && r.evaluation.all_pass()),
+        worst.map_or(Value::Null, |w| Value::Str(&w.criterion)),
+        opt(worst.map(|w| w.ratio)),
+        Value::Str(fidelity),
+        r.error.as_deref().map_or(Value::Null, Value::Str),
+    ]);
+    Ok(out.append_row(&row)?)
+}

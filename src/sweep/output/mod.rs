@@ -1,0 +1,733 @@
+//! The outputs of a sweep: `cases.csv` (streamed) and `cases.parquet`
+//! ([`cases`]), `operability.csv` ([`operability`], from the groups folded
+//! as the conditions stream: [`groups`], [`fold`], [`spill`]),
+//! `summary.json` ([`summary`]), polar plots ([`polars`]) and `report.html`
+//! ([`report`]), all in an output folder whose files appear only when
+//! everything succeeded.
+
+mod cases;
+mod fold;
+mod groups;
+mod operability;
+mod polars;
+mod report;
+mod spill;
+mod summary;
+
+pub use cases::case_schema;
+use cases::*;
+use fold::*;
+use groups::*;
+use operability::*;
+use polars::*;
+use report::*;
+use spill::*;
+use summary::*;
+
+use super::matrix::{self, CaseKey};
+use super::{CaseResult, SweepOptions, run_blocks};
+use criteria::events::Mode;
+use crate::error::{Error, Result};
+use crate::outdir::{OutputDir, write_json};
+use crate::study::Study;
+use criteria::operability::{
+    HsLimit, RatioModel, SeaStateOutcome, Weights, limiting_hs_interpolated, limiting_sea_state,
+    operability_index, percent_time_operable,
+};
+use criteria::sets::Quantity;
+use reports::{
+    Colormap, ColumnKind, ColumnSpec, CsvAppender, PolarPlot, PolarSpec, PolarValues, ReportPage,
+    SummaryItem, Table, TableBuilder, TableSchema, Value, csv_to_parquet,
+};
+use serde_json::json;
+use std::fs::File;
+use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Clone, Debug)]
+/// A finished sweep.
+pub struct SweepOutcome {
+    /// The output folder.
+    pub output: PathBuf,
+    /// `summary.json`.
+    pub summary: serde_json::Value,
+    /// Cases written.
+    pub cases: u64,
+    /// Cases that failed.
+    pub failed: u64,
+    /// What the user should be told (stale folders of killed runs removed).
+    pub notices: Vec<String>,
+}
+
+/// The temporary file of the operability rows in the staging folder
+/// (removed before the folder is committed).
+const SPILL_NAME: &str = ".operability-groups.spill";
+
+/// Rows of `operability.csv` shown in `report.html`.
+const REPORT_ROWS: usize = 2000;
+
+/// Run a study and write every output into `target`.
+///
+/// Memory does not grow with the number of cases: case rows stream to
+/// `cases.csv` as conditions finish; each (case, speed, heading) group is
+/// folded into its operability row as soon as its last sea condition is in
+/// (the conditions are ordered with the sea condition innermost) and the
+/// row goes to a temporary file of fixed-size records; `operability.csv`,
+/// the operability indices of `summary.json` and the polars are then read
+/// back from that file one case at a time, and `report.html` inlines the
+/// polars from their SVG files one at a time.
+pub fn run_study(
+    study: &Study,
+    target: &Path,
+    replace: bool,
+    opts: &SweepOptions,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SweepOutcome> {
+    let started = Instant::now();
+    let dir = OutputDir::create(target, replace)?;
+    let schema = case_schema()?;
+    let csv_path = dir.file("cases.csv");
+    let mut csv = CsvAppender::create(&csv_path, schema.clone())?;
+    let mut fold = OperabilityFold::new(study, &dir.file(SPILL_NAME))?;
+    let mut failed = 0u64;
+    run_blocks(
+        study,
+        opts,
+        |block| {
+            for r in block {
+                append_case(&mut csv, study, r)?;
+                failed += u64::from(r.error.is_some());
+                fold.push(r)?;
+            }
+            Ok(())
+        },
+        progress,
+    )?;
+    let cases = csv.finish()?;
+    let mut groups = fold.finish()?;
+    csv_to_parquet(&csv_path, &dir.file("cases.parquet"), &schema)?;
+    let compute_s = started.elapsed().as_secs_f64();
+    let op = write_operability(study, &mut groups, &dir.file("operability.csv"))?;
+    let summary = summary_json(study, &groups.keys, &op.index, cases, failed)?;
+    write_json(&dir.file("summary.json"), &summary)?;
+    let plots = if study.plots {
+        draw_polars(study, &mut groups, &op.criteria, &dir.file("plots"))?
+    } else {
+        vec![]
+    };
+    groups.remove()?;
+    write_report(
+        study,
+        &op.head,
+        op.rows,
+        &summary,
+        &plots,
+        &dir.file("report.html"),
+    )?;
+    // Timings in their own file: every other file is the same, byte for
+    // byte, for any number of threads.
+    write_json(
+        &dir.file("timings.json"),
+        &json!({
+            "compute_seconds": compute_s,
+            "total_seconds": started.elapsed().as_secs_f64(),
+            "threads": rayon::current_num_threads(),
+        }),
+    )?;
+    let notices = dir.notices.clone();
+    let output = dir.commit("mii-sweep")?;
+    Ok(SweepOutcome {
+        output,
+        summary,
+        cases,
+        failed,
+        notices,
+    })
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::conditions;
+    use crate::sweep::cost::estimate;
+    use criteria::sets::{Evaluation, Verdict};
+    use reports::Column;
+    use std::collections::BTreeMap;
+
+    /// The default study reduced to 3 sea states, 4 headings, 2 speeds and
+    /// 5 stations (one of them with the bridge role: other criteria).
+    fn small_study() -> Study {
+        let mut s = Study::builtin_default().unwrap();
+        s.conditions.truncate(3);
+        let keep = [0, 5, 12, 20];
+        s.headings = keep.iter().map(|&i| s.headings[i]).collect();
+        s.headings_deg = keep.iter().map(|&i| s.headings_deg[i]).collect();
+        s.heading_weights = vec![0.25; 4];
+        s.speeds.truncate(2);
+        s.speeds_kn.truncate(2);
+        s.speed_weights = vec![0.5; 2];
+        s.stations.truncate(5);
+        assert!(s.stations.iter().any(|st| !st.roles.is_empty()));
+        s
+    }
+
+    /// A small deterministic generator (64-bit LCG), values in [0, 1).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Made-up results of every case of `study` in condition order: the
+    /// criteria of each station with ratios growing with Hs (some cases
+    /// failed, some criteria missing at random).
+    fn results(study: &Study, shard: Option<(usize, usize)>, seed: u64) -> Vec<CaseResult> {
+        let mut rng = Lcg(seed);
+        let mut out = vec![];
+        for c in conditions(study, shard) {
+            for k in matrix::cases_of(study) {
+                let hs = study.conditions[c.sea].hs;
+                let mut ev = Evaluation::default();
+                for (i, cr) in study.criteria.criteria.iter().enumerate() {
+                    if (i + k.station) % 4 == 0 && k.station > 0 {
+                        continue;
+                    }
+                    // Station 4 fails from the calmest sea state.
+                    let scale = if k.station == 4 { 5.0 } else { 1.0 };
+                    let ratio = scale * hs * (0.1 + 0.3 * rng.next()) * (1.0 + i as f64 * 0.1);
+                    ev.verdicts.push(Verdict {
+                        criterion: cr.name.clone(),
+                        value: ratio,
+                        limit: 1.0,
+                        unit: "-".into(),
+                        ratio,
+                        pass: ratio <= 1.0,
+                    });
+                }
+                // Station 3 fails at speed 1, heading 2 (a group without outcomes).
+                let failed = rng.next() < 0.1 || (k.station == 3 && c.speed == 1 && c.heading == 2);
+                out.push(CaseResult {
+                    condition: c.index,
+                    key: Some(k),
+                    evaluation: ev,
+                    error: failed.then(|| "made up".to_string()),
+                    ..CaseResult::default()
+                });
+            }
+        }
+        out
+    }
+
+    type Groups = BTreeMap<(CaseKey, usize, usize), Vec<SeaStateOutcome>>;
+
+    /// Every group's named outcomes, from all the results.
+    fn reference_groups(study: &Study, rs: &[CaseResult]) -> Groups {
+        let mut groups = Groups::new();
+        for r in rs {
+            let c = matrix::condition(study, r.condition);
+            let g = groups
+                .entry((r.key.unwrap(), c.speed, c.heading))
+                .or_default();
+            if r.error.is_none() {
+                let sea = &study.conditions[c.sea];
+                g.push(SeaStateOutcome::from_evaluation(
+                    &sea.label,
+                    sea.hs,
+                    sea.probability,
+                    &r.evaluation,
+                ));
+            }
+        }
+        groups
+    }
+
+    /// The limiting Hs of criterion `name` from named outcomes.
+    fn reference_limiting_hs(study: &Study, o: &[SeaStateOutcome], name: &str) -> Option<f64> {
+        let mut pts: Vec<(f64, f64)> = o
+            .iter()
+            .filter_map(|o| {
+                o.ratios
+                    .iter()
+                    .find(|r| r.name == name)
+                    .map(|r| (o.hs, r.ratio.max(1e-12)))
+            })
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pts.dedup_by(|a, b| a.0 <= b.0);
+        if pts.is_empty() {
+            return None;
+        }
+        let (hs, ratio): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
+        let i = criterion_index(study, name).unwrap();
+        let est = limiting_hs_interpolated(&hs, &ratio, ratio_model(study, i)).ok()?;
+        Some(match est.limit {
+            HsLimit::Finite(h) => h.max(0.0),
+            HsLimit::NotReached { up_to } => up_to,
+            HsLimit::FailsFrom { .. } => 0.0,
+        })
+    }
+
+    /// `operability.csv` computed the straightforward way: every verdict of
+    /// every group kept, then the criteria crate's functions on named
+    /// outcomes, written as one table.
+    fn reference_table(study: &Study, rs: &[CaseResult]) -> Table {
+        let groups = reference_groups(study, rs);
+        let limiting_hs = |o: &[SeaStateOutcome], n: &str| reference_limiting_hs(study, o, n);
+        let (mut st, mut pe, mut fp, mut v, mut h) = (vec![], vec![], vec![], vec![], vec![]);
+        let (mut lim, mut lim_hs, mut crit, mut hs_lim, mut pass, mut pto) =
+            (vec![], vec![], vec![], vec![], vec![], vec![]);
+        for ((k, speed, heading), o) in &groups {
+            st.push(study.stations[k.station].name.clone());
+            pe.push(study.persons[k.person].name.clone());
+            fp.push(study.footprints[k.footprint].name.clone());
+            v.push(study.speeds_kn[*speed]);
+            h.push(study.headings_deg[*heading]);
+            if o.is_empty() {
+                lim.push(None);
+                lim_hs.push(None);
+                crit.push(None);
+                hs_lim.push(None);
+                pass.push(false);
+                pto.push(None);
+                continue;
+            }
+            let ls = limiting_sea_state(o).unwrap();
+            lim.push(ls.limiting.clone());
+            lim_hs.push(ls.limiting_hs);
+            crit.push(ls.limiting_criterion.clone().or(ls.closest.clone()));
+            let mut names: Vec<&str> = o
+                .iter()
+                .flat_map(|o| o.ratios.iter().map(|r| r.name.as_str()))
+                .collect();
+            names.sort_unstable();
+            names.dedup();
+            hs_lim.push(
+                names
+                    .iter()
+                    .filter_map(|n| limiting_hs(o, n))
+                    .min_by(f64::total_cmp),
+            );
+            pass.push(ls.first_failing.is_none());
+            pto.push(Some(percent_time_operable(o).unwrap().percent));
+        }
+        Table::new(vec![
+            Column::str("station", st),
+            Column::str("person", pe),
+            Column::str("footprint", fp),
+            Column::f64("speed_kn", v),
+            Column::f64("heading_deg", h),
+            Column::str_nullable("limiting_sea_state", lim),
+            Column::f64_nullable("limiting_sea_state_hs_m", lim_hs),
+            Column::str_nullable("limiting_criterion", crit),
+            Column::f64_nullable("limiting_hs_m", hs_lim),
+            Column::bool("all_sea_states_pass", pass),
+            Column::f64_nullable("pto_percent", pto),
+        ])
+        .unwrap()
+    }
+
+    /// Folds `rs`, then writes `operability.csv` reading `budget` bytes of
+    /// rows at a time; returns the file's text and what it leaves.
+    fn fold_and_write(
+        study: &Study,
+        rs: &[CaseResult],
+        dir: &Path,
+        budget: usize,
+    ) -> (String, OperabilityOut) {
+        let mut fold = OperabilityFold::new(study, &dir.join(SPILL_NAME)).unwrap();
+        for r in rs {
+            fold.push(r).unwrap();
+        }
+        let mut groups = fold.finish().unwrap();
+        groups.read_budget = budget;
+        let path = dir.join("operability.csv");
+        let out = write_operability(study, &mut groups, &path).unwrap();
+        groups.remove().unwrap();
+        assert!(!dir.join(SPILL_NAME).exists(), "the spill is removed");
+        (std::fs::read_to_string(&path).unwrap(), out)
+    }
+
+    #[test]
+    fn conditions_are_speed_major_with_the_sea_innermost() {
+        let s = small_study();
+        let (ns, nh, nv) = (s.conditions.len(), s.headings.len(), s.speeds.len());
+        let all = conditions(&s, None);
+        assert_eq!(all.len(), ns * nh * nv);
+        for (i, c) in all.iter().enumerate() {
+            assert_eq!(c.index, i);
+            assert_eq!(i, (c.speed * nh + c.heading) * ns + c.sea, "{c:?}");
+        }
+        let mut seen: Vec<_> = all.iter().map(|c| (c.sea, c.heading, c.speed)).collect();
+        seen.sort_unstable();
+        seen.dedup();
+        assert_eq!(seen.len(), all.len(), "every condition once");
+        // A shard keeps the order: each (speed, heading) stays contiguous.
+        let shard = conditions(&s, Some((2, 4)));
+        let mut runs: Vec<(usize, usize)> = shard.iter().map(|c| (c.speed, c.heading)).collect();
+        runs.dedup();
+        let mut sorted = runs.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        assert_eq!(runs, sorted);
+    }
+
+    #[test]
+    fn group_rows_round_trip_through_fixed_size_records() {
+        let n = 5;
+        let rows = [
+            GroupRow::empty(n),
+            GroupRow {
+                limiting: Some(3),
+                limiting_hs: Some(4.25),
+                criterion: Some(0),
+                hs_lim: Some(0.0),
+                all_pass: true,
+                pto: Some(87.5),
+                per_criterion: vec![None, Some(None), Some(Some(3.5)), Some(Some(-0.0)), None],
+            },
+            GroupRow {
+                limiting: None,
+                limiting_hs: None,
+                criterion: Some(4),
+                hs_lim: None,
+                all_pass: false,
+                pto: Some(0.0),
+                per_criterion: vec![Some(Some(1e-300)); n],
+            },
+        ];
+        for r in &rows {
+            let mut b = vec![];
+            r.encode(&mut b);
+            assert_eq!(b.len(), row_bytes(n));
+            let d = GroupRow::decode(&b, n);
+            assert_eq!(&d, r);
+            // Bit for bit (-0.0 == 0.0 would not tell).
+            let bits = |g: &GroupRow| -> Vec<u64> {
+                g.per_criterion
+                    .iter()
+                    .flatten()
+                    .flatten()
+                    .map(|x| x.to_bits())
+                    .collect()
+            };
+            assert_eq!(bits(&d), bits(r));
+        }
+    }
+
+    #[test]
+    fn the_streaming_fold_writes_the_table_of_all_verdicts() {
+        let s = small_study();
+        let rs = results(&s, None, 7);
+        let dir = tempfile::tempdir().unwrap();
+        let reference = reference_table(&s, &rs);
+        reference
+            .write_csv(&dir.path().join("reference.csv"))
+            .unwrap();
+        let expected = std::fs::read_to_string(dir.path().join("reference.csv")).unwrap();
+        let groups = s.stations.len() * s.headings.len() * s.speeds.len();
+        assert_eq!(reference.n_rows(), groups);
+        let mut some_null = false;
+        for c in reference.columns() {
+            some_null |= (0..c.len()).any(|r| matches!(c.get(r), Value::Null));
+        }
+        assert!(
+            some_null,
+            "the made-up results include groups without a limit"
+        );
+        // Reading one case at a time, a few, or everything at once.
+        for budget in [1, 3 * row_bytes(s.criteria.criteria.len()) * 8, 1 << 30] {
+            let (text, out) = fold_and_write(&s, &rs, dir.path(), budget);
+            assert_eq!(text, expected, "budget {budget}");
+            assert_eq!(out.rows, groups);
+            assert_eq!(out.head.n_rows(), groups.min(REPORT_ROWS));
+            assert_eq!(out.index.len(), s.stations.len());
+        }
+    }
+
+    #[test]
+    fn per_criterion_limits_are_those_of_the_named_outcomes() {
+        let s = small_study();
+        let rs = results(&s, None, 5);
+        let reference = reference_groups(&s, &rs);
+        let dir = tempfile::tempdir().unwrap();
+        let mut fold = OperabilityFold::new(&s, &dir.path().join(SPILL_NAME)).unwrap();
+        for r in &rs {
+            fold.push(r).unwrap();
+        }
+        let mut groups = fold.finish().unwrap();
+        let mut rows = CaseRows {
+            first: 0,
+            n: 0,
+            record: 0,
+            buf: vec![],
+        };
+        let (mut finite, mut absent) = (0, 0);
+        for p in 0..groups.keys.len() {
+            groups.read(p, 1, &mut rows).unwrap();
+            for speed in 0..s.speeds.len() {
+                for heading in 0..s.headings.len() {
+                    let g = groups.row(&rows, p, speed, heading).unwrap();
+                    let o = &reference[&(groups.keys[p], speed, heading)];
+                    for (i, c) in s.criteria.criteria.iter().enumerate() {
+                        let applies = o.iter().any(|o| o.ratios.iter().any(|r| r.name == c.name));
+                        match g.per_criterion[i] {
+                            None => {
+                                assert!(!applies, "{}", c.name);
+                                absent += 1;
+                            }
+                            Some(v) => {
+                                assert!(applies, "{}", c.name);
+                                let want = reference_limiting_hs(&s, o, &c.name);
+                                assert_eq!(
+                                    v.map(f64::to_bits),
+                                    want.map(f64::to_bits),
+                                    "{}",
+                                    c.name
+                                );
+                                finite += usize::from(v.is_some_and(|x| x > 0.0));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(finite > 0 && absent > 0, "{finite} limits, {absent} absent");
+        groups.remove().unwrap();
+    }
+
+    #[test]
+    fn a_shard_folds_only_its_own_speeds_and_headings() {
+        let mut s = small_study();
+        s.conditions.truncate(2);
+        // 2 seas x 4 headings x 2 speeds = 16 conditions; shard 1/3 holds
+        // conditions 0, 3, 6, ...: some (speed, heading) have one sea state,
+        // some none.
+        let rs = results(&s, Some((1, 3)), 11);
+        let dir = tempfile::tempdir().unwrap();
+        let reference = reference_table(&s, &rs);
+        reference
+            .write_csv(&dir.path().join("reference.csv"))
+            .unwrap();
+        let expected = std::fs::read_to_string(dir.path().join("reference.csv")).unwrap();
+        let (text, out) = fold_and_write(&s, &rs, dir.path(), 1 << 20);
+        assert_eq!(text, expected);
+        assert!(out.rows < s.stations.len() * s.headings.len() * s.speeds.len());
+    }
+
+    #[test]
+    fn a_case_out_of_order_is_an_error_not_a_wrong_table() {
+        let s = small_study();
+        let mut rs = results(&s, None, 3);
+        // Move a case of the first (speed, heading) to the end.
+        let first = rs.remove(0);
+        rs.push(first);
+        let dir = tempfile::tempdir().unwrap();
+        let mut fold = OperabilityFold::new(&s, &dir.path().join(SPILL_NAME)).unwrap();
+        let err = rs.iter().try_for_each(|r| fold.push(r)).unwrap_err();
+        assert!(matches!(err, Error::Internal(_)), "{err}");
+    }
+
+    /// The estimate against the whole-process runs it was calibrated on
+    /// (`mii-sweep --threads N`, idle 2-core machine, docs/performance.md):
+    /// default study without plots 1.18 s on 1 thread and 0.67 s on 2, with
+    /// plots 1.76 s and 1.05 s; 10x headings without plots 12.2 s and 6.7 s;
+    /// peak memory 46-47 MB and the same within a few MB for 10x the cases;
+    /// the time domain 7.4-7.7 s and 57 MB with 18 000-sample records on 2
+    /// threads.
+    #[test]
+    fn estimates_match_the_measured_runs() {
+        let mut s = Study::builtin_default().unwrap();
+        s.plots = false;
+        let close = |est: f64, measured: f64| (est / measured - 1.0).abs() < 0.15;
+        for (threads, measured) in [(1, 1.18), (2, 0.67)] {
+            let e = estimate(&s, threads);
+            assert!(close(e.seconds, measured), "{threads} threads: {e:?}");
+            assert!(close(e.memory_mb, 46.5), "{e:?}");
+        }
+        s.plots = true;
+        for (threads, measured) in [(1, 1.76), (2, 1.05)] {
+            let e = estimate(&s, threads);
+            assert!(
+                close(e.seconds, measured),
+                "{threads} threads, plots: {e:?}"
+            );
+        }
+        s.plots = false;
+        let mut headings = s.clone();
+        headings.headings = (0..240)
+            .map(|i| (1.5 * f64::from(i)).to_radians())
+            .collect();
+        headings.headings_deg = (0..240).map(|i| 1.5 * f64::from(i)).collect();
+        headings.heading_weights = vec![1.0 / 240.0; 240];
+        for (threads, measured) in [(1, 12.2), (2, 6.7)] {
+            let e = estimate(&headings, threads);
+            assert!(
+                close(e.seconds, measured),
+                "{threads} threads, 10x headings: {e:?}"
+            );
+            let growth = e.memory_mb - estimate(&s, threads).memory_mb;
+            assert!(
+                (0.0..5.0).contains(&growth),
+                "memory +{growth} MB for 10x the cases"
+            );
+        }
+        let mut time = s.clone();
+        time.method = crate::study::Method::Time;
+        let e = estimate(&time, 2);
+        assert!(close(e.memory_mb, 57.3), "time domain: {e:?}");
+        assert!(close(e.seconds, 7.6), "time domain: {e:?}");
+        assert!(
+            e.memory_mb > estimate(&time, 1).memory_mb,
+            "record buffers per thread"
+        );
+        assert!(e.seconds > estimate(&s, 2).seconds, "{e:?}");
+    }
+
+    /// What `run_blocks` hands to the sink: per condition, its index and
+    /// per case the key and the bits of the spectral total.
+    fn sunk(
+        study: &Study,
+        threads: usize,
+        block: Option<usize>,
+    ) -> Vec<(usize, Vec<(CaseKey, u64)>)> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut out = vec![];
+        let opts = SweepOptions { block, shard: None };
+        pool.install(|| {
+            run_blocks(
+                study,
+                &opts,
+                |rs| {
+                    assert!(rs.iter().all(|r| r.condition == rs[0].condition));
+                    out.push((
+                        rs[0].condition,
+                        rs.iter()
+                            .map(|r| {
+                                let total = r.spectral.as_ref().map_or(0.0, |m| m.total);
+                                (r.key.unwrap(), total.to_bits())
+                            })
+                            .collect(),
+                    ));
+                    Ok(())
+                },
+                &|_| {},
+            )
+        })
+        .unwrap();
+        out
+    }
+
+    #[test]
+    fn conditions_reach_the_sink_in_order_for_any_threads_and_window() {
+        let mut s = small_study();
+        s.stations.truncate(3);
+        let reference = sunk(&s, 1, Some(1));
+        let order: Vec<usize> = conditions(&s, None).iter().map(|c| c.index).collect();
+        assert_eq!(reference.iter().map(|r| r.0).collect::<Vec<_>>(), order);
+        let keys = matrix::cases_of(&s);
+        for (_, cases) in &reference {
+            assert_eq!(cases.iter().map(|c| c.0).collect::<Vec<_>>(), keys);
+        }
+        assert!(
+            reference.iter().flat_map(|r| &r.1).any(|c| c.1 != 0),
+            "some rates"
+        );
+        for threads in [1, 2, 3] {
+            for block in [Some(1), Some(2), Some(5), None] {
+                assert_eq!(
+                    sunk(&s, threads, block),
+                    reference,
+                    "{threads} threads, window {block:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn an_error_of_the_sink_stops_the_sweep() {
+        let mut s = small_study();
+        s.stations.truncate(2);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let mut calls = 0;
+        let r = pool.install(|| {
+            run_blocks(
+                &s,
+                &SweepOptions::default(),
+                |_| {
+                    calls += 1;
+                    if calls == 3 {
+                        Err(Error::Internal("stop".into()))
+                    } else {
+                        Ok(())
+                    }
+                },
+                &|_| {},
+            )
+        });
+        assert!(matches!(r, Err(Error::Internal(m)) if m == "stop"));
+        assert_eq!(calls, 3);
+    }
+
+    #[test]
+    fn the_default_window_keeps_every_thread_busy() {
+        let mut s = small_study();
+        assert_eq!(s.cases_per_condition(), 5);
+        assert_eq!(crate::sweep::default_block(&s, 2), 256);
+        // 2 000 cases per condition: still two conditions per thread.
+        let st = s.stations[0].clone();
+        s.stations = (0..2000).map(|_| st.clone()).collect();
+        assert_eq!(crate::sweep::default_block(&s, 2), 4);
+        assert_eq!(crate::sweep::default_block(&s, 3), 6);
+    }
+
+    #[test]
+    fn a_small_study_leaves_exactly_its_outputs() {
+        let mut s = small_study();
+        s.conditions.truncate(2);
+        s.stations.truncate(2);
+        s.plots = true;
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("out");
+        let o = run_study(&s, &target, true, &SweepOptions::default(), &|_| {}).unwrap();
+        assert_eq!(o.cases, s.case_count());
+        let mut names: Vec<String> = std::fs::read_dir(&target)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            [
+                "cases.csv",
+                "cases.parquet",
+                "operability.csv",
+                "plots",
+                "report.html",
+                "summary.json"
+            ]
+        );
+        // The report inlines each station's all-criteria polar as drawn.
+        let html = std::fs::read_to_string(target.join("report.html")).unwrap();
+        for st in &s.stations {
+            let svg =
+                std::fs::read_to_string(target.join("plots").join(format!("{}__all.svg", st.name)))
+                    .unwrap();
+            let body = &svg[svg.find("<svg").unwrap()..];
+            assert!(html.contains(body.trim_end()), "{}", st.name);
+        }
+    }
+}
+

@@ -1,0 +1,138 @@
+//! `operability.csv`: per case, speed and heading, streamed from the folded
+//! groups, with each case's operability index.
+
+use super::*;
+
+/// What `operability.csv` leaves for the other outputs.
+pub(crate) struct OperabilityOut {
+    /// Its first [`REPORT_ROWS`] rows.
+    pub(crate) head: Table,
+    /// Its number of rows.
+    pub(crate) rows: usize,
+    /// The operability index of each case (sorted keys), `None` when a
+    /// group of the case has no evaluated sea state.
+    pub(crate) index: Vec<Option<f64>>,
+    /// The criteria of the first group (the polars per criterion), sorted by name.
+    pub(crate) criteria: Vec<u16>,
+}
+
+/// The schema of `operability.csv` (a `load` column when the study lists loads).
+pub(crate) fn operability_schema(study: &Study) -> Result<TableSchema> {
+    use ColumnKind::*;
+    let mut cols = vec![
+        ColumnSpec::new("station", Str),
+        ColumnSpec::new("person", Str),
+        ColumnSpec::new("footprint", Str),
+    ];
+    if study.loads_given {
+        cols.push(ColumnSpec::new("load", Str));
+    }
+    cols.extend([
+        ColumnSpec::new("speed_kn", F64),
+        ColumnSpec::new("heading_deg", F64),
+        ColumnSpec::nullable("limiting_sea_state", Str),
+        ColumnSpec::nullable("limiting_sea_state_hs_m", F64),
+        ColumnSpec::nullable("limiting_criterion", Str),
+        ColumnSpec::nullable("limiting_hs_m", F64),
+        ColumnSpec::new("all_sea_states_pass", Bool),
+        ColumnSpec::nullable("pto_percent", F64),
+    ]);
+    Ok(TableSchema::new(cols)?)
+}
+
+/// Streams `operability.csv` from the folded groups, sorted by case
+/// (station, person, footprint, ...), speed and heading, and computes each
+/// case's operability index on the way.
+pub(crate) fn write_operability(
+    study: &Study,
+    groups: &mut FoldedGroups,
+    path: &Path,
+) -> Result<OperabilityOut> {
+    let speed_w = Weights::new(&study.speed_weights, "speed weights")?;
+    let heading_w = Weights::new(&study.heading_weights, "heading weights")?;
+    let schema = operability_schema(study)?;
+    let mut csv = CsvAppender::create(path, schema.clone())?;
+    let mut head = TableBuilder::new(schema);
+    let mut index = Vec::with_capacity(groups.keys.len());
+    let mut first_criteria: Option<Vec<u16>> = None;
+    let (nv, nh) = (study.speeds.len(), study.headings.len());
+    let chunk = groups.chunk();
+    let mut rows = CaseRows {
+        first: 0,
+        n: 0,
+        record: 0,
+        buf: Vec::new(),
+    };
+    let mut first = 0;
+    while first < groups.keys.len() {
+        let n = chunk.min(groups.keys.len() - first);
+        groups.read(first, n, &mut rows)?;
+        for p in first..first + n {
+            let k = groups.keys[p];
+            let mut grid = vec![vec![0.0; nh]; nv];
+            let mut complete = true;
+            for (speed, grid_row) in grid.iter_mut().enumerate() {
+                for (heading, cell) in grid_row.iter_mut().enumerate() {
+                    let Some(g) = groups.row(&rows, p, speed, heading) else {
+                        continue;
+                    };
+                    if first_criteria.is_none() {
+                        let mut names: Vec<u16> = (0..g.per_criterion.len())
+                            .filter(|&i| g.per_criterion[i].is_some())
+                            .map(|i| i as u16)
+                            .collect();
+                        names.sort_by(|a, b| {
+                            let name = |i: &u16| &study.criteria.criteria[*i as usize].name;
+                            name(a).cmp(name(b))
+                        });
+                        first_criteria = Some(names);
+                    }
+                    let mut row = vec![
+                        Value::Str(&study.stations[k.station].name),
+                        Value::Str(&study.persons[k.person].name),
+                        Value::Str(&study.footprints[k.footprint].name),
+                    ];
+                    if study.loads_given {
+                        row.push(Value::Str(&study.loads[k.load].name));
+                    }
+                    row.extend([
+                        Value::F64(study.speeds_kn[speed]),
+                        Value::F64(study.headings_deg[heading]),
+                        g.limiting.map_or(Value::Null, |i| {
+                            Value::Str(&study.conditions[i as usize].label)
+                        }),
+                        opt(g.limiting_hs),
+                        g.criterion.map_or(Value::Null, |i| {
+                            Value::Str(&study.criteria.criteria[i as usize].name)
+                        }),
+                        opt(g.hs_lim),
+                        Value::Bool(g.all_pass),
+                        opt(g.pto),
+                    ]);
+                    csv.append_row(&row)?;
+                    if head.n_rows() < REPORT_ROWS {
+                        head.push_row(&row)?;
+                    }
+                    match g.pto {
+                        Some(v) => *cell = v,
+                        None => complete = false,
+                    }
+                }
+            }
+            index.push(if complete {
+                Some(operability_index(&grid, Some(&speed_w), Some(&heading_w))?)
+            } else {
+                None
+            });
+        }
+        first += n;
+    }
+    let rows = usize::try_from(csv.finish()?).unwrap_or(usize::MAX);
+    Ok(OperabilityOut {
+        head: head.finish(),
+        rows,
+        index,
+        criteria: first_criteria.unwrap_or_default(),
+    })
+}
+

@@ -1,0 +1,185 @@
+//! The operability polars of a sweep (PNG and SVG).
+
+use super::*;
+
+/// Stations whose polars are drawn at once.
+pub(crate) const POLAR_STATIONS_PER_BATCH: usize = 8;
+
+/// Draw the polars: per station (its first case: first person, footprint
+/// and load), the limiting Hs over all criteria and per criterion of
+/// `criteria`. Returns (caption, SVG file) of the all-criteria polars, for
+/// the report. Stations are drawn a few at a time, so memory does not grow
+/// with their number.
+/// The station whose results at heading `mu` a symmetric ship shows at
+/// `360 - mu` for station `si`: the station itself when it is on the
+/// centreline with its model axes along or against the ship's (`y = 0`,
+/// `beta` 0 or 180 deg), else its mirror twin in the study (`(x, -y, z)`,
+/// `-beta`, the same persons), else none: an off-centreline station is not
+/// its own mirror image.
+pub(crate) fn mirror_source(study: &Study, si: usize) -> Option<usize> {
+    const TOL_M: f64 = 1e-6;
+    const TOL_RAD: f64 = 1e-9;
+    let st = &study.stations[si];
+    let p = st.frame.position;
+    let same_angle = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(std::f64::consts::TAU);
+        d < TOL_RAD || std::f64::consts::TAU - d < TOL_RAD
+    };
+    let beta = st.frame.beta;
+    if p.y().abs() < TOL_M && (same_angle(beta, -beta)) {
+        return Some(si);
+    }
+    study.stations.iter().position(|o| {
+        let q = o.frame.position;
+        (q.x() - p.x()).abs() < TOL_M
+            && (q.y() + p.y()).abs() < TOL_M
+            && (q.z() - p.z()).abs() < TOL_M
+            && same_angle(o.frame.beta, -beta)
+            && o.persons == st.persons
+            && o.loads == st.loads
+    })
+}
+
+/// The headings a polar draws (deg in [0, 360)) and, per drawn heading,
+/// the study heading it takes its values from and whether from the mirror
+/// (`360 - mu` of a symmetric ship, for headings strictly between 0 and
+/// 180 whose mirror is not a studied heading).
+pub(crate) fn polar_headings(study: &Study) -> Vec<(f64, usize, bool)> {
+    let mut out: Vec<(f64, usize, bool)> = study
+        .headings_deg
+        .iter()
+        .enumerate()
+        .map(|(i, h)| (h.rem_euclid(360.0), i, false))
+        .collect();
+    if study.symmetric {
+        let studied: Vec<f64> = out.iter().map(|h| h.0).collect();
+        for (i, h) in study.headings_deg.iter().enumerate() {
+            let h = h.rem_euclid(360.0);
+            let m = 360.0 - h;
+            if h > 1e-9 && h < 180.0 - 1e-9 && !studied.iter().any(|s| (s - m).abs() < 1e-9) {
+                out.push((m, i, true));
+            }
+        }
+    }
+    out
+}
+
+/// Draw the polars: per station (its first case: first person, footprint
+/// and load), the limiting Hs over all criteria and per criterion of
+/// `criteria`. A symmetric study's polars draw the mirrored headings from
+/// [`mirror_source`] (left blank, and said in the caption, when the station
+/// has no mirror). Returns (caption, SVG file) of the all-criteria polars,
+/// for the report. Stations are drawn a few at a time, so memory does not
+/// grow with their number.
+pub(crate) fn draw_polars(
+    study: &Study,
+    groups: &mut FoldedGroups,
+    criteria: &[u16],
+    dir: &Path,
+) -> Result<Vec<(String, PathBuf)>> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::io(dir, source))?;
+    use rayon::prelude::*;
+    let hs_max = study.conditions.iter().map(|c| c.hs).fold(0.0, f64::max);
+    let nv = study.speeds.len();
+    let drawn_headings = polar_headings(study);
+    let nd = drawn_headings.len();
+    let new_rows = || CaseRows {
+        first: 0,
+        n: 0,
+        record: 0,
+        buf: Vec::new(),
+    };
+    let (mut rows, mut mirror_rows) = (new_rows(), new_rows());
+    let mut figures = vec![];
+    let stations: Vec<usize> = (0..study.stations.len()).collect();
+    for batch in stations.chunks(POLAR_STATIONS_PER_BATCH) {
+        // (station, criterion, cells, note) of every polar of the batch.
+        let mut jobs: Vec<(usize, Option<u16>, Vec<Option<f64>>, &str)> = vec![];
+        for &si in batch {
+            let pi = study.stations[si].persons[0];
+            let li = study.stations[si].loads[0];
+            let find = |s: usize| {
+                groups.keys.iter().position(|k| {
+                    k.station == s && k.person == pi && k.footprint == 0 && k.load == li
+                })
+            };
+            let p = find(si);
+            let mirror = if study.symmetric { mirror_source(study, si) } else { None };
+            let pm = mirror.and_then(find);
+            let note = if study.symmetric && mirror.is_none() && drawn_headings.iter().any(|d| d.2) {
+                " (starboard half not computed: the station is off the centreline and the study has no mirror twin)"
+            } else {
+                ""
+            };
+            let mut all = vec![None; nd * nv];
+            let mut per: Vec<Vec<Option<f64>>> = vec![vec![None; nd * nv]; criteria.len()];
+            if let Some(p) = p {
+                groups.read(p, 1, &mut rows)?;
+            }
+            if let Some(pm) = pm {
+                groups.read(pm, 1, &mut mirror_rows)?;
+            }
+            for (d, &(_, heading, mirrored)) in drawn_headings.iter().enumerate() {
+                let (case, buf) = if mirrored { (pm, &mirror_rows) } else { (p, &rows) };
+                let Some(case) = case else { continue };
+                for speed in 0..nv {
+                    let Some(g) = groups.row(buf, case, speed, heading) else {
+                        continue;
+                    };
+                    let cell = d * nv + speed;
+                    all[cell] = g.hs_lim;
+                    for (j, &ci) in criteria.iter().enumerate() {
+                        per[j][cell] = g.per_criterion[ci as usize].flatten();
+                    }
+                }
+            }
+            jobs.push((si, None, all, note));
+            jobs.extend(
+                criteria
+                    .iter()
+                    .zip(per)
+                    .map(|(&ci, cells)| (si, Some(ci), cells, note)),
+            );
+        }
+        let headings_deg: Vec<f64> = drawn_headings.iter().map(|d| d.0).collect();
+        let drawn: Vec<Result<Option<(String, PathBuf)>>> = jobs
+            .into_par_iter()
+            .map(|(si, crit, cells, note)| {
+                let st = &study.stations[si];
+                let crit_name = crit.map(|i| study.criteria.criteria[i as usize].name.as_str());
+                let what = crit_name.unwrap_or("all criteria");
+                let plot = PolarPlot::new(PolarSpec {
+                    title: format!("{}: limiting Hs ({what})", st.name),
+                    subtitle: format!("{}, {}", study.area_label, study.criteria.name),
+                    headings_deg: headings_deg.clone(),
+                    speeds_kn: study.speeds_kn.clone(),
+                    values: PolarValues::Continuous {
+                        cells,
+                        range: Some((0.0, hs_max)),
+                        colormap: Colormap::RedYellowGreen,
+                    },
+                    legend_title: "Limiting Hs (m)".into(),
+                    // Mirrored headings are drawn explicitly, from the
+                    // station's mirror image.
+                    symmetric: false,
+                    ..PolarSpec::default()
+                })?;
+                let stem = dir.join(format!("{}__{}", st.name, crit_name.unwrap_or("all")));
+                // Inside the run's staging folder, published as a whole.
+                plot.write_png_and_svg_with(&stem, reports::Durability::Staged)?;
+                Ok(crit.is_none().then(|| {
+                    let mut svg = stem.into_os_string();
+                    svg.push(".svg");
+                    (
+                        format!("{}: limiting Hs, {what}{note}", st.name),
+                        PathBuf::from(svg),
+                    )
+                }))
+            })
+            .collect();
+        for d in drawn {
+            figures.extend(d?);
+        }
+    }
+    Ok(figures)
+}
