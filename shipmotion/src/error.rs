@@ -17,6 +17,33 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// An input file is larger than the readers' size limit
+    /// ([`crate::io`]): refused before reading when its size is known.
+    #[error(
+        "{}: {} is more than the input size limit of {limit} bytes ({}): refused {} (raise the limit if the file is genuine)",
+        path.display(),
+        size.map_or_else(|| "the stream".to_string(), |s| format!("{s} bytes ({})", human_size(s))),
+        human_size(*limit),
+        if size.is_some() { "before reading" } else { "after reading the limit" }
+    )]
+    InputTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size in bytes, when the file system knows it (`None`: a pipe
+        /// that sent more than the limit).
+        size: Option<u64>,
+        /// The limit, bytes.
+        limit: u64,
+    },
+    /// An input path is a device, not a file (`/dev/zero`): refused before
+    /// reading ([`crate::io`]).
+    #[error("{}: {kind}, not a regular file: refused before reading (expected a text or data file)", path.display())]
+    NotARegularFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is (`a character device`, ...).
+        kind: String,
+    },
     /// A text file has a malformed line.
     #[error("{path}:{line}: {message}")]
     Parse {
@@ -99,6 +126,21 @@ pub enum Error {
         /// Which headings the set covers, described.
         covered: String,
     },
+}
+
+/// A byte count for people: `1.00 GiB`, `12.3 MiB`, `512 B`.
+fn human_size(bytes: u64) -> String {
+    const UNITS: [&str; 4] = ["KiB", "MiB", "GiB", "TiB"];
+    if bytes < 1024 {
+        return format!("{bytes} B");
+    }
+    let mut v = bytes as f64 / 1024.0;
+    let mut unit = 0;
+    while v >= 1024.0 && unit + 1 < UNITS.len() {
+        v /= 1024.0;
+        unit += 1;
+    }
+    format!("{v:.2} {}", UNITS[unit])
 }
 
 /// Result alias of the crate.

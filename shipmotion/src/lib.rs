@@ -12,8 +12,10 @@
 pub mod encounter;
 pub mod error;
 pub mod frames;
+pub mod io;
 pub mod kinematics;
 pub mod motion;
+pub mod quadrature;
 pub mod rao;
 pub mod response;
 pub mod seastate;

@@ -678,7 +678,7 @@ impl ScatterDiagram {
     /// Read a scatter diagram file ([`ScatterDiagram::from_csv_str`]).
     pub fn from_csv_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_text(path)?;
         Self::from_csv_str(&text, &path.display().to_string())
     }
 

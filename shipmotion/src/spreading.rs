@@ -15,8 +15,9 @@
 //! [`Directions::long_crested`]).
 
 use crate::error::{Error, Result};
-use crate::spectrum::math::{GaussLegendre, ln_gamma};
+use crate::quadrature::GaussLegendre;
 use serde::{Deserialize, Serialize};
+use statrs::function::gamma::ln_gamma;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Largest number of discrete directions accepted.
@@ -196,6 +197,38 @@ mod tests {
                 .sum();
             assert_relative_eq!(raw, 1.0, max_relative = 1e-7);
         }
+    }
+
+    /// The normalisation's `ln Gamma` (statrs) at known values, and the
+    /// normalisation in closed form at odd `n`: `D(0) = 1/2` for `n = 1`,
+    /// `3/4` for `n = 3`.
+    #[test]
+    fn ln_gamma_and_odd_n_normalisation_match_known_values() {
+        let cases = [
+            (1.0, 1.0),
+            (2.0, 1.0),
+            (5.0, 24.0),
+            (10.0, 362_880.0),
+            (0.5, PI.sqrt()),
+            (1.5, 0.5 * PI.sqrt()),
+            (2.5, 0.75 * PI.sqrt()),
+            (0.25, 3.625_609_908_221_908_7),
+            (0.1, 9.513_507_698_668_732),
+            (30.5, 4.822_696_933_490_909_5e31),
+        ];
+        for (x, g) in cases {
+            let g: f64 = g;
+            assert_relative_eq!(ln_gamma(x), g.ln(), epsilon = 1e-13, max_relative = 1e-13);
+        }
+        // ln Gamma far beyond the overflow of Gamma: Stirling's series.
+        let x: f64 = 500.0;
+        let stirling = (x - 0.5) * x.ln() - x + 0.5 * (2.0 * PI).ln() + 1.0 / (12.0 * x)
+            - 1.0 / (360.0 * x.powi(3));
+        assert_relative_eq!(ln_gamma(x), stirling, max_relative = 1e-14);
+        let s1 = Spreading::new(1.0, 3).unwrap();
+        assert_relative_eq!(s1.density(0.0), 0.5, max_relative = 1e-14);
+        let s3 = Spreading::new(3.0, 3).unwrap();
+        assert_relative_eq!(s3.density(0.0), 0.75, max_relative = 1e-14);
     }
 
     #[test]

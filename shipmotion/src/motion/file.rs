@@ -491,12 +491,7 @@ pub fn read_motion_file(
     units: AngleUnits,
     sequence: AngleSequence,
 ) -> Result<MotionRecord> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let before = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        Error::parse(path, line, "not UTF-8 text")
-    })?;
+    let text = crate::io::read_text(path)?;
     parse_motion(&text, path, units, sequence)
 }
 

@@ -87,7 +87,7 @@ impl CapytaineDataset {
     /// Open a dataset file.
     pub fn open(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
-        let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+        let bytes = crate::io::read_bytes(&path)?;
         Self::from_bytes(bytes, path)
     }
 

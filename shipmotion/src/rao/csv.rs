@@ -85,7 +85,7 @@ fn fidelity_key(f: Fidelity) -> &'static str {
 /// Read a CSV RAO file.
 pub fn read_csv(path: impl AsRef<Path>) -> Result<RaoSet> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::io::read_text(path)?;
     parse_csv(&text, path)
 }
 

@@ -152,7 +152,8 @@ const HEADING_TOL: f64 = 1e-9;
 ///
 /// Invariants (checked by [`RaoSet::new`]): at least two wave frequencies,
 /// strictly ascending, finite and positive; at least one heading, finite and
-/// distinct modulo `2 pi`; every RAO value finite.
+/// distinct modulo `2 pi` (a direction given twice, as 0 and 360 deg, is
+/// kept once when both agree, see [`RaoSet::new`]); every RAO value finite.
 #[derive(Debug, Clone)]
 pub struct RaoSet {
     /// Wave frequencies, rad/s, ascending.
@@ -171,6 +172,55 @@ pub struct RaoSet {
     symmetry: HeadingSymmetry,
     /// Where the data came from.
     provenance: RaoProvenance,
+}
+
+/// Two blocks of RAOs given at the same direction under two names (0 and
+/// 360 deg, as panel codes often print) must agree to this fraction of each
+/// DOF's largest modulus over the set (plus 1e-12 absolute): far above the
+/// 7 significant digits of printed solver output, far below any physical
+/// difference.
+pub const SAME_DIRECTION_TOL: f64 = 1e-4;
+
+/// Largest modulus of each DOF over `values`.
+fn dof_scales(values: &[[Complex64; 6]]) -> [f64; 6] {
+    let mut s = [0.0f64; 6];
+    for v in values {
+        for j in 0..6 {
+            s[j] = s[j].max(v[j].norm());
+        }
+    }
+    s
+}
+
+/// The first disagreement between two heading blocks beyond
+/// [`SAME_DIRECTION_TOL`], described, or `None` when they agree.
+fn same_direction_mismatch(
+    a: &[[Complex64; 6]],
+    b: &[[Complex64; 6]],
+    omegas: &[f64],
+    scale: &[f64; 6],
+) -> Option<String> {
+    for (iw, (x, y)) in a.iter().zip(b).enumerate() {
+        for d in Dof::ALL {
+            let j = d.index();
+            let diff = (x[j] - y[j]).norm();
+            if diff > SAME_DIRECTION_TOL * scale[j] + 1e-12 {
+                return Some(format!(
+                    "{} at omega {} rad/s is {:.6e}{:+.6e}i at the first and {:.6e}{:+.6e}i at \
+                     the second (difference {diff:.3e}, largest {} modulus {:.3e})",
+                    d.seakeeping_name(),
+                    omegas[iw],
+                    x[j].re,
+                    x[j].im,
+                    y[j].re,
+                    y[j].im,
+                    d.seakeeping_name(),
+                    scale[j]
+                ));
+            }
+        }
+    }
+    None
 }
 
 /// Normalise an angle to `[0, 2 pi)`.
@@ -195,8 +245,13 @@ impl RaoSet {
     ///
     /// - `omegas`: wave frequencies, rad/s, strictly ascending, > 0 (at
     ///   least two);
-    /// - `headings`: wave headings, rad (DESIGN.md convention), any order,
-    ///   any branch (normalised to `[0, 2 pi)`), distinct;
+    /// - `headings`: wave headings, rad (the module's convention), any order,
+    ///   any branch (normalised to `[0, 2 pi)`), distinct; two headings that
+    ///   are the same direction under two names (0 and 360 deg, as solver
+    ///   output often lists both) are accepted when their RAOs agree within
+    ///   [`SAME_DIRECTION_TOL`] of each DOF's largest modulus over the set
+    ///   (one is kept, and the provenance's convention says so), and refused
+    ///   with the first differing DOF, frequency and both values otherwise;
     /// - `values`: RAOs in the toolkit's convention, heading-major:
     ///   `values[ih * omegas.len() + iw]` is the RAO at `headings[ih]`,
     ///   `omegas[iw]`; m/m for x, y, z and rad/m for roll, pitch, yaw;
@@ -270,22 +325,51 @@ impl RaoSet {
                 }
             }
         }
-        // Sort headings (normalised) with their blocks.
+        // Sort headings (normalised) with their blocks; a heading given
+        // twice as the same direction (0 and 360 deg) is kept once when its
+        // two blocks agree.
         let mut order: Vec<(f64, usize)> = headings
             .iter()
             .enumerate()
             .map(|(i, &h)| (wrap_2pi(h), i))
             .collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for pair in order.windows(2) {
-            if pair[1].0 - pair[0].0 < HEADING_TOL {
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let scale = dof_scales(&values);
+        let mut provenance = provenance;
+        let mut kept: Vec<(f64, usize)> = Vec::with_capacity(order.len());
+        for &(h, i) in &order {
+            let Some(&(_, j)) = kept.last().filter(|&&(g, _)| h - g < HEADING_TOL) else {
+                kept.push((h, i));
+                continue;
+            };
+            let (a, b) = (headings[j], headings[i]);
+            if (a - b).abs() < HEADING_TOL {
                 return Err(Error::Invalid(format!(
-                    "RAO set has duplicate wave headings {:.6} deg and {:.6} deg (equal modulo 360)",
-                    headings[pair[0].1].to_degrees(),
-                    headings[pair[1].1].to_degrees()
+                    "{}: RAO set has the wave heading {:.6} deg twice",
+                    provenance.source,
+                    a.to_degrees()
                 )));
             }
+            let block = |k: usize| &values[k * nw..(k + 1) * nw];
+            if let Some(m) = same_direction_mismatch(block(j), block(i), &omegas, &scale) {
+                return Err(Error::Invalid(format!(
+                    "{}: wave headings {:.6} deg and {:.6} deg are the same direction (equal \
+                     modulo 360) but their RAOs differ: {m}; expected equal RAOs within \
+                     {SAME_DIRECTION_TOL:e} of each DOF's largest modulus",
+                    provenance.source,
+                    a.to_degrees(),
+                    b.to_degrees()
+                )));
+            }
+            provenance.convention.push_str(&format!(
+                "; headings {:.6} deg and {:.6} deg both given (the same direction): RAOs equal \
+                 within {SAME_DIRECTION_TOL:e} of each DOF's largest modulus, {:.6} deg kept",
+                a.to_degrees(),
+                b.to_degrees(),
+                a.to_degrees()
+            ));
         }
+        let order = kept;
         let sorted_h: Vec<f64> = order.iter().map(|p| p.0).collect();
         let mut sorted_v = Vec::with_capacity(values.len());
         for &(_, i) in &order {
@@ -758,6 +842,51 @@ mod tests {
         assert!(matches!(e, Error::Io { .. }), "{e}");
     }
 
+    /// Solver output often lists both 0 and 360 deg: accepted once when the
+    /// two agree, refused with the values when they differ.
+    #[test]
+    fn zero_and_360_degrees_are_one_heading_when_they_agree() {
+        let omegas = vec![0.4, 0.8];
+        let degs = [0.0_f64, 90.0, 180.0, 270.0, 360.0];
+        let headings: Vec<f64> = degs.iter().map(|d| d.to_radians()).collect();
+        let mut values = Vec::new();
+        for &h in &headings {
+            for &w in &omegas {
+                values.push(field(w, h));
+            }
+        }
+        // field(w, 2 pi) differs from field(w, 0) by rounding only.
+        let s = RaoSet::new(omegas.clone(), headings.clone(), values.clone(), prov()).unwrap();
+        assert_eq!(s.headings().len(), 4);
+        assert!(s.covers_all_headings());
+        assert!(
+            s.provenance().convention.contains("360"),
+            "{:?}",
+            s.provenance()
+        );
+        let v = s.transfer(0.8, 0.0).unwrap();
+        assert_relative_eq!(v[2].re, field(0.8, 0.0)[2].re, epsilon = 1e-12);
+        // Within the tolerance: accepted.
+        let mut near = values.clone();
+        near[4 * 2 + 1][2] += Complex64::new(0.5 * SAME_DIRECTION_TOL * 2.4, 0.0);
+        assert!(RaoSet::new(omegas.clone(), headings.clone(), near, prov()).is_ok());
+        // Heave at 360 deg, 0.8 rad/s differs: refused, naming both headings,
+        // the DOF, the frequency and both values.
+        let mut bad = values;
+        bad[4 * 2 + 1][2] += Complex64::new(0.05, 0.0);
+        let e = RaoSet::new(omegas, headings, bad, prov())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("test: ")
+                && e.contains("0.000000 deg and 360.000000 deg")
+                && e.contains("heave at omega 0.8 rad/s")
+                && e.contains("2.400000e0")
+                && e.contains("2.450000e0"),
+            "{e}"
+        );
+    }
+
     #[test]
     fn constructor_validates() {
         let p = prov;
@@ -770,7 +899,7 @@ mod tests {
         assert!(
             RaoSet::new(
                 vec![0.4, 0.5],
-                vec![0.0, TAU],
+                vec![1.0, 1.0],
                 vec![field(0.5, 0.0); 4],
                 p()
             )

@@ -432,7 +432,7 @@ fn complex_table(text: &str, path: &Path, opts: &WamitOptions, what: &str) -> Re
 }
 
 fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
+    crate::io::read_text(path)
 }
 
 /// Read a WAMIT `.4` file of motion RAOs into an [`RaoSet`].
