@@ -25,6 +25,15 @@
 //!   (angle rates are Euler-angle rates). At least [`MIN_SAMPLES`] samples.
 //!   Angles must be continuous: a jump of more than half a turn between two
 //!   samples (a wrapped angle) is refused.
+//! * A file without a header row (the seed's legacy `motion.inp` layout:
+//!   `t`, positions and angles, first derivatives, second derivatives) is
+//!   read when the caller gives the column order
+//!   ([`MotionFileOptions::columns`], e.g. [`Column::ALL`]); the order obeys
+//!   the same rules as a header.
+//! * Read as radians, roll and pitch must stay within pi/2 rad in magnitude
+//!   ([`MAX_RADIAN_ROLL_PITCH`]): a larger value means a file in degrees,
+//!   refused with the column, the value and its line, suggesting
+//!   `units = "deg"`.
 //! * Numbers are decimal or with an exponent (`1.5e-3`; Fortran's `1.5D-3`
 //!   is accepted); NaN and infinities are refused.
 //!
@@ -88,6 +97,133 @@ const COLUMNS: [&str; 19] = [
     "t", "x", "y", "z", "roll", "pitch", "yaw", "dx", "dy", "dz", "droll", "dpitch", "dyaw", "ddx",
     "ddy", "ddz", "ddroll", "ddpitch", "ddyaw",
 ];
+
+/// A column of a motion file: `t`, then the 18 channels of
+/// [`CHANNEL_NAMES`] (positions, angles, first and second derivatives). For
+/// files without a header row, [`MotionFileOptions::columns`] lists them in
+/// the file's order (names as in a header: `t`, `x`, ..., `ddyaw`).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[allow(missing_docs)]
+pub enum Column {
+    T,
+    X,
+    Y,
+    Z,
+    Roll,
+    Pitch,
+    Yaw,
+    Dx,
+    Dy,
+    Dz,
+    Droll,
+    Dpitch,
+    Dyaw,
+    Ddx,
+    Ddy,
+    Ddz,
+    Ddroll,
+    Ddpitch,
+    Ddyaw,
+}
+
+impl Column {
+    /// All 19 columns in the order the writer emits them (the order of the
+    /// seed's legacy `motion.inp`: time, positions and angles, their first
+    /// derivatives, their second derivatives).
+    pub const ALL: [Column; 19] = [
+        Column::T,
+        Column::X,
+        Column::Y,
+        Column::Z,
+        Column::Roll,
+        Column::Pitch,
+        Column::Yaw,
+        Column::Dx,
+        Column::Dy,
+        Column::Dz,
+        Column::Droll,
+        Column::Dpitch,
+        Column::Dyaw,
+        Column::Ddx,
+        Column::Ddy,
+        Column::Ddz,
+        Column::Ddroll,
+        Column::Ddpitch,
+        Column::Ddyaw,
+    ];
+
+    /// The seven columns every motion file needs: `t x y z roll pitch yaw`.
+    pub const BASIC: [Column; 7] = [
+        Column::T,
+        Column::X,
+        Column::Y,
+        Column::Z,
+        Column::Roll,
+        Column::Pitch,
+        Column::Yaw,
+    ];
+
+    /// The column's name in a header (`t`, `x`, ..., `ddyaw`).
+    pub fn name(self) -> &'static str {
+        COLUMNS[self as usize]
+    }
+
+    /// The column of a header name (case-insensitive), if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        let lower = name.to_ascii_lowercase();
+        COLUMNS
+            .iter()
+            .position(|&n| n == lower)
+            .map(|i| Self::ALL[i])
+    }
+}
+
+/// How to read a motion file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MotionFileOptions {
+    /// Unit of the angle columns (and their derivatives).
+    pub units: AngleUnits,
+    /// Euler-angle sequence of the angle columns.
+    pub sequence: AngleSequence,
+    /// `None` (the default): the file's first non-comment line is a header
+    /// naming the columns. `Some(order)`: the file has **no** header row
+    /// (like the seed's legacy `motion.inp`) and its fields are these
+    /// columns in this order, under the same rules as a header (the seven
+    /// basic columns required, derivative columns all six or none; e.g.
+    /// [`Column::ALL`] for the 19-column layout). A file that starts with a
+    /// header row while an order is given is refused (one or the other).
+    pub columns: Option<Vec<Column>>,
+}
+
+impl MotionFileOptions {
+    /// Options for a file with a header row.
+    pub fn new(units: AngleUnits, sequence: AngleSequence) -> Self {
+        Self {
+            units,
+            sequence,
+            columns: None,
+        }
+    }
+
+    /// Options for a file without a header row whose fields are `columns`.
+    pub fn headerless(units: AngleUnits, sequence: AngleSequence, columns: Vec<Column>) -> Self {
+        Self {
+            units,
+            sequence,
+            columns: Some(columns),
+        }
+    }
+}
+
+/// Largest |roll| or |pitch| a file read as radians may hold: pi/2 rad
+/// (90 deg). A ship's roll and pitch stay far below it, so a larger value
+/// means the file is in degrees (a 264 deg roll read as rad would be 42
+/// turns) and it is refused, naming the column, the value and its line, and
+/// suggesting `units = "deg"`. (A degree file whose angles all stay below
+/// 1.57 deg cannot be told from a radian file: the case file's `units` must
+/// say.)
+pub const MAX_RADIAN_ROLL_PITCH: f64 = std::f64::consts::FRAC_PI_2;
 
 const EXPECTED_HEADER: &str = "t x y z roll pitch yaw, optionally dx dy dz droll dpitch dyaw, \
      and with those ddx ddy ddz ddroll ddpitch ddyaw";
@@ -209,7 +345,9 @@ fn parse_header(fields: &[&str]) -> std::result::Result<Layout, String> {
             if parse_number(name).is_some() {
                 return Err(format!(
                     "'{name}' (field {}) is a number, not a column name: the first line that is \
-                     not a comment must be the header naming the columns ({EXPECTED_HEADER})",
+                     not a comment must be the header naming the columns ({EXPECTED_HEADER}); \
+                     for a file without a header row (the legacy motion.inp layout) give the \
+                     column order instead",
                     f + 1
                 ));
             }
@@ -289,27 +427,74 @@ pub fn parse_motion(
     units: AngleUnits,
     sequence: AngleSequence,
 ) -> Result<MotionRecord> {
+    parse_motion_with(text, source, &MotionFileOptions::new(units, sequence))
+}
+
+/// Parse the text of a motion file read with `options` (see
+/// [`parse_motion`]; with [`MotionFileOptions::columns`] the file has no
+/// header row). Files read as radians are checked against
+/// [`MAX_RADIAN_ROLL_PITCH`].
+pub fn parse_motion_with(
+    text: &str,
+    source: &Path,
+    options: &MotionFileOptions,
+) -> Result<MotionRecord> {
+    let (units, sequence) = (options.units, options.sequence);
     let err = |line: usize, message: String| Error::parse(source, line, message);
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut content = text.lines().enumerate().filter_map(|(i, raw)| {
+    let content = text.lines().enumerate().filter_map(|(i, raw)| {
         let body = raw.split_once('#').map_or(raw, |(b, _)| b).trim();
         (!body.is_empty()).then_some((i + 1, body))
     });
     let n_lines = text.lines().count().max(1);
-    let Some((header_line, header)) = content.next() else {
+    let mut content = content.peekable();
+    let Some(&(header_line, header)) = content.peek() else {
         let what = if text.trim().is_empty() {
             "empty motion file"
+        } else if options.columns.is_some() {
+            "no data lines (only comments and blank lines)"
         } else {
             "no header line (only comments and blank lines)"
         };
-        return Err(err(
-            n_lines,
-            format!("{what}: expected a header line naming the columns {EXPECTED_HEADER}"),
-        ));
+        let expected = if options.columns.is_some() {
+            "expected one line of numbers per sample".to_string()
+        } else {
+            format!("expected a header line naming the columns {EXPECTED_HEADER}")
+        };
+        return Err(err(n_lines, format!("{what}: {expected}")));
     };
     let delimiter = Delimiter::detect(header);
-    let names = delimiter.split(header).map_err(|m| err(header_line, m))?;
-    let layout = parse_header(&names).map_err(|m| err(header_line, m))?;
+    let first = delimiter.split(header).map_err(|m| err(header_line, m))?;
+    let layout = match &options.columns {
+        None => {
+            content.next();
+            parse_header(&first).map_err(|m| err(header_line, m))?
+        }
+        Some(order) => {
+            if let Some(name) = first.iter().find(|f| Column::from_name(f).is_some()) {
+                return Err(err(
+                    header_line,
+                    format!(
+                        "'{name}' is a column name: this file has a header row, but an explicit \
+                         column order was given for a file without one (give either the \
+                         header or the order, not both)"
+                    ),
+                ));
+            }
+            let names: Vec<&str> = order.iter().map(|c| c.name()).collect();
+            parse_header(&names).map_err(|m| {
+                err(
+                    header_line,
+                    format!("the given column order [{}]: {m}", names.join(" ")),
+                )
+            })?
+        }
+    };
+    let header_what = if options.columns.is_some() {
+        format!("the given column order (for line {header_line} on)")
+    } else {
+        format!("the header (line {header_line})")
+    };
     let width = layout.field_column.len();
     let half_turn = units.half_turn();
 
@@ -327,8 +512,7 @@ pub fn parse_motion(
             return Err(err(
                 line,
                 format!(
-                    "too few fields: {} of the {width} the header (line {header_line}) names; \
-                     no value for {}",
+                    "too few fields: {} of the {width} {header_what} names; no value for {}",
                     fields.len(),
                     quoted(&absent)
                 ),
@@ -338,7 +522,7 @@ pub fn parse_motion(
             return Err(err(
                 line,
                 format!(
-                    "too many fields: {}, but the header (line {header_line}) names {width} columns",
+                    "too many fields: {}, but {header_what} names {width} columns",
                     fields.len()
                 ),
             ));
@@ -372,36 +556,61 @@ pub fn parse_motion(
                 row[c - 1] = value;
             }
         }
-        if let (Some(&prev), Some(&prev_line)) = (times.last(), lines.last()) {
-            if t <= prev {
-                return Err(err(
-                    line,
-                    format!(
-                        "time {t} s is not after the previous sample's time {prev} s (line \
-                         {prev_line}); times must strictly increase"
-                    ),
-                ));
-            }
-            let before: &[f64; 18] = rows.last().unwrap_or(&row);
-            for k in 3..6 {
-                let jump = row[k] - before[k];
-                if jump.abs() > half_turn {
-                    return Err(err(
-                        line,
-                        format!(
-                            "column '{}' jumps by {jump} {} from the previous sample (line \
-                             {prev_line}): angles must be continuous; unwrap them (a wrapped \
-                             angle breaks the spline and its derivatives)",
-                            CHANNEL_NAMES[k],
-                            units.name()
-                        ),
-                    ));
-                }
-            }
+        if let (Some(&prev), Some(&prev_line)) = (times.last(), lines.last())
+            && t <= prev
+        {
+            return Err(err(
+                line,
+                format!(
+                    "time {t} s is not after the previous sample's time {prev} s (line \
+                     {prev_line}); times must strictly increase"
+                ),
+            ));
         }
         times.push(t);
         rows.push(row);
         lines.push(line);
+    }
+    // Roll and pitch read as radians that only make sense in degrees
+    // (checked before continuity: a degree file also "jumps" in radians).
+    if units == AngleUnits::Rad {
+        for k in [3, 4] {
+            let at = (0..rows.len()).max_by(|&a, &b| rows[a][k].abs().total_cmp(&rows[b][k].abs()));
+            if let Some(i) = at
+                && rows[i][k].abs() > MAX_RADIAN_ROLL_PITCH
+            {
+                let v = rows[i][k];
+                return Err(err(
+                    lines[i],
+                    format!(
+                        "column '{}' reaches {v} rad ({:.0} deg), more than pi/2 rad in magnitude: \
+                         no ship rolls or pitches that far, so the file's angles are most likely \
+                         in degrees; read it with units = \"deg\" (the file was read as \
+                         radians)",
+                        CHANNEL_NAMES[k],
+                        v.to_degrees()
+                    ),
+                ));
+            }
+        }
+    }
+    for i in 1..rows.len() {
+        for k in 3..6 {
+            let jump = rows[i][k] - rows[i - 1][k];
+            if jump.abs() > half_turn {
+                return Err(err(
+                    lines[i],
+                    format!(
+                        "column '{}' jumps by {jump} {} from the previous sample (line {}): \
+                         angles must be continuous; unwrap them (a wrapped angle breaks the \
+                         spline and its derivatives)",
+                        CHANNEL_NAMES[k],
+                        units.name(),
+                        lines[i - 1]
+                    ),
+                ));
+            }
+        }
     }
     if rows.len() < MIN_SAMPLES {
         let at = lines.last().copied().unwrap_or(header_line);
@@ -491,8 +700,16 @@ pub fn read_motion_file(
     units: AngleUnits,
     sequence: AngleSequence,
 ) -> Result<MotionRecord> {
+    read_motion_file_with(path, &MotionFileOptions::new(units, sequence))
+}
+
+/// Read and parse a motion file with `options` (see [`parse_motion_with`];
+/// for files without a header row give [`MotionFileOptions::columns`]). The
+/// file is read through [`crate::io::read_text`]: larger than the size limit
+/// or a device, it is refused before reading.
+pub fn read_motion_file_with(path: &Path, options: &MotionFileOptions) -> Result<MotionRecord> {
     let text = crate::io::read_text(path)?;
-    parse_motion(&text, path, units, sequence)
+    parse_motion_with(&text, path, options)
 }
 
 /// The shortest decimal text that parses back to exactly `v`: plain
@@ -953,6 +1170,134 @@ mod tests {
         let ok = "t x y z roll pitch yaw\n0 0 0 0 0 0 0\n1 0 0 0 0 0 170\n2 0 0 0 0 0 340\n3 0 0 0 0 0 500\n";
         parse_motion(ok, Path::new(P), AngleUnits::Deg, AngleSequence::Xyz).unwrap();
         assert!(parse_motion(ok, Path::new(P), AngleUnits::Rad, AngleSequence::Xyz).is_err());
+    }
+
+    /// A record's text without its comment and header lines: the legacy
+    /// headerless 19-column layout.
+    fn headerless(text: &str) -> String {
+        text.lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("t\t"))
+            .map(|l| format!("{l}\n"))
+            .collect()
+    }
+
+    #[test]
+    fn headerless_files_read_with_an_explicit_column_order() {
+        let src = sines();
+        let rec = MotionRecord::from_source(&src, 0.0, 0.1, 40).unwrap();
+        let body = headerless(&format_motion(&rec, AngleUnits::Rad).unwrap());
+        assert!(body.starts_with("0\t"), "{body}");
+        // Without an order: refused, pointing at the option.
+        let m = parse_err(&body, 1);
+        assert!(m.contains("give the column order"), "{m}");
+        // With the 19-column order: the same record, exactly.
+        let opts = MotionFileOptions::headerless(
+            AngleUnits::Rad,
+            AngleSequence::Xyz,
+            Column::ALL.to_vec(),
+        );
+        let back = parse_motion_with(&body, Path::new(P), &opts).unwrap();
+        assert_eq!(back.derivatives, DerivativeOrigin::Given);
+        for (a, b) in rec.samples.iter().zip(&back.samples) {
+            let (ca, cb) = (sample_channels(a), sample_channels(b));
+            for k in 0..18 {
+                assert_eq!(ca[k].to_bits(), cb[k].to_bits());
+            }
+        }
+        // Seven columns in another order, space-separated, with comments.
+        let text = "# legacy\n0 0.1 1 2 3 0.01 0.02\n1 0.1 1 2 3 0.01 0.02\n\
+                    2 0.1 1 2 3 0.01 0.02\n3 0.1 1 2 3 0.01 0.02\n";
+        let order = vec![
+            Column::T,
+            Column::Yaw,
+            Column::X,
+            Column::Y,
+            Column::Z,
+            Column::Roll,
+            Column::Pitch,
+        ];
+        let opts =
+            MotionFileOptions::headerless(AngleUnits::Deg, AngleSequence::Zyx, order.clone());
+        let r = parse_motion_with(text, Path::new(P), &opts).unwrap();
+        assert_eq!(r.derivatives, DerivativeOrigin::Spline);
+        assert_relative_eq!(r.samples[1].angles.yaw, 0.1f64.to_radians());
+        assert_relative_eq!(r.samples[1].position.z(), 3.0);
+        // The dataset file from disk, through the reader.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("motion.inp");
+        std::fs::write(&path, text).unwrap();
+        let r2 = read_motion_file_with(&path, &opts).unwrap();
+        assert_eq!(r2.samples.len(), 4);
+        // A line with a missing field names the order, not a header.
+        let short = format!("{text}4 0.1 1 2 3 0.01\n");
+        match parse_motion_with(&short, Path::new(P), &opts) {
+            Err(Error::Parse {
+                line: 6, message, ..
+            }) => assert!(
+                message.contains("too few fields: 6 of the 7 the given column order")
+                    && message.contains("'pitch'"),
+                "{message}"
+            ),
+            other => panic!("{other:?}"),
+        }
+        // An order missing a basic column, or incomplete derivatives.
+        let bad =
+            MotionFileOptions::headerless(AngleUnits::Deg, AngleSequence::Xyz, order[..6].to_vec());
+        let e = parse_motion_with(text, Path::new(P), &bad)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("ship.motion:2:")
+                && e.contains("given column order")
+                && e.contains("'pitch'"),
+            "{e}"
+        );
+        // A header row and an order: refused, one or the other.
+        let with_header = format!("t x y z roll pitch yaw\n{}", rows7(4));
+        let opts = MotionFileOptions::headerless(
+            AngleUnits::Rad,
+            AngleSequence::Xyz,
+            Column::BASIC.to_vec(),
+        );
+        let e = parse_motion_with(&with_header, Path::new(P), &opts)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("ship.motion:1:") && e.contains("has a header row"),
+            "{e}"
+        );
+        // Column names round-trip.
+        for c in Column::ALL {
+            assert_eq!(Column::from_name(&c.name().to_uppercase()), Some(c));
+        }
+    }
+
+    #[test]
+    fn degrees_read_as_radians_are_refused_naming_column_and_value() {
+        // A 264 deg roll, as a degree file read with the default units.
+        let text = "t x y z roll pitch yaw\n0 0 0 0 10 1 0\n1 0 0 0 120 2 0\n\
+                    2 0 0 0 264 3 0\n3 0 0 0 150 2 0\n4 0 0 0 1 0 0\n";
+        let m = parse_err(text, 4);
+        assert!(
+            m.contains("column 'roll' reaches 264 rad")
+                && m.contains("more than pi/2")
+                && m.contains("units = \"deg\""),
+            "{m}"
+        );
+        // Pitch likewise; yaw is not limited (a heading may turn).
+        let text = "t x y z roll pitch yaw\n0 0 0 0 0 0 0\n1 0 0 0 0 -1.6 0\n2 0 0 0 0 0 0\n3 0 0 0 0 0 0\n";
+        let m = parse_err(text, 3);
+        assert!(
+            m.contains("column 'pitch' reaches -1.6 rad (-92 deg)"),
+            "{m}"
+        );
+        let ok = "t x y z roll pitch yaw\n0 0 0 0 1.5 -1.5 0\n1 0 0 0 0 0 3\n2 0 0 0 0 0 6\n3 0 0 0 0 0 9\n";
+        parse(ok).unwrap();
+        // Read as degrees, the first file is fine.
+        let deg = "t x y z roll pitch yaw\n0 0 0 0 10 1 0\n1 0 0 0 120 2 0\n\
+                   2 0 0 0 264 3 0\n3 0 0 0 150 2 0\n";
+        let r = parse_motion(deg, Path::new(P), AngleUnits::Deg, AngleSequence::Xyz).unwrap();
+        assert_relative_eq!(r.samples[2].angles.roll, 264f64.to_radians());
     }
 
     #[test]

@@ -17,7 +17,10 @@ pub mod spline;
 pub mod tabulated;
 
 pub use analytic::{SineComponent, SineMotion, SweepMotion};
-pub use file::{AngleUnits, format_motion, parse_motion, read_motion_file, write_motion_file};
+pub use file::{
+    AngleUnits, Column, MotionFileOptions, format_motion, parse_motion, parse_motion_with,
+    read_motion_file, read_motion_file_with, write_motion_file,
+};
 pub use spline::{CubicSpline, Knots, SplineColumn, SplineValue};
 pub use tabulated::TabulatedMotion;
 
