@@ -13,16 +13,21 @@
 //! open-ended band without a mean height, addressed by its label
 //! ([`SeaStateTable::by_label`]) rather than a number.
 //!
-//! A [`ScatterDiagram`] is a user's own Hs x Tp table with cell
-//! probabilities, read from CSV (`hs_m, tp_s, probability` columns, `#`
-//! comments) and checked to sum to 1 within 1e-3.
+//! A [`ScatterDiagram`] is a user's own Hs x Tp table of occurrences, read
+//! from CSV in the layouts designers have (long form or Hs x Tp matrix,
+//! probabilities, per cents or counts, Tp or Tz: see [`scatter`]).
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt;
-use std::path::Path;
 use std::str::FromStr;
 use std::sync::OnceLock;
+
+pub mod scatter;
+
+pub use scatter::{
+    ScatterCell, ScatterCellKind, ScatterDiagram, ScatterLayout, ScatterPeriod, TZ_OVER_TP,
+};
 
 /// One knot in m/s.
 const KNOT: f64 = 1852.0 / 3600.0;
@@ -61,11 +66,11 @@ impl Area {
         match self {
             Area::NorthAtlantic => (
                 "seastates_north_atlantic.csv",
-                include_str!("../data/seastates_north_atlantic.csv"),
+                include_str!("../../data/seastates_north_atlantic.csv"),
             ),
             Area::NorthPacific => (
                 "seastates_north_pacific.csv",
-                include_str!("../data/seastates_north_pacific.csv"),
+                include_str!("../../data/seastates_north_pacific.csv"),
             ),
         }
     }
@@ -541,196 +546,6 @@ fn validate_row(r: &SeaState, prev: Option<&SeaState>) -> std::result::Result<()
     Ok(())
 }
 
-/// One cell of a scatter diagram.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
-pub struct ScatterCell {
-    /// Significant wave height of the cell, m.
-    pub hs_m: f64,
-    /// Modal (peak) period of the cell, s.
-    pub tp_s: f64,
-    /// Probability of the cell, fraction.
-    pub probability: f64,
-}
-
-/// A user's Hs x Tp scatter diagram: cells with probabilities summing to 1.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ScatterDiagram {
-    source: String,
-    cells: Vec<ScatterCell>,
-}
-
-impl ScatterDiagram {
-    /// Parse a scatter diagram: `#` comments, a header naming the columns
-    /// `hs_m`, `tp_s`, `probability` (any order, comma or white-space
-    /// separated), then one cell a line. `label` names the text in errors.
-    ///
-    /// Refused, with the line number: a missing column, a field that is not
-    /// a finite number (NaN included), `hs_m < 0`, `tp_s <= 0`, a negative
-    /// probability, a repeated (Hs, Tp) cell. Then the probabilities must
-    /// sum to 1 within 1e-3 ([`Error::ProbabilitySum`], naming the file and
-    /// the sum).
-    pub fn from_csv_str(text: &str, label: &str) -> Result<Self> {
-        let err = |line: usize, msg: String| Error::parse(label, line, msg);
-        let split = |l: &str| -> Vec<String> {
-            if l.contains(',') {
-                l.split(',').map(|f| f.trim().to_string()).collect()
-            } else {
-                l.split_whitespace().map(str::to_string).collect()
-            }
-        };
-        let mut columns: Option<[usize; 3]> = None;
-        let mut width = 0;
-        let mut cells: Vec<(usize, ScatterCell)> = Vec::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line_no = i + 1;
-            let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let fields = split(line);
-            let Some(cols) = columns else {
-                let names: Vec<String> = fields.iter().map(|f| f.to_ascii_lowercase()).collect();
-                let find = |n: &str| names.iter().position(|x| x == n);
-                match (find("hs_m"), find("tp_s"), find("probability")) {
-                    (Some(a), Some(b), Some(c)) => {
-                        columns = Some([a, b, c]);
-                        width = names.len();
-                    }
-                    _ => {
-                        return Err(err(
-                            line_no,
-                            format!(
-                                "expected a header naming hs_m, tp_s, probability; found '{line}'"
-                            ),
-                        ));
-                    }
-                }
-                continue;
-            };
-            if fields.len() != width {
-                return Err(err(
-                    line_no,
-                    format!("expected {width} fields, found {}", fields.len()),
-                ));
-            }
-            let num = |k: usize, name: &str| -> Result<f64> {
-                match fields[cols[k]].parse::<f64>() {
-                    Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(err(
-                        line_no,
-                        format!("{name} '{}': expected a finite number", fields[cols[k]]),
-                    )),
-                }
-            };
-            let cell = ScatterCell {
-                hs_m: num(0, "hs_m")?,
-                tp_s: num(1, "tp_s")?,
-                probability: num(2, "probability")?,
-            };
-            if cell.hs_m < 0.0 {
-                return Err(err(line_no, format!("hs_m {}: expected >= 0 m", cell.hs_m)));
-            }
-            if cell.tp_s <= 0.0 {
-                return Err(err(line_no, format!("tp_s {}: expected > 0 s", cell.tp_s)));
-            }
-            if cell.probability < 0.0 {
-                return Err(err(
-                    line_no,
-                    format!("probability {}: expected a fraction >= 0", cell.probability),
-                ));
-            }
-            if let Some((first, _)) = cells.iter().find(|(_, c)| {
-                (c.hs_m - cell.hs_m).abs() < 1e-12 && (c.tp_s - cell.tp_s).abs() < 1e-12
-            }) {
-                return Err(err(
-                    line_no,
-                    format!(
-                        "cell Hs {} m, Tp {} s repeats line {first}",
-                        cell.hs_m, cell.tp_s
-                    ),
-                ));
-            }
-            cells.push((line_no, cell));
-        }
-        if columns.is_none() {
-            return Err(err(
-                text.lines().count().max(1),
-                "no header line (hs_m, tp_s, probability)".into(),
-            ));
-        }
-        if cells.is_empty() {
-            return Err(err(text.lines().count().max(1), "no cells".into()));
-        }
-        let sum: f64 = cells.iter().map(|(_, c)| c.probability).sum();
-        if (sum - 1.0).abs() > SCATTER_SUM_TOLERANCE {
-            return Err(Error::ProbabilitySum {
-                path: label.into(),
-                sum,
-                tolerance: SCATTER_SUM_TOLERANCE,
-            });
-        }
-        Ok(Self {
-            source: label.to_string(),
-            cells: cells.into_iter().map(|(_, c)| c).collect(),
-        })
-    }
-
-    /// Read a scatter diagram file ([`ScatterDiagram::from_csv_str`]).
-    pub fn from_csv_file(path: impl AsRef<Path>) -> Result<Self> {
-        let path = path.as_ref();
-        let text = crate::io::read_text(path)?;
-        Self::from_csv_str(&text, &path.display().to_string())
-    }
-
-    /// A scatter diagram with one cell per tabulated sea state that has both
-    /// a mean Hs and a modal Tp, at those values, probabilities renormalised
-    /// over the cells kept (for STANAG 4194: sea states 2 to 8).
-    pub fn from_table(table: &SeaStateTable) -> Result<Self> {
-        let kept: Vec<ScatterCell> = table
-            .rows()
-            .iter()
-            .filter_map(|r| {
-                Some(ScatterCell {
-                    hs_m: r.hs_mean_m?,
-                    tp_s: r.tp_modal_s?,
-                    probability: r.probability,
-                })
-            })
-            .filter(|c| c.probability > 0.0)
-            .collect();
-        let total: f64 = kept.iter().map(|c| c.probability).sum();
-        if kept.is_empty() || total <= 0.0 {
-            return Err(Error::Invalid(format!(
-                "sea-state table {} has no row with Hs, Tp and a probability",
-                table.area()
-            )));
-        }
-        Ok(Self {
-            source: format!(
-                "STANAG 4194 table {} (sea states with mean Hs and modal Tp)",
-                table.area()
-            ),
-            cells: kept
-                .into_iter()
-                .map(|c| ScatterCell {
-                    probability: c.probability / total,
-                    ..c
-                })
-                .collect(),
-        })
-    }
-
-    /// Where the diagram came from (file name or description).
-    pub fn source(&self) -> &str {
-        &self.source
-    }
-
-    /// The cells, in file order.
-    pub fn cells(&self) -> &[ScatterCell] {
-        &self.cells
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -872,58 +687,5 @@ mod tests {
             s.wind_mean_m_s.unwrap()
         );
         assert!(s.wind_mean_at_height(-1.0).is_none());
-    }
-
-    #[test]
-    fn scatter_example_file_matches_the_table() {
-        let text = include_str!("../data/scatter_example_north_atlantic.csv");
-        let d = ScatterDiagram::from_csv_str(text, "scatter_example_north_atlantic.csv").unwrap();
-        let t = ScatterDiagram::from_table(Area::NorthAtlantic.table().unwrap()).unwrap();
-        assert_eq!(d.cells().len(), t.cells().len());
-        for (a, b) in d.cells().iter().zip(t.cells()) {
-            assert_relative_eq!(a.hs_m, b.hs_m);
-            assert_relative_eq!(a.tp_s, b.tp_s);
-            assert_relative_eq!(a.probability, b.probability, epsilon = 1e-6);
-        }
-        let sum: f64 = t.cells().iter().map(|c| c.probability).sum();
-        assert_relative_eq!(sum, 1.0, epsilon = 1e-12);
-    }
-
-    #[test]
-    fn scatter_reads_files_and_refuses_bad_cells() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("bad_sum.csv");
-        std::fs::write(&p, "# test\ntp_s,hs_m,probability\n8,1.0,0.5\n10,2.0,0.4\n").unwrap();
-        let e = ScatterDiagram::from_csv_file(&p).unwrap_err().to_string();
-        assert!(e.contains("bad_sum.csv") && e.contains("0.9"), "{e}");
-        let p = dir.path().join("ok.csv");
-        std::fs::write(&p, "hs_m tp_s probability\n1.0 8 0.5\n2.0 10 0.5004\n").unwrap();
-        let d = ScatterDiagram::from_csv_file(&p).unwrap();
-        assert_eq!(d.cells().len(), 2);
-        assert_relative_eq!(d.cells()[1].tp_s, 10.0);
-        assert!(ScatterDiagram::from_csv_file(dir.path().join("missing.csv")).is_err());
-
-        let line_of = |text: &str| {
-            ScatterDiagram::from_csv_str(text, "s.csv")
-                .unwrap_err()
-                .to_string()
-        };
-        let e = line_of("hs_m,tp_s,probability\n1,8,0.5\n2,9,-0.1\n3,10,0.6\n");
-        assert!(
-            e.starts_with("s.csv:3:") && e.contains("probability"),
-            "{e}"
-        );
-        let e = line_of("hs_m,tp_s,probability\n1,8,NaN\n2,9,1.0\n");
-        assert!(e.starts_with("s.csv:2:"), "{e}");
-        let e = line_of("hs_m,tp_s,probability\n-1,8,1.0\n");
-        assert!(e.starts_with("s.csv:2:") && e.contains("hs_m"), "{e}");
-        let e = line_of("hs_m,tp_s,probability\n1,0,1.0\n");
-        assert!(e.contains("tp_s"), "{e}");
-        let e = line_of("hs_m,tp_s,probability\n1,8,0.5\n1,8,0.5\n");
-        assert!(e.starts_with("s.csv:3:") && e.contains("line 2"), "{e}");
-        let e = line_of("hs,tp,p\n1,8,1\n");
-        assert!(e.contains("header"), "{e}");
-        let e = line_of("hs_m,tp_s,probability\n1,8\n");
-        assert!(e.starts_with("s.csv:2:"), "{e}");
     }
 }
