@@ -16,7 +16,7 @@ use shipmotion::rao::equations::{MassProperties, RollDamping, SolveOptions, solv
 use shipmotion::rao::wamit::{
     self, WamitCoefficientFiles, WamitDialect, WamitFrequency, WamitOptions,
 };
-use shipmotion::rao::{Complex64, Dof, RaoSet};
+use shipmotion::rao::{Complex64, Dof, RaoFileOptions, RaoFormat, RaoSet};
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {
@@ -384,4 +384,128 @@ fn missing_files_and_bad_netcdf_are_errors() {
         ..WamitOptions::default()
     };
     assert!(wamit::parse_4(&box_4_text(), "a.4", &e, [0.0; 3]).is_err());
+}
+
+/// Largest roll modulus in beam seas over the set's frequencies, and where.
+fn beam_roll_peak(set: &RaoSet) -> (f64, f64) {
+    set.omegas()
+        .iter()
+        .map(|&w| {
+            let r = set
+                .transfer_dof(w, std::f64::consts::FRAC_PI_2, Dof::Roll)
+                .unwrap()
+                .norm();
+            (r, w)
+        })
+        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+#[test]
+fn capytaine_rebuilt_raos_reproduce_the_stored_variable_and_roll_drops_with_damping() {
+    use shipmotion::rao::capytaine::CapytaineRaos;
+    let ds = CapytaineDataset::open(data("box.nc")).unwrap();
+    let stored = ds.stored_rao_set().unwrap();
+    assert!(
+        stored.provenance().source.contains("stored RAO variable"),
+        "{}",
+        stored.provenance().source
+    );
+    // The box's RAO variable was computed by Capytaine with the extra roll
+    // damping recorded in the attribute: the rebuild with that damping
+    // equals it.
+    let b44 = extra_roll_damping();
+    let rebuilt = ds.rebuilt_rao_set(RollDamping::Linear(b44)).unwrap();
+    let (rel, dof) = worst_relative_difference(&stored, &rebuilt.raos);
+    assert!(rel < 1e-9, "worst {dof:?}: {rel}");
+    let src = &rebuilt.raos.provenance().source;
+    assert!(
+        src.contains("rebuilt from its added_mass") && src.contains("extra linear roll damping"),
+        "{src}"
+    );
+    // The same through the choice enum and RaoSet::from_file.
+    let mut opts = RaoFileOptions::new(RaoFormat::CapytaineNetcdf);
+    opts.capytaine = CapytaineRaos::Rebuilt {
+        roll_damping: RollDamping::Linear(b44),
+    };
+    let via_file = RaoSet::from_file(data("box.nc"), &opts).unwrap();
+    let (rel, _) = worst_relative_difference(&stored, &via_file);
+    assert!(rel < 1e-9, "{rel}");
+    let default_choice = RaoSet::from_file(
+        data("box.nc"),
+        &RaoFileOptions::new(RaoFormat::CapytaineNetcdf),
+    )
+    .unwrap();
+    assert!(
+        default_choice
+            .provenance()
+            .source
+            .contains("stored RAO variable")
+    );
+    // Roll at resonance in beam seas: undamped > the stored (5 % of
+    // critical) > 10 % of critical; away from resonance, damping matters
+    // little.
+    let undamped = ds.rebuilt_rao_set(RollDamping::None).unwrap();
+    assert!(
+        undamped
+            .raos
+            .provenance()
+            .source
+            .contains("no extra roll damping")
+    );
+    let ten = ds
+        .rebuilt_rao_set(RollDamping::FractionOfCritical(0.10))
+        .unwrap();
+    let (r0, w0) = beam_roll_peak(&undamped.raos);
+    let (r5, _) = beam_roll_peak(&stored);
+    let (r10, _) = beam_roll_peak(&ten.raos);
+    let wn = undamped.roll_natural_frequency.unwrap();
+    assert!((w0 - wn).abs() < 0.25, "peak at {w0}, natural {wn}");
+    assert!(r0 > 1.2 * r5 && r5 > 1.2 * r10, "{r0} {r5} {r10}");
+    let far = |s: &RaoSet| {
+        s.transfer_dof(0.3, std::f64::consts::FRAC_PI_2, Dof::Roll)
+            .unwrap()
+            .norm()
+    };
+    assert_relative_eq!(far(&undamped.raos), far(&stored), max_relative = 0.02);
+}
+
+#[test]
+fn truncated_netcdf_is_reported_as_truncated_not_as_a_missing_variable() {
+    for name in ["box.nc", "box_nc3.nc"] {
+        let bytes = std::fs::read(data(name)).unwrap();
+        for frac in [0.05, 0.3, 0.6, 0.9, 0.99] {
+            let n = (bytes.len() as f64 * frac) as usize;
+            let e = CapytaineDataset::from_bytes(bytes[..n].to_vec(), "cut.nc")
+                .and_then(|d| d.stored_rao_set())
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("cut.nc: ") && !e.contains("no variable"),
+                "{name} cut at {frac}: {e}"
+            );
+            assert!(
+                e.contains("truncated") || e.contains("unreadable"),
+                "{name} cut at {frac}: {e}"
+            );
+        }
+        // From a file, the same.
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(name);
+        std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
+        let e = CapytaineDataset::open(&p)
+            .and_then(|d| d.stored_rao_set())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("truncated") || e.contains("unreadable"), "{e}");
+    }
+    // NetCDF-4: the superblock's declared size is named.
+    let bytes = std::fs::read(data("box.nc")).unwrap();
+    let e = CapytaineDataset::from_bytes(bytes[..20_000].to_vec(), "cut.nc").unwrap_err();
+    assert!(
+        e.to_string().contains(&format!(
+            "20000 bytes, but its superblock declares {} bytes",
+            bytes.len()
+        )),
+        "{e}"
+    );
 }

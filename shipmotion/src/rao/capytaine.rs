@@ -7,7 +7,7 @@
 //! order; extra dimensions of size 1 are allowed):
 //! - `RAO` (`complex, omega, wave_direction, radiating_dof`): the motion RAOs,
 //!   as `capytaine.post_pro.rao` computes them and a user stores them in the
-//!   dataset ([`CapytaineDataset::rao_set`]);
+//!   dataset ([`CapytaineDataset::stored_rao_set`]);
 //! - `added_mass`, `radiation_damping` (`omega, influenced_dof,
 //!   radiating_dof`), `excitation_force` (`complex, omega, wave_direction,
 //!   influenced_dof`), `hydrostatic_stiffness`, `inertia_matrix`
@@ -30,9 +30,33 @@
 //!   `center_of_mass` (G) and re-phased on a crest at G;
 //! - DOFs named `Surge, Sway, Heave, Roll, Pitch, Yaw` in any order (other
 //!   DOFs are refused: one rigid body).
+//!
+//! # Which RAOs: stored or rebuilt
+//!
+//! A dataset can give RAOs two ways, and the caller chooses
+//! ([`CapytaineRaos`]; each result's provenance says which):
+//! - [`CapytaineDataset::stored_rao_set`]: the `RAO` variable as stored.
+//!   Whoever wrote the file chose its damping: `capytaine.post_pro.rao`
+//!   without `dissipation` gives undamped potential-flow RAOs (roll at
+//!   resonance limited only by wave radiation, far too large for a ship),
+//!   with `dissipation` it includes that extra damping; the file does not
+//!   record which.
+//! - [`CapytaineDataset::rebuilt_rao_set`]: the RAOs solved here from the
+//!   dataset's `added_mass`, `radiation_damping`, `hydrostatic_stiffness`,
+//!   `inertia_matrix` and `excitation_force` by the 6x6 equations of motion
+//!   of [`super::equations`] (the solver the WAMIT `.1/.3/.hst` route uses),
+//!   with the extra linear roll damping the caller gives.
+//!
+//! # Damaged files
+//!
+//! A file cut short (an interrupted copy) is reported as truncated, with its
+//! length and the length its header declares (NetCDF-4: the HDF5
+//! superblock's end-of-file address), or as unreadable when its metadata or
+//! data cannot be decoded, never as a missing variable.
 
 use super::equations::{
-    HydroCoefficients, HydroParts, MassProperties, ReferenceGeometry, to_motions_at_g, wavenumber,
+    HydroCoefficients, HydroParts, MassProperties, ReferenceGeometry, RollDamping, SolveOptions,
+    SolvedRaos, solve_raos, to_motions_at_g, wavenumber,
 };
 use super::{Complex64, Dof, Fidelity, RaoProvenance, RaoSet};
 use crate::error::{Error, Result};
@@ -42,6 +66,64 @@ use std::path::{Path, PathBuf};
 
 /// Names Capytaine may use for the frequency dimension.
 const FREQ_DIMS: [&str; 5] = ["omega", "period", "freq", "wavenumber", "wavelength"];
+
+/// Which RAOs to take from a Capytaine dataset (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum CapytaineRaos {
+    /// The dataset's stored `RAO` variable, with whatever damping its writer
+    /// included ([`CapytaineDataset::stored_rao_set`]).
+    #[default]
+    Stored,
+    /// Rebuilt from the dataset's coefficients and inertia with this extra
+    /// roll damping ([`CapytaineDataset::rebuilt_rao_set`]).
+    Rebuilt {
+        /// Extra linearised viscous roll damping.
+        roll_damping: RollDamping,
+    },
+}
+
+/// The size an HDF5 file declares in its superblock (base address plus
+/// end-of-file address), if `bytes` start with an HDF5 superblock of a
+/// known version (0 to 3). The signature may sit at 0, 512, 1024, ... bytes.
+fn hdf5_declared_size(bytes: &[u8]) -> Option<u64> {
+    const SIGNATURE: &[u8; 8] = b"\x89HDF\r\n\x1a\n";
+    let mut at = 0usize;
+    while at + 8 <= bytes.len() {
+        if &bytes[at..at + 8] == SIGNATURE {
+            break;
+        }
+        at = if at == 0 { 512 } else { at * 2 };
+    }
+    if at + 8 > bytes.len() {
+        return None;
+    }
+    let sb = &bytes[at..];
+    let version = *sb.get(8)?;
+    let (offset_size, fields_start) = match version {
+        0 => (*sb.get(13)?, 24),
+        1 => (*sb.get(13)?, 28),
+        2 | 3 => (*sb.get(9)?, 12),
+        _ => return None,
+    };
+    let o = usize::from(offset_size);
+    if !(1..=8).contains(&o) {
+        return None;
+    }
+    let read = |k: usize| -> Option<u64> {
+        let start = fields_start + k * o;
+        let field = sb.get(start..start + o)?;
+        Some(
+            field
+                .iter()
+                .rev()
+                .fold(0u64, |acc, &b| (acc << 8) | u64::from(b)),
+        )
+    };
+    // v0/1: base, free-space, EOF; v2/3: base, extension, EOF.
+    let base = read(0)?;
+    let eof = read(2)?;
+    base.checked_add(eof)
+}
 
 /// An opened Capytaine dataset.
 pub struct CapytaineDataset {
@@ -84,7 +166,9 @@ impl Dense {
 }
 
 impl CapytaineDataset {
-    /// Open a dataset file.
+    /// Open a dataset file, through [`crate::io::read_bytes`]: a file over
+    /// the size limit, or a device, is refused before reading; a truncated
+    /// or corrupt file is reported as such (module docs).
     pub fn open(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref().to_path_buf();
         let bytes = crate::io::read_bytes(&path)?;
@@ -94,34 +178,73 @@ impl CapytaineDataset {
     /// A dataset from bytes in memory (`label` names it in errors).
     pub fn from_bytes(bytes: Vec<u8>, label: impl Into<PathBuf>) -> Result<Self> {
         let path = label.into();
+        let len = bytes.len() as u64;
+        if let Some(declared) = hdf5_declared_size(&bytes)
+            && declared > len
+        {
+            return Err(Error::Invalid(format!(
+                "{}: truncated NetCDF-4 (HDF5) file: {len} bytes, but its superblock declares \
+                 {declared} bytes (the file was cut short: an interrupted copy or download?)",
+                path.display()
+            )));
+        }
         let file = NcFile::from_vec(bytes).map_err(|e| {
             Error::Invalid(format!(
-                "{}: not a readable NetCDF file: {e}",
+                "{}: not a readable NetCDF file (truncated or corrupt?): {e}",
                 path.display()
             ))
         })?;
-        Ok(Self { path, file })
+        let ds = Self { path, file };
+        ds.file
+            .variables()
+            .map_err(|e| ds.unreadable("the list of variables", &e))?;
+        Ok(ds)
+    }
+
+    /// The error for metadata or data that cannot be decoded.
+    fn unreadable(&self, what: &str, e: &netcdf_reader::Error) -> Error {
+        self.err(format!(
+            "unreadable NetCDF file (truncated or corrupt?): cannot read {what}: {e}"
+        ))
     }
 
     fn err(&self, msg: impl std::fmt::Display) -> Error {
         Error::Invalid(format!("{}: {msg}", self.path.display()))
     }
 
-    fn has(&self, name: &str) -> bool {
-        self.file.variable(name).is_ok()
+    /// Whether the dataset has variable `name` (an error when the file's
+    /// metadata cannot be read: never a silent "no").
+    fn has(&self, name: &str) -> Result<bool> {
+        match self.file.variable(name) {
+            Ok(_) => Ok(true),
+            Err(netcdf_reader::Error::VariableNotFound(_)) => Ok(false),
+            Err(e) => Err(self.unreadable(&format!("variable `{name}`"), &e)),
+        }
     }
 
     fn dense(&self, name: &str) -> Result<Dense> {
-        let v = self
-            .file
-            .variable(name)
-            .map_err(|_| self.err(format!("no variable `{name}`")))?;
+        let v = self.file.variable(name).map_err(|e| match e {
+            netcdf_reader::Error::VariableNotFound(_) => {
+                let present: Vec<String> = self
+                    .file
+                    .variables()
+                    .map(|vs| vs.iter().map(|v| v.name().to_string()).collect())
+                    .unwrap_or_default();
+                self.err(format!(
+                    "no variable `{name}` (the dataset has: {})",
+                    present.join(", ")
+                ))
+            }
+            e => self.unreadable(&format!("variable `{name}`"), &e),
+        })?;
         let dims: Vec<String> = v.dimensions().iter().map(|d| d.name.clone()).collect();
         let shape: Vec<usize> = v.shape().iter().map(|&s| s as usize).collect();
-        let arr = self
-            .file
-            .read_variable_as_f64(name)
-            .map_err(|e| self.err(format!("cannot read `{name}` as numbers: {e}")))?;
+        let arr = self.file.read_variable_as_f64(name).map_err(|e| match e {
+            netcdf_reader::Error::TypeMismatch { .. } => {
+                self.err(format!("cannot read `{name}` as numbers: {e}"))
+            }
+            e => self.unreadable(&format!("the data of `{name}`"), &e),
+        })?;
         let data: Vec<f64> = arr.iter().copied().collect();
         // Infinite water depth is Capytaine's deep water; anything else must
         // be finite.
@@ -156,7 +279,7 @@ impl CapytaineDataset {
     }
 
     fn scalar(&self, name: &str) -> Result<Option<f64>> {
-        if !self.has(name) {
+        if !self.has(name)? {
             return Ok(None);
         }
         let d = self.dense(name)?;
@@ -257,7 +380,7 @@ impl CapytaineDataset {
             })?
             .clone();
         let n = d.size(&dim).unwrap_or(0);
-        let omegas = if self.has("omega") {
+        let omegas = if self.has("omega")? {
             let o = self.dense("omega")?;
             if o.dims.len() != 1 || o.dims[0] != dim || o.data.len() != n {
                 return Err(self.err(format!("`omega` does not run along `{dim}` of `{name}`")));
@@ -310,7 +433,7 @@ impl CapytaineDataset {
     }
 
     fn geometry(&self) -> Result<ReferenceGeometry> {
-        let rc = if self.has("rotation_center") {
+        let rc = if self.has("rotation_center")? {
             self.vec3("rotation_center")?
         } else {
             return Err(
@@ -410,9 +533,45 @@ impl CapytaineDataset {
         "Capytaine: exp(-i w t) (conjugated), wave_direction = propagation direction from +x (rad), phases on the crest at x = y = 0, rotations about rotation_center; moved to center_of_mass (G)".into()
     }
 
-    /// The dataset's `RAO` variable as an [`RaoSet`] at G (`center_of_mass`),
-    /// in the toolkit's convention.
+    /// The RAOs `choice` names (module docs): the stored variable, or the
+    /// RAOs rebuilt with the given roll damping.
+    pub fn raos(&self, choice: &CapytaineRaos) -> Result<RaoSet> {
+        match *choice {
+            CapytaineRaos::Stored => self.stored_rao_set(),
+            CapytaineRaos::Rebuilt { roll_damping } => Ok(self.rebuilt_rao_set(roll_damping)?.raos),
+        }
+    }
+
+    /// The dataset's stored `RAO` variable: [`CapytaineDataset::stored_rao_set`]
+    /// (the name of earlier versions, kept for existing callers).
     pub fn rao_set(&self) -> Result<RaoSet> {
+        self.stored_rao_set()
+    }
+
+    /// The RAOs rebuilt from the dataset's `added_mass`,
+    /// `radiation_damping`, `hydrostatic_stiffness`, `inertia_matrix` and
+    /// `excitation_force` by the 6x6 equations of motion
+    /// ([`super::equations::solve_raos`], at the dataset's frequencies), with
+    /// `roll_damping` added to B44 (`RollDamping::None` for the undamped
+    /// potential-flow RAOs). The provenance names the dataset, the rebuild
+    /// and the damping added; [`SolvedRaos`] also gives the damping in
+    /// N m s/rad and the roll natural frequency.
+    pub fn rebuilt_rao_set(&self, roll_damping: RollDamping) -> Result<SolvedRaos> {
+        let coeffs = self.coefficients()?;
+        let mass = self.mass_properties()?;
+        let options = SolveOptions {
+            roll_damping,
+            ..SolveOptions::default()
+        };
+        solve_raos(&coeffs, &mass, &options)
+    }
+
+    /// The dataset's stored `RAO` variable as an [`RaoSet`] at G
+    /// (`center_of_mass`), in the toolkit's convention. Its damping is
+    /// whatever the dataset's writer gave `capytaine.post_pro.rao` (none by
+    /// default: undamped potential flow); the provenance says so. For RAOs
+    /// with a known roll damping use [`CapytaineDataset::rebuilt_rao_set`].
+    pub fn stored_rao_set(&self) -> Result<RaoSet> {
         self.check_speed()?;
         let dof_dim = {
             let d = self.dense("RAO")?;
@@ -435,7 +594,12 @@ impl CapytaineDataset {
         }
         let provenance = RaoProvenance {
             fidelity: Fidelity::PanelCode,
-            source: format!("Capytaine dataset {} (variable RAO)", self.path.display()),
+            source: format!(
+                "Capytaine dataset {}: its stored RAO variable, as written (damping: whatever \
+                 the writer passed to post_pro.rao as dissipation, not recorded in the file; \
+                 none by default, i.e. undamped potential flow)",
+                self.path.display()
+            ),
             convention: self.convention_text(),
         };
         RaoSet::new(omegas, heads, values, provenance)
@@ -464,7 +628,11 @@ impl CapytaineDataset {
             geometry: self.geometry()?,
             g: self.g()?,
             water_depth: self.water_depth()?,
-            source: format!("Capytaine dataset {} (coefficients)", self.path.display()),
+            source: format!(
+                "Capytaine dataset {} (RAOs rebuilt from its added_mass, radiation_damping, \
+                 hydrostatic_stiffness, inertia_matrix and excitation_force)",
+                self.path.display()
+            ),
             convention: self.convention_text(),
         })
     }
@@ -475,7 +643,7 @@ impl CapytaineDataset {
         let (_, m) = self.matrix_field("inertia_matrix", false)?;
         let rc = self.geometry()?.reference_point;
         let p = MassProperties::from_mass_matrix(&m[0], rc)?;
-        if self.has("center_of_mass") {
+        if self.has("center_of_mass")? {
             let cg = self.vec3("center_of_mass")?;
             let d = (0..3).map(|i| (cg[i] - p.cg[i]).abs()).fold(0.0, f64::max);
             if d > 1e-3 {

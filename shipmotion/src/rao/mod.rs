@@ -650,6 +650,10 @@ pub struct RaoFileOptions {
     /// are those of the body origin); used by [`RaoFormat::Wamit4`] only.
     /// Default: the origin.
     pub wamit_cg: [f64; 3],
+    /// Which RAOs of a Capytaine dataset ([`capytaine::CapytaineRaos`]: the
+    /// stored `RAO` variable, or rebuilt with a given roll damping); used by
+    /// [`RaoFormat::CapytaineNetcdf`] only. Default: the stored variable.
+    pub capytaine: capytaine::CapytaineRaos,
 }
 
 impl RaoFileOptions {
@@ -659,6 +663,7 @@ impl RaoFileOptions {
             format,
             wamit: wamit::WamitOptions::default(),
             wamit_cg: [0.0; 3],
+            capytaine: capytaine::CapytaineRaos::Stored,
         }
     }
 }
@@ -676,7 +681,9 @@ impl RaoSet {
         match options.format {
             RaoFormat::Wamit4 => wamit::read_4(path, &options.wamit, options.wamit_cg),
             RaoFormat::Csv => csv::read_csv(path),
-            RaoFormat::CapytaineNetcdf => capytaine::CapytaineDataset::open(path)?.rao_set(),
+            RaoFormat::CapytaineNetcdf => {
+                capytaine::CapytaineDataset::open(path)?.raos(&options.capytaine)
+            }
         }
     }
 }
