@@ -53,6 +53,13 @@ fn readers() -> Vec<(&'static str, Reader)> {
             "Capytaine NetCDF",
             Box::new(|p| CapytaineDataset::open(p).map(|_| ())),
         ),
+        (
+            "Capytaine CSV",
+            Box::new(|p| {
+                shipmotion::rao::capytaine_csv::read_capytaine_csv(p, &Default::default())
+                    .map(|_| ())
+            }),
+        ),
     ]
 }
 

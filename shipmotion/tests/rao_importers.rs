@@ -509,3 +509,133 @@ fn truncated_netcdf_is_reported_as_truncated_not_as_a_missing_variable() {
         "{e}"
     );
 }
+
+/// Capytaine's raw `RAO` variable of the box (its own convention:
+/// exp(-i w t), motions of the rotation centre) as rows (omega, direction
+/// in rad, DOF name, value), read straight from the NetCDF file.
+fn raw_capytaine_rao_rows() -> Vec<(f64, f64, String, Complex64)> {
+    use netcdf_reader::NcFile;
+    let f = NcFile::from_vec(std::fs::read(data("box.nc")).unwrap()).unwrap();
+    let v = f.variable("RAO").unwrap();
+    let dims: Vec<String> = v.dimensions().iter().map(|d| d.name.clone()).collect();
+    let shape: Vec<usize> = v.shape().iter().map(|&s| s as usize).collect();
+    let values: Vec<f64> = f
+        .read_variable_as_f64("RAO")
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    let omegas: Vec<f64> = f
+        .read_variable_as_f64("omega")
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    let heads: Vec<f64> = f
+        .read_variable_as_f64("wave_direction")
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    let dofs = f.read_variable_as_strings("radiating_dof").unwrap();
+    let parts = f.read_variable_as_strings("complex").unwrap();
+    let clean = |s: &str| s.trim_matches(char::from(0)).trim().to_string();
+    let ire = parts.iter().position(|p| clean(p) == "re").unwrap();
+    let iim = parts.iter().position(|p| clean(p) == "im").unwrap();
+    let at = |idx: &[(&str, usize)]| {
+        let mut flat = 0;
+        for (d, n) in dims.iter().zip(&shape) {
+            let i = idx.iter().find(|(name, _)| name == d).map_or(0, |p| p.1);
+            flat = flat * n + i;
+        }
+        values[flat]
+    };
+    let mut rows = Vec::new();
+    for (iw, &w) in omegas.iter().enumerate() {
+        for (ih, &h) in heads.iter().enumerate() {
+            for (id, d) in dofs.iter().enumerate() {
+                let idx = |c| {
+                    [
+                        ("complex", c),
+                        ("omega", iw),
+                        ("wave_direction", ih),
+                        ("radiating_dof", id),
+                    ]
+                };
+                rows.push((w, h, clean(d), Complex64::new(at(&idx(ire)), at(&idx(iim)))));
+            }
+        }
+    }
+    rows
+}
+
+#[test]
+fn capytaine_long_form_csv_matches_the_netcdf_reader() {
+    use shipmotion::rao::capytaine_csv::{CapytaineCsvOptions, parse_capytaine_csv};
+    let rows = raw_capytaine_rao_rows();
+    assert_eq!(rows.len(), 10 * 5 * 6);
+    let opts = CapytaineCsvOptions {
+        rotation_center: meta_vec3("reference_point"),
+        center_of_mass: meta_vec3("cg"),
+        ..CapytaineCsvOptions::default()
+    };
+    // 1. `ds.RAO.to_dataframe().to_csv()`: the index columns, scalar
+    //    coordinates, Python complex numbers.
+    let mut a = String::from("omega,wave_direction,radiating_dof,g,rho,water_depth,RAO\n");
+    for (w, h, d, v) in &rows {
+        a.push_str(&format!(
+            "{w:?},{h:?},{d},9.81,1025.0,inf,({:e}{:+e}j)\n",
+            v.re, v.im
+        ));
+    }
+    // 2. Real and imaginary columns after an unnamed index column.
+    let mut b = String::from(",radiating_dof,omega,wave_direction,re,im\n");
+    for (k, (w, h, d, v)) in rows.iter().enumerate() {
+        b.push_str(&format!("{k},{d},{w:?},{h:?},{:?},{:?}\n", v.re, v.im));
+    }
+    // 3. `separate_complex_values` then `to_dataframe`: two rows per value,
+    //    in reverse order, with the period and directions in degrees.
+    let mut c = String::from("period,wave_direction_deg,radiating_dof,complex,RAO\n");
+    for (w, h, d, v) in rows.iter().rev() {
+        let t = std::f64::consts::TAU / w;
+        c.push_str(&format!("{t:?},{:?},{d},im,{:?}\n", h.to_degrees(), v.im));
+        c.push_str(&format!("{t:?},{:?},{d},re,{:?}\n", h.to_degrees(), v.re));
+    }
+    // 4. Amplitude and phase (rad) as numpy's abs and angle give them.
+    let mut e = String::from("omega,wave_direction,radiating_dof,amplitude,phase\n");
+    for (w, h, d, v) in &rows {
+        e.push_str(&format!("{w:?},{h:?},{d},{:?},{:?}\n", v.norm(), v.arg()));
+    }
+    let netcdf = capytaine_rao();
+    for (name, text) in [("a.csv", a), ("b.csv", b), ("c.csv", c), ("e.csv", e)] {
+        let set = parse_capytaine_csv(&text, name, &opts).unwrap();
+        assert_eq!(set.omegas().len(), 10, "{name}");
+        assert_eq!(set.headings().len(), 5, "{name}");
+        let (rel, dof) = worst_relative_difference(&netcdf, &set);
+        assert!(rel < 1e-12, "{name}: worst {dof:?}: {rel}");
+        // And against the script's independent numpy conversion.
+        for (w, mu, x) in expected_at_g() {
+            let v = set.transfer(w, mu).unwrap();
+            for j in 0..6 {
+                assert!((v[j] - x[j]).norm() <= 1e-9 * (1.0 + x[j].norm()), "{name}");
+            }
+        }
+        assert!(set.provenance().source.contains(name));
+    }
+    // Without the geometry (G taken at the rotation centre) the surge and
+    // sway of G differ: the options matter.
+    let plain = parse_capytaine_csv(
+        &{
+            let mut s = String::from("omega,wave_direction,radiating_dof,re,im\n");
+            for (w, h, d, v) in &rows {
+                s.push_str(&format!("{w:?},{h:?},{d},{:?},{:?}\n", v.re, v.im));
+            }
+            s
+        },
+        "p.csv",
+        &CapytaineCsvOptions::default(),
+    )
+    .unwrap();
+    let (rel, _) = worst_relative_difference(&netcdf, &plain);
+    assert!(rel > 1e-3, "{rel}");
+}

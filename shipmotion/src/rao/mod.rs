@@ -49,8 +49,10 @@
 //!
 //! - [`wamit`]: WAMIT numeric output, `.4` motion RAOs (read and write), and
 //!   `.1`, `.3`, `.hst` coefficients solved by [`equations`];
-//! - [`capytaine`]: Capytaine NetCDF datasets (its `RAO` variable or its
-//!   coefficients);
+//! - [`capytaine`]: Capytaine NetCDF datasets (its stored `RAO` variable, or
+//!   RAOs rebuilt from its coefficients with a given roll damping);
+//! - [`capytaine_csv`]: Capytaine's RAOs as a long-form CSV table
+//!   (`to_dataframe()` exports);
 //! - [`csv`]: the toolkit's own documented CSV format;
 //! - [`estimate`]: the closed-form built-in estimate from main particulars
 //!   (low fidelity, [`RaoSet::estimate`]);
@@ -72,6 +74,7 @@
 
 pub mod builtin;
 pub mod capytaine;
+pub mod capytaine_csv;
 pub mod csv;
 pub mod equations;
 pub mod estimate;
