@@ -469,6 +469,30 @@ fn capytaine_rebuilt_raos_reproduce_the_stored_variable_and_roll_drops_with_damp
     assert_relative_eq!(far(&undamped.raos), far(&stored), max_relative = 0.02);
 }
 
+/// `box_undamped_nc3.nc` (written by `make_undamped.py` beside the data)
+/// stores undamped RAOs solved by numpy from the dataset's coefficients:
+/// the rebuild without extra damping equals them.
+#[test]
+fn capytaine_rebuild_without_damping_equals_an_undamped_rao_variable() {
+    let ds = CapytaineDataset::open(data("box_undamped_nc3.nc")).unwrap();
+    assert_relative_eq!(ds.attribute_f64("extra_roll_damping_N_m_s").unwrap(), 0.0);
+    let stored = ds.stored_rao_set().unwrap();
+    let rebuilt = ds.rebuilt_rao_set(RollDamping::None).unwrap();
+    assert_relative_eq!(rebuilt.roll_damping_added, 0.0);
+    let (rel, dof) = worst_relative_difference(&stored, &rebuilt.raos);
+    assert!(rel < 1e-9, "worst {dof:?}: {rel}");
+    // The damped rebuild does not: roll at resonance drops.
+    let damped = ds
+        .rebuilt_rao_set(RollDamping::Linear(extra_roll_damping()))
+        .unwrap();
+    let (r0, _) = beam_roll_peak(&stored);
+    let (r1, _) = beam_roll_peak(&damped.raos);
+    assert!(r1 < 0.8 * r0, "{r1} vs {r0}");
+    // And the damped rebuild equals the original box's stored (damped) RAO.
+    let (rel, _) = worst_relative_difference(&capytaine_rao(), &damped.raos);
+    assert!(rel < 1e-9, "{rel}");
+}
+
 #[test]
 fn truncated_netcdf_is_reported_as_truncated_not_as_a_missing_variable() {
     for name in ["box.nc", "box_nc3.nc"] {

@@ -475,6 +475,44 @@ mod tests {
         assert!(s.provenance().source.contains("not stated"));
     }
 
+    /// Solver exports often list both 0 and 360 deg: one heading when the
+    /// rows agree, refused naming the file and both values when they differ.
+    #[test]
+    fn zero_and_360_degrees_in_a_file() {
+        let good = format_csv(&sample());
+        let zero_rows: Vec<String> = good
+            .lines()
+            .filter(|l| {
+                l.split(',')
+                    .nth(1)
+                    .is_some_and(|h| h.parse::<f64>().ok() == Some(0.0))
+            })
+            .map(|l| {
+                let mut f: Vec<&str> = l.split(',').collect();
+                f[1] = "360";
+                f.join(",")
+            })
+            .collect();
+        assert_eq!(zero_rows.len(), 3);
+        let with_360 = format!("{good}{}\n", zero_rows.join("\n"));
+        let s = parse_csv(&with_360, "z.csv").unwrap();
+        assert_eq!(s.headings().len(), 3);
+        assert!(s.provenance().convention.contains("360"));
+        // The 360 deg heave amplitude changed in its first row.
+        let mut bad_rows = zero_rows.clone();
+        let mut f: Vec<String> = bad_rows[0].split(',').map(String::from).collect();
+        f[6] = "5.0".into();
+        bad_rows[0] = f.join(",");
+        let bad = format!("{good}{}\n", bad_rows.join("\n"));
+        let e = parse_csv(&bad, "z.csv").unwrap_err().to_string();
+        assert!(
+            e.starts_with("CSV file z.csv")
+                && e.contains("0.000000 deg and 360.000000 deg")
+                && e.contains("heave at omega 0.3"),
+            "{e}"
+        );
+    }
+
     #[test]
     fn errors_name_line_and_field() {
         let good = format_csv(&sample());
