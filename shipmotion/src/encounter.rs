@@ -1,7 +1,7 @@
 //! Encounter frequency with forward speed, and the mapping back from an
 //! encounter frequency to the wave frequencies that produce it.
 //!
-//! Conventions (DESIGN.md): ship speed `U` (m/s) along the ship's x axis;
+//! Conventions (the toolkit's, as in [`crate::rao`]): ship speed `U` (m/s) along the ship's x axis;
 //! wave heading `mu` (rad) is the direction the waves travel, from the ship's
 //! x axis towards y: `pi` head seas, `0` following, `pi/2` beam seas from
 //! starboard. The encounter frequency is
@@ -13,7 +13,7 @@
 //! folds: `we` rises to `1/(4a)` at `w = 1/(2a)`, falls back to 0 at `w = 1/a`
 //! and is negative beyond (the ship overtakes the waves). Folding the sign
 //! (`|we|`, the physical frequency of the motion), one `we >= 0` comes from up
-//! to three wave frequencies (REFERENCE.md):
+//! to three wave frequencies:
 //!
 //! - [`Branch::Lower`]: `w1 = (1 - sqrt(1 - 4 a we)) / (2a)` for `we <= 1/(4a)`,
 //! - [`Branch::Upper`]: `w2 = (1 + sqrt(1 - 4 a we)) / (2a)` for `we <= 1/(4a)`,
@@ -30,8 +30,8 @@ use crate::kinematics::STANDARD_GRAVITY;
 use crate::spectrum::Spectrum;
 
 /// The encounter frequency `we = w - w^2 U cos(mu)/g` (rad/s, signed) of a
-/// wave of frequency `omega` (rad/s) met at heading `mu_rad` (DESIGN.md
-/// convention) by a ship at `speed_m_s`.
+/// wave of frequency `omega` (rad/s) met at heading `mu_rad` (the toolkit's
+/// convention, module docs) by a ship at `speed_m_s`.
 pub fn encounter_frequency(omega: f64, speed_m_s: f64, mu_rad: f64) -> f64 {
     omega - omega * omega * doppler_parameter(speed_m_s, mu_rad)
 }

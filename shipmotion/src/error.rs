@@ -121,7 +121,7 @@ pub enum Error {
     /// An RAO was asked for at a wave heading its set does not cover.
     #[error("RAO asked at wave heading {heading_deg} deg, not covered by the set ({covered})")]
     RaoHeadingOutOfRange {
-        /// The requested heading, degrees (DESIGN.md convention).
+        /// The requested heading, degrees (the convention of [`crate::rao`]).
         heading_deg: f64,
         /// Which headings the set covers, described.
         covered: String,

@@ -1,6 +1,6 @@
 //! Vectors and rotations that carry their reference frame in the type.
 //!
-//! The toolkit works in five frames (see `DESIGN.md`):
+//! The toolkit works in five frames:
 //!
 //! | marker | frame | origin | axes |
 //! |---|---|---|---|

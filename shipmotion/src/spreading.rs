@@ -2,7 +2,7 @@
 //! over a number of wave directions.
 //!
 //! `D(theta) = Gamma(n/2 + 1) / (sqrt(pi) Gamma(n/2 + 1/2)) cos^n(theta - theta0)`
-//! for `|theta - theta0| <= pi/2`, zero beyond (REFERENCE.md), which
+//! for `|theta - theta0| <= pi/2`, zero beyond, which
 //! integrates to 1 over the half circle; `n = 2` gives `(2/pi) cos^2`.
 //!
 //! [`Spreading::directions`] splits `[-pi/2, pi/2]` (relative to the mean

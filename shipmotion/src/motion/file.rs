@@ -1,5 +1,5 @@
 //! The motion file: a text table of the motion of the ship reference point G
-//! (the seed's "experimental motion provider" format, `DESIGN.md`).
+//! (the 2013 report's "experimental motion provider" format).
 //!
 //! ```text
 //! # comments anywhere after '#'

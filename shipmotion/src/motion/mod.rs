@@ -1,4 +1,4 @@
-//! Ship motion records and sources: the motion file format of `DESIGN.md`,
+//! Ship motion records and sources: the motion file format ([`mod@file`]),
 //! analytic motions (sums of sines, linear frequency sweeps) with exact
 //! derivatives, and interpolation so a model's time step is independent of a
 //! record's sampling.

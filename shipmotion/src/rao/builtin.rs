@@ -5,7 +5,7 @@
 //! database (added mass, radiation damping, excitation, hydrostatics, inertia
 //! matrix, and Capytaine's own RAO as a cross-check) computed by
 //! `scripts/capytaine/frigate.py` on a parametric hull of the Halifax class's
-//! main dimensions (REFERENCE.md: Lpp 124.5 m, waterline beam 14.8 m,
+//! main dimensions (Lpp 124.5 m, waterline beam 14.8 m,
 //! draught 4.98 m, about 4 750 t). It is not the Halifax hull (its lines are
 //! not public). The script documents the hull form; in short:
 //!

@@ -436,7 +436,8 @@ pub fn parse_capytaine_csv(
         None => options.water_depth,
     };
     if !(g.is_finite() && g > 0.0) {
-        return Err(Error::param("g", g, "gravity > 0 m/s^2"));
+        let line = const_values[0].map_or(hline, |c| c.1);
+        return Err(err(line, format!("g = {g}: expected gravity > 0 m/s^2")));
     }
 
     // The grid.

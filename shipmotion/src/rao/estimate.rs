@@ -4,8 +4,7 @@
 //! must say so.
 //!
 //! Heave and pitch: Jensen, Mansour & Olsen (2004), "Estimation of ship
-//! motions using closed-form expressions", Ocean Engineering 31 (as quoted in
-//! REFERENCE.md). With `k = w^2/g`, `Fn = U/sqrt(g L)`, `B = Cb B0`,
+//! motions using closed-form expressions", Ocean Engineering 31. With `k = w^2/g`, `Fn = U/sqrt(g L)`, `B = Cb B0`,
 //! `alpha = 1 - Fn sqrt(k L) cos(mu)` (= `we/w`), `ke = |k cos(mu)|`:
 //!
 //! ```text
@@ -333,7 +332,7 @@ mod tests {
     use crate::rao::Dof;
     use approx::assert_relative_eq;
 
-    /// S-175 (REFERENCE.md benchmark ships).
+    /// S-175 (the ITTC benchmark container ship).
     fn s175() -> ShipParticulars {
         ShipParticulars {
             lpp: 175.0,
@@ -365,7 +364,7 @@ mod tests {
 
     #[test]
     fn s175_heave_peak_matches_published_behaviour() {
-        // REFERENCE.md: JMO puts the S-175 heave peak at 1.16 m/m near
+        // JMO puts the S-175 heave peak at 1.16 m/m near
         // 0.42 rad/s (Fn 0.25 = 20 kn, head seas), well below strip theory's
         // 1.47 at 0.55. The formula as quoted (identical to one public
         // implementation) gives 1.17 at 0.42 rad/s and its true maximum,

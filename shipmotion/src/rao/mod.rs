@@ -1,7 +1,7 @@
 //! Response amplitude operators (RAOs): the ship's linear 6-DOF response to a
 //! regular wave of unit amplitude, on a grid of wave frequency and heading.
 //!
-//! # Convention (DESIGN.md; every importer converts to it)
+//! # Convention (the toolkit's; every importer converts to it)
 //!
 //! - Motions of the ship reference point G: surge `x`, sway `y`, heave `z`
 //!   (m per m of wave amplitude), roll, pitch, yaw (rad per m of wave
@@ -584,7 +584,7 @@ impl RaoSet {
     }
 
     /// The complex RAO vector at wave frequency `omega` (rad/s) and heading
-    /// `mu` (rad, DESIGN.md convention), interpolated bilinearly in real and
+    /// `mu` (rad, module convention), interpolated bilinearly in real and
     /// imaginary parts (module docs).
     ///
     /// Returns per unit wave amplitude: m/m for surge, sway, heave and rad/m

@@ -2,7 +2,7 @@
 //! (m^2 s/rad, omega in rad/s), their spectral moments, and the study's choice
 //! of spectrum for a sea state.
 //!
-//! # Shapes (REFERENCE.md, "Wave spectra")
+//! # Shapes
 //!
 //! - **Bretschneider / ITTC** two-parameter, modal form:
 //!   `S(w) = (5/16) Hs^2 wp^4 w^-5 exp(-1.25 (wp/w)^4)`, `wp = 2 pi / Tp`.
@@ -19,7 +19,7 @@
 //!   literally it would give an Hs 0.3 % low).
 //! - **JONSWAP**: `S(w) = A_gamma (5/16) Hs^2 wp^4 w^-5 exp(-1.25 (wp/w)^4) gamma^r`,
 //!   `r = exp(-(w/wp - 1)^2 / (2 sigma^2))`, `sigma = 0.07` for `w <= wp`,
-//!   `0.09` above, `A_gamma = 1 - 0.287 ln gamma`. This is REFERENCE.md's
+//!   `0.09` above, `A_gamma = 1 - 0.287 ln gamma`. This is the usual
 //!   `alpha g^2` form with `alpha = 5.061 Hs^2/Tp^4 (1 - 0.287 ln gamma)` and
 //!   `g = 9.81` (`5.061 g^2 = (5/16)(2 pi)^4` to the four digits of 5.061).
 //!   The normalisation `A_gamma` is approximate: [`Spectrum::hs_exact`]
@@ -68,7 +68,7 @@ use std::fmt;
 const SIGMA_A: f64 = 0.07;
 /// JONSWAP spectral width above the peak.
 const SIGMA_B: f64 = 0.09;
-/// Default JONSWAP peak enhancement factor (REFERENCE.md).
+/// Default JONSWAP peak enhancement factor (the JONSWAP mean, 3.3).
 pub const DEFAULT_JONSWAP_GAMMA: f64 = 3.3;
 /// Exponents beyond which `exp(-x)` is taken as zero (avoids `inf * 0`).
 const EXP_CUTOFF: f64 = 700.0;
@@ -543,14 +543,14 @@ pub enum JonswapGamma {
 }
 
 impl Default for JonswapGamma {
-    /// 3.3 (REFERENCE.md).
+    /// 3.3 (the JONSWAP mean).
     fn default() -> Self {
         Self::Value(DEFAULT_JONSWAP_GAMMA)
     }
 }
 
-/// The study's choice of spectral shape (`[seaway] spectrum = ...` in
-/// DESIGN.md): `"bretschneider"`, `{ jonswap = { gamma = 3.3 } }` (or
+/// The study's choice of spectral shape (`[seaway] spectrum = ...` of a
+/// study file): `"bretschneider"`, `{ jonswap = { gamma = 3.3 } }` (or
 /// `gamma = "dnv"`, or `{ jonswap = {} }` for 3.3), `"ochi-hubble"`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
