@@ -187,6 +187,45 @@ mod tests {
         );
     }
 
+    /// A pipe has no size: read up to the limit, refused when more comes.
+    #[cfg(unix)]
+    #[test]
+    fn a_pipe_is_read_up_to_the_limit() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            return; // no mkfifo on this system
+        }
+        let feed = |text: &'static str| {
+            let f = fifo.clone();
+            std::thread::spawn(move || {
+                use std::io::Write as _;
+                let mut w = std::fs::OpenOptions::new().write(true).open(f).unwrap();
+                // The reader may stop early: a broken pipe is fine.
+                let _ = w.write_all(text.as_bytes());
+            })
+        };
+        let writer = feed("0123456789abcdef");
+        let e = read_text_limited(&fifo, 10).unwrap_err();
+        assert!(
+            matches!(
+                &e,
+                Error::InputTooLarge {
+                    size: None,
+                    limit: 10,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("the stream is more than"), "{e}");
+        writer.join().unwrap();
+        let writer = feed("short\n");
+        assert_eq!(read_text_limited(&fifo, 10).unwrap(), "short\n");
+        writer.join().unwrap();
+    }
+
     #[test]
     fn directories_missing_files_and_bad_utf8() {
         let dir = tempfile::tempdir().unwrap();
