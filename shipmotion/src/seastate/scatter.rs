@@ -140,6 +140,8 @@ pub struct ScatterDiagram {
     source: String,
     cells: Vec<ScatterCell>,
     layout: ScatterLayout,
+    kind: ScatterCellKind,
+    period: ScatterPeriod,
     notes: Vec<String>,
 }
 
@@ -405,6 +407,8 @@ impl ScatterDiagram {
                 })
                 .collect(),
             layout,
+            kind,
+            period,
             notes,
         })
     }
@@ -454,6 +458,8 @@ impl ScatterDiagram {
                 })
                 .collect(),
             layout: ScatterLayout::Table,
+            kind: ScatterCellKind::Probability,
+            period: ScatterPeriod::Tp,
             notes: vec![format!(
                 "sea-state table {}: probabilities renormalised over the sea states with a mean \
                  Hs and a modal Tp (total {total:.4} before)",
@@ -476,6 +482,16 @@ impl ScatterDiagram {
     /// The layout the diagram was read in.
     pub fn layout(&self) -> ScatterLayout {
         self.layout
+    }
+
+    /// What the file's cells held (probabilities for a table).
+    pub fn cell_kind(&self) -> ScatterCellKind {
+        self.kind
+    }
+
+    /// The period the file gave (cells are in Tp whichever it was).
+    pub fn period(&self) -> ScatterPeriod {
+        self.period
     }
 
     /// The conversions applied on reading (counts or per cents normalised,
@@ -753,6 +769,8 @@ mod tests {
                     1.0, 12, 30, 8\n3.0, 0, , 50\n";
         let d = parse(text).unwrap();
         assert_eq!(d.layout(), ScatterLayout::HsRows);
+        assert_eq!(d.cell_kind(), ScatterCellKind::Count);
+        assert_eq!(d.period(), ScatterPeriod::Tp);
         assert_eq!(d.cells().len(), 4, "zero and empty cells dropped");
         assert_relative_eq!(cell(&d, 1.0, 8.0), 0.3, epsilon = 1e-15);
         assert_relative_eq!(cell(&d, 3.0, 10.0), 0.5, epsilon = 1e-15);
