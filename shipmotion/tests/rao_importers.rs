@@ -16,7 +16,7 @@ use shipmotion::rao::equations::{MassProperties, RollDamping, SolveOptions, solv
 use shipmotion::rao::wamit::{
     self, WamitCoefficientFiles, WamitDialect, WamitFrequency, WamitOptions,
 };
-use shipmotion::rao::{Complex64, Dof, RaoSet};
+use shipmotion::rao::{Complex64, Dof, RaoFileOptions, RaoFormat, RaoSet};
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {
@@ -384,4 +384,282 @@ fn missing_files_and_bad_netcdf_are_errors() {
         ..WamitOptions::default()
     };
     assert!(wamit::parse_4(&box_4_text(), "a.4", &e, [0.0; 3]).is_err());
+}
+
+/// Largest roll modulus in beam seas over the set's frequencies, and where.
+fn beam_roll_peak(set: &RaoSet) -> (f64, f64) {
+    set.omegas()
+        .iter()
+        .map(|&w| {
+            let r = set
+                .transfer_dof(w, std::f64::consts::FRAC_PI_2, Dof::Roll)
+                .unwrap()
+                .norm();
+            (r, w)
+        })
+        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+#[test]
+fn capytaine_rebuilt_raos_reproduce_the_stored_variable_and_roll_drops_with_damping() {
+    use shipmotion::rao::capytaine::CapytaineRaos;
+    let ds = CapytaineDataset::open(data("box.nc")).unwrap();
+    let stored = ds.stored_rao_set().unwrap();
+    assert!(
+        stored.provenance().source.contains("stored RAO variable"),
+        "{}",
+        stored.provenance().source
+    );
+    // The box's RAO variable was computed by Capytaine with the extra roll
+    // damping recorded in the attribute: the rebuild with that damping
+    // equals it.
+    let b44 = extra_roll_damping();
+    let rebuilt = ds.rebuilt_rao_set(RollDamping::Linear(b44)).unwrap();
+    let (rel, dof) = worst_relative_difference(&stored, &rebuilt.raos);
+    assert!(rel < 1e-9, "worst {dof:?}: {rel}");
+    let src = &rebuilt.raos.provenance().source;
+    assert!(
+        src.contains("rebuilt from its added_mass") && src.contains("extra linear roll damping"),
+        "{src}"
+    );
+    // The same through the choice enum and RaoSet::from_file.
+    let mut opts = RaoFileOptions::new(RaoFormat::CapytaineNetcdf);
+    opts.capytaine = CapytaineRaos::Rebuilt {
+        roll_damping: RollDamping::Linear(b44),
+    };
+    let via_file = RaoSet::from_file(data("box.nc"), &opts).unwrap();
+    let (rel, _) = worst_relative_difference(&stored, &via_file);
+    assert!(rel < 1e-9, "{rel}");
+    let default_choice = RaoSet::from_file(
+        data("box.nc"),
+        &RaoFileOptions::new(RaoFormat::CapytaineNetcdf),
+    )
+    .unwrap();
+    assert!(
+        default_choice
+            .provenance()
+            .source
+            .contains("stored RAO variable")
+    );
+    // Roll at resonance in beam seas: undamped > the stored (5 % of
+    // critical) > 10 % of critical; away from resonance, damping matters
+    // little.
+    let undamped = ds.rebuilt_rao_set(RollDamping::None).unwrap();
+    assert!(
+        undamped
+            .raos
+            .provenance()
+            .source
+            .contains("no extra roll damping")
+    );
+    let ten = ds
+        .rebuilt_rao_set(RollDamping::FractionOfCritical(0.10))
+        .unwrap();
+    let (r0, w0) = beam_roll_peak(&undamped.raos);
+    let (r5, _) = beam_roll_peak(&stored);
+    let (r10, _) = beam_roll_peak(&ten.raos);
+    let wn = undamped.roll_natural_frequency.unwrap();
+    assert!((w0 - wn).abs() < 0.25, "peak at {w0}, natural {wn}");
+    assert!(r0 > 1.2 * r5 && r5 > 1.2 * r10, "{r0} {r5} {r10}");
+    let far = |s: &RaoSet| {
+        s.transfer_dof(0.3, std::f64::consts::FRAC_PI_2, Dof::Roll)
+            .unwrap()
+            .norm()
+    };
+    assert_relative_eq!(far(&undamped.raos), far(&stored), max_relative = 0.02);
+}
+
+/// `box_undamped_nc3.nc` (written by `make_undamped.py` beside the data)
+/// stores undamped RAOs solved by numpy from the dataset's coefficients:
+/// the rebuild without extra damping equals them.
+#[test]
+fn capytaine_rebuild_without_damping_equals_an_undamped_rao_variable() {
+    let ds = CapytaineDataset::open(data("box_undamped_nc3.nc")).unwrap();
+    assert_relative_eq!(ds.attribute_f64("extra_roll_damping_N_m_s").unwrap(), 0.0);
+    let stored = ds.stored_rao_set().unwrap();
+    let rebuilt = ds.rebuilt_rao_set(RollDamping::None).unwrap();
+    assert_relative_eq!(rebuilt.roll_damping_added, 0.0);
+    let (rel, dof) = worst_relative_difference(&stored, &rebuilt.raos);
+    assert!(rel < 1e-9, "worst {dof:?}: {rel}");
+    // The damped rebuild does not: roll at resonance drops.
+    let damped = ds
+        .rebuilt_rao_set(RollDamping::Linear(extra_roll_damping()))
+        .unwrap();
+    let (r0, _) = beam_roll_peak(&stored);
+    let (r1, _) = beam_roll_peak(&damped.raos);
+    assert!(r1 < 0.8 * r0, "{r1} vs {r0}");
+    // And the damped rebuild equals the original box's stored (damped) RAO.
+    let (rel, _) = worst_relative_difference(&capytaine_rao(), &damped.raos);
+    assert!(rel < 1e-9, "{rel}");
+}
+
+#[test]
+fn truncated_netcdf_is_reported_as_truncated_not_as_a_missing_variable() {
+    for name in ["box.nc", "box_nc3.nc"] {
+        let bytes = std::fs::read(data(name)).unwrap();
+        for frac in [0.05, 0.3, 0.6, 0.9, 0.99] {
+            let n = (bytes.len() as f64 * frac) as usize;
+            let e = CapytaineDataset::from_bytes(bytes[..n].to_vec(), "cut.nc")
+                .and_then(|d| d.stored_rao_set())
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("cut.nc: ") && !e.contains("no variable"),
+                "{name} cut at {frac}: {e}"
+            );
+            assert!(
+                e.contains("truncated") || e.contains("unreadable"),
+                "{name} cut at {frac}: {e}"
+            );
+        }
+        // From a file, the same.
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(name);
+        std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
+        let e = CapytaineDataset::open(&p)
+            .and_then(|d| d.stored_rao_set())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("truncated") || e.contains("unreadable"), "{e}");
+    }
+    // NetCDF-4: the superblock's declared size is named.
+    let bytes = std::fs::read(data("box.nc")).unwrap();
+    let e = CapytaineDataset::from_bytes(bytes[..20_000].to_vec(), "cut.nc").unwrap_err();
+    assert!(
+        e.to_string().contains(&format!(
+            "20000 bytes, but its superblock declares {} bytes",
+            bytes.len()
+        )),
+        "{e}"
+    );
+}
+
+/// Capytaine's raw `RAO` variable of the box (its own convention:
+/// exp(-i w t), motions of the rotation centre) as rows (omega, direction
+/// in rad, DOF name, value), read straight from the NetCDF file.
+fn raw_capytaine_rao_rows() -> Vec<(f64, f64, String, Complex64)> {
+    use netcdf_reader::NcFile;
+    let f = NcFile::from_vec(std::fs::read(data("box.nc")).unwrap()).unwrap();
+    let v = f.variable("RAO").unwrap();
+    let dims: Vec<String> = v.dimensions().iter().map(|d| d.name.clone()).collect();
+    let shape: Vec<usize> = v.shape().iter().map(|&s| s as usize).collect();
+    let values: Vec<f64> = f
+        .read_variable_as_f64("RAO")
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    let omegas: Vec<f64> = f
+        .read_variable_as_f64("omega")
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    let heads: Vec<f64> = f
+        .read_variable_as_f64("wave_direction")
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    let dofs = f.read_variable_as_strings("radiating_dof").unwrap();
+    let parts = f.read_variable_as_strings("complex").unwrap();
+    let clean = |s: &str| s.trim_matches(char::from(0)).trim().to_string();
+    let ire = parts.iter().position(|p| clean(p) == "re").unwrap();
+    let iim = parts.iter().position(|p| clean(p) == "im").unwrap();
+    let at = |idx: &[(&str, usize)]| {
+        let mut flat = 0;
+        for (d, n) in dims.iter().zip(&shape) {
+            let i = idx.iter().find(|(name, _)| name == d).map_or(0, |p| p.1);
+            flat = flat * n + i;
+        }
+        values[flat]
+    };
+    let mut rows = Vec::new();
+    for (iw, &w) in omegas.iter().enumerate() {
+        for (ih, &h) in heads.iter().enumerate() {
+            for (id, d) in dofs.iter().enumerate() {
+                let idx = |c| {
+                    [
+                        ("complex", c),
+                        ("omega", iw),
+                        ("wave_direction", ih),
+                        ("radiating_dof", id),
+                    ]
+                };
+                rows.push((w, h, clean(d), Complex64::new(at(&idx(ire)), at(&idx(iim)))));
+            }
+        }
+    }
+    rows
+}
+
+#[test]
+fn capytaine_long_form_csv_matches_the_netcdf_reader() {
+    use shipmotion::rao::capytaine_csv::{CapytaineCsvOptions, parse_capytaine_csv};
+    let rows = raw_capytaine_rao_rows();
+    assert_eq!(rows.len(), 10 * 5 * 6);
+    let opts = CapytaineCsvOptions {
+        rotation_center: meta_vec3("reference_point"),
+        center_of_mass: meta_vec3("cg"),
+        ..CapytaineCsvOptions::default()
+    };
+    // 1. `ds.RAO.to_dataframe().to_csv()`: the index columns, scalar
+    //    coordinates, Python complex numbers.
+    let mut a = String::from("omega,wave_direction,radiating_dof,g,rho,water_depth,RAO\n");
+    for (w, h, d, v) in &rows {
+        a.push_str(&format!(
+            "{w:?},{h:?},{d},9.81,1025.0,inf,({:e}{:+e}j)\n",
+            v.re, v.im
+        ));
+    }
+    // 2. Real and imaginary columns after an unnamed index column.
+    let mut b = String::from(",radiating_dof,omega,wave_direction,re,im\n");
+    for (k, (w, h, d, v)) in rows.iter().enumerate() {
+        b.push_str(&format!("{k},{d},{w:?},{h:?},{:?},{:?}\n", v.re, v.im));
+    }
+    // 3. `separate_complex_values` then `to_dataframe`: two rows per value,
+    //    in reverse order, with the period and directions in degrees.
+    let mut c = String::from("period,wave_direction_deg,radiating_dof,complex,RAO\n");
+    for (w, h, d, v) in rows.iter().rev() {
+        let t = std::f64::consts::TAU / w;
+        c.push_str(&format!("{t:?},{:?},{d},im,{:?}\n", h.to_degrees(), v.im));
+        c.push_str(&format!("{t:?},{:?},{d},re,{:?}\n", h.to_degrees(), v.re));
+    }
+    // 4. Amplitude and phase (rad) as numpy's abs and angle give them.
+    let mut e = String::from("omega,wave_direction,radiating_dof,amplitude,phase\n");
+    for (w, h, d, v) in &rows {
+        e.push_str(&format!("{w:?},{h:?},{d},{:?},{:?}\n", v.norm(), v.arg()));
+    }
+    let netcdf = capytaine_rao();
+    for (name, text) in [("a.csv", a), ("b.csv", b), ("c.csv", c), ("e.csv", e)] {
+        let set = parse_capytaine_csv(&text, name, &opts).unwrap();
+        assert_eq!(set.omegas().len(), 10, "{name}");
+        assert_eq!(set.headings().len(), 5, "{name}");
+        let (rel, dof) = worst_relative_difference(&netcdf, &set);
+        assert!(rel < 1e-12, "{name}: worst {dof:?}: {rel}");
+        // And against the script's independent numpy conversion.
+        for (w, mu, x) in expected_at_g() {
+            let v = set.transfer(w, mu).unwrap();
+            for j in 0..6 {
+                assert!((v[j] - x[j]).norm() <= 1e-9 * (1.0 + x[j].norm()), "{name}");
+            }
+        }
+        assert!(set.provenance().source.contains(name));
+    }
+    // Without the geometry (G taken at the rotation centre) the surge and
+    // sway of G differ: the options matter.
+    let plain = parse_capytaine_csv(
+        &{
+            let mut s = String::from("omega,wave_direction,radiating_dof,re,im\n");
+            for (w, h, d, v) in &rows {
+                s.push_str(&format!("{w:?},{h:?},{d},{:?},{:?}\n", v.re, v.im));
+            }
+            s
+        },
+        "p.csv",
+        &CapytaineCsvOptions::default(),
+    )
+    .unwrap();
+    let (rel, _) = worst_relative_difference(&netcdf, &plain);
+    assert!(rel > 1e-3, "{rel}");
 }
