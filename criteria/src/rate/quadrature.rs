@@ -1,0 +1,102 @@
+//! Gaussian-weighted quadrature for the edge integrals of
+//! [`super::outcrossing`]: `int exp(-z^2/2) g(z) dz` over an interval, by
+//! adaptive Gauss-Legendre, the tails in `v = (z^2 - z0^2)/2`.
+
+/// 10-point Gauss-Legendre nodes and weights (as tabulated, Abramowitz & Stegun 25.4.30).
+#[allow(clippy::excessive_precision)]
+const GL_X: [f64; 5] = [
+    0.148_874_338_981_631_2,
+    0.433_395_394_129_247_2,
+    0.679_409_568_299_024_4,
+    0.865_063_366_688_984_5,
+    0.973_906_528_517_171_7,
+];
+#[allow(clippy::excessive_precision)]
+const GL_W: [f64; 5] = [
+    0.295_524_224_714_752_9,
+    0.269_266_719_309_996_3,
+    0.219_086_362_515_982_0,
+    0.149_451_349_150_580_6,
+    0.066_671_344_308_688_1,
+];
+
+/// 10-point Gauss-Legendre on `[a, b]`.
+fn gl10(a: f64, b: f64, f: &dyn Fn(f64) -> f64) -> f64 {
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    let mut s = 0.0;
+    for k in 0..5 {
+        s += GL_W[k] * (f(c - h * GL_X[k]) + f(c + h * GL_X[k]));
+    }
+    s * h
+}
+
+/// `int_{za}^{zb} exp(-z^2/2) g(z) dz` for smooth `g`.
+pub(super) fn gauss_weighted_integral(za: f64, zb: f64, g: &dyn Fn(f64) -> f64) -> f64 {
+    if zb <= za {
+        return 0.0;
+    }
+    if za >= 0.0 {
+        half_line_integral(za, zb, g)
+    } else if zb <= 0.0 {
+        half_line_integral(-zb, -za, &|z| g(-z))
+    } else {
+        half_line_integral(0.0, zb, g) + half_line_integral(0.0, -za, &|z| g(-z))
+    }
+}
+
+/// An integration panel `[a, b]` with its integrand.
+type Panel<'a> = (f64, f64, &'a dyn Fn(f64) -> f64);
+
+/// Adaptive Gauss-Legendre: bisect until the 10-point rule on the whole and
+/// on the two halves agree to `tol` (absolute), at most `depth` levels.
+fn adaptive_gl(a: f64, b: f64, whole: f64, f: &dyn Fn(f64) -> f64, tol: f64, depth: u32) -> f64 {
+    let m = 0.5 * (a + b);
+    let (l, r) = (gl10(a, m, f), gl10(m, b, f));
+    if depth == 0 || (l + r - whole).abs() <= tol {
+        return l + r;
+    }
+    adaptive_gl(a, m, l, f, 0.5 * tol, depth - 1) + adaptive_gl(m, b, r, f, 0.5 * tol, depth - 1)
+}
+
+/// `int_p^q exp(-z^2/2) h(z) dz`, `0 <= p < q`: adaptive Gauss-Legendre on
+/// `[p, 3]`, then in `v = (z^2 - z0^2)/2` beyond (panels up to v = 32, where
+/// the weight has fallen by 1e-14),
+/// relative tolerance 1e-9; nothing beyond `z = 38` (weight below 1e-300).
+fn half_line_integral(p: f64, q: f64, h: &dyn Fn(f64) -> f64) -> f64 {
+    const CORE: f64 = 3.0;
+    if p > 38.0 {
+        return 0.0;
+    }
+    let mut panels: Vec<Panel<'_>> = Vec::with_capacity(6);
+    let core = |z: f64| (-0.5 * z * z).exp() * h(z);
+    if p < CORE {
+        panels.push((p, q.min(CORE), &core));
+    }
+    let z0 = p.max(CORE);
+    let scale0 = (-0.5 * z0 * z0).exp();
+    let tail = |v: f64| {
+        let z = (z0 * z0 + 2.0 * v).sqrt();
+        scale0 * (-v).exp() * h(z) / z
+    };
+    if q > CORE {
+        let vmax = (0.5 * (q * q - z0 * z0)).min(32.0);
+        let mut lo = 0.0;
+        for hi in [2.0_f64, 8.0, 32.0] {
+            let hi = hi.min(vmax);
+            if hi > lo {
+                panels.push((lo, hi, &tail));
+            }
+            lo = hi;
+            if lo >= vmax {
+                break;
+            }
+        }
+    }
+    let coarse: Vec<f64> = panels.iter().map(|(a, b, f)| gl10(*a, *b, *f)).collect();
+    let tol = 1e-9 * coarse.iter().map(|c| c.abs()).sum::<f64>();
+    panels
+        .iter()
+        .zip(&coarse)
+        .map(|((a, b, f), c)| adaptive_gl(*a, *b, *c, *f, tol, 10))
+        .sum()
+}
