@@ -35,12 +35,11 @@
 //!
 //! **Rates.** `count / duration` per minute, `duration = t_last - t_first`,
 //! with the exact (Garwood 1936) 95% interval for a Poisson count `n`:
-//! `[chi2(0.025; 2n)/2, chi2(0.975; 2n+2)/2] / duration`, computed with
-//! [`crate::special`] (inverse incomplete gamma; no statistics crate needed).
+//! `[chi2(0.025; 2n)/2, chi2(0.975; 2n+2)/2] / duration`, the chi-square
+//! quantiles from `statrs`.
 
 use crate::error::{Error, Result};
 use crate::indices::Indices;
-use crate::special::gamma_p_inv;
 use crate::thresholds::Thresholds;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -277,6 +276,15 @@ pub struct TotalEvent {
     pub truncated: bool,
 }
 
+/// Quantile `x` with `P(chi2_dof <= x) = p` of the chi-square distribution
+/// (`dof > 0`, `0 < p < 1`), from `statrs`.
+fn chi_square_quantile(dof: f64, p: f64) -> Result<f64> {
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+    let d = ChiSquared::new(dof)
+        .map_err(|e| Error::Invalid(format!("chi-square with {dof} degrees of freedom: {e}")))?;
+    Ok(d.inverse_cdf(p))
+}
+
 /// A counted rate with its exact 95% Poisson interval.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RateEstimate {
@@ -310,9 +318,9 @@ impl RateEstimate {
         let lo = if count == 0 {
             0.0
         } else {
-            gamma_p_inv(n, 0.5 * alpha)
+            0.5 * chi_square_quantile(2.0 * n, 0.5 * alpha)?
         };
-        let hi = gamma_p_inv(n + 1.0, 1.0 - 0.5 * alpha);
+        let hi = 0.5 * chi_square_quantile(2.0 * n + 2.0, 1.0 - 0.5 * alpha)?;
         let minutes = duration_s / 60.0;
         Ok(Self {
             count,
@@ -1237,6 +1245,16 @@ mod tests {
         assert_relative_eq!(r.per_min, 1.0, epsilon = 1e-12);
         assert_relative_eq!(r.ci95_high, 1.839_035_6, max_relative = 2e-6);
         assert!(r.interval_contains(1.0));
+        // Large counts: the Wilson-Hilferty approximation of the chi-square
+        // quantiles (relative error below 1e-6 at these counts).
+        let z = 1.959_963_984_540_054;
+        let wh = |k: f64, z: f64| k * (1.0 - 1.0 / (9.0 * k) + z / (3.0 * k.sqrt())).powi(3);
+        for n in [1_000u64, 100_000] {
+            let r = RateEstimate::from_count(n, 60.0).unwrap();
+            let k = n as f64;
+            assert_relative_eq!(r.ci95_low, wh(k, -z), max_relative = 1e-5);
+            assert_relative_eq!(r.ci95_high, wh(k + 1.0, z), max_relative = 1e-5);
+        }
         assert!(RateEstimate::from_count(1, 0.0).is_err());
         assert!(RateEstimate::from_count_with(1, 10.0, 1.0).is_err());
     }

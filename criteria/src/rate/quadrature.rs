@@ -2,32 +2,14 @@
 //! [`super::outcrossing`]: `int exp(-z^2/2) g(z) dz` over an interval, by
 //! adaptive Gauss-Legendre, the tails in `v = (z^2 - z0^2)/2`.
 
-/// 10-point Gauss-Legendre nodes and weights (as tabulated, Abramowitz & Stegun 25.4.30).
-#[allow(clippy::excessive_precision)]
-const GL_X: [f64; 5] = [
-    0.148_874_338_981_631_2,
-    0.433_395_394_129_247_2,
-    0.679_409_568_299_024_4,
-    0.865_063_366_688_984_5,
-    0.973_906_528_517_171_7,
-];
-#[allow(clippy::excessive_precision)]
-const GL_W: [f64; 5] = [
-    0.295_524_224_714_752_9,
-    0.269_266_719_309_996_3,
-    0.219_086_362_515_982_0,
-    0.149_451_349_150_580_6,
-    0.066_671_344_308_688_1,
-];
+use shipmotion::spectrum::math::GaussLegendre;
+use std::sync::OnceLock;
 
-/// 10-point Gauss-Legendre on `[a, b]`.
+/// 10-point Gauss-Legendre on `[a, b]` (the workspace's rule, built once).
 fn gl10(a: f64, b: f64, f: &dyn Fn(f64) -> f64) -> f64 {
-    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
-    let mut s = 0.0;
-    for k in 0..5 {
-        s += GL_W[k] * (f(c - h * GL_X[k]) + f(c + h * GL_X[k]));
-    }
-    s * h
+    static RULE: OnceLock<GaussLegendre> = OnceLock::new();
+    RULE.get_or_init(|| GaussLegendre::new(10))
+        .integrate(a, b, f)
 }
 
 /// `int_{za}^{zb} exp(-z^2/2) g(z) dz` for smooth `g`.
@@ -99,4 +81,40 @@ fn half_line_integral(p: f64, q: f64, h: &dyn Fn(f64) -> f64) -> f64 {
         .zip(&coarse)
         .map(|((a, b, f), c)| adaptive_gl(*a, *b, *c, *f, tol, 10))
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::special::normal_cdf;
+    use approx::assert_relative_eq;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn gaussian_weighted_integrals_have_closed_forms() {
+        // int_a^b exp(-z^2/2) dz = sqrt(2 pi) (Phi(b) - Phi(a)) and
+        // int_a^b z exp(-z^2/2) dz = exp(-a^2/2) - exp(-b^2/2), across the
+        // core, both tails and intervals straddling 0.
+        let s2pi = (2.0 * PI).sqrt();
+        for (a, b) in [
+            (-1.0, 2.0),
+            (0.0, 3.0),
+            (-6.0, -2.5),
+            (2.0, 9.0),
+            (5.0, 30.0),
+            (-40.0, 40.0),
+        ] {
+            let one = gauss_weighted_integral(a, b, &|_| 1.0);
+            let exact = if a >= 0.0 {
+                s2pi * (normal_cdf(-a) - normal_cdf(-b))
+            } else {
+                s2pi * (normal_cdf(b) - normal_cdf(a))
+            };
+            assert_relative_eq!(one, exact, max_relative = 1e-9);
+            let z = gauss_weighted_integral(a, b, &|z| z);
+            let exact_z = (-0.5 * a * a).exp() - (-0.5 * b * b).exp();
+            assert_relative_eq!(z, exact_z, max_relative = 1e-9, epsilon = 1e-300);
+        }
+        assert_relative_eq!(gauss_weighted_integral(1.0, 1.0, &|_| 1.0), 0.0);
+    }
 }
