@@ -82,6 +82,20 @@ pub enum Error {
         y: f64,
     },
 
+    /// A footprint whose coordinates are so large (or so small) that its area
+    /// cannot be computed in floating point.
+    #[error(
+        "footprint vertices reach {size:e} m from the station point A: the area (of order {size:e}^2 \
+         m^2) {how} in floating point; vertices are metres relative to A (a stance is about 0.3 m \
+         across)"
+    )]
+    FootprintOutOfRange {
+        /// Largest coordinate magnitude (m).
+        size: f64,
+        /// "overflows" or "underflows".
+        how: &'static str,
+    },
+
     /// A footprint with (numerically) zero area, e.g. all vertices collinear.
     #[error(
         "footprint is degenerate: its area is {area} m^2 (all vertices collinear or too close \

@@ -1222,6 +1222,29 @@ mod tests {
     }
 
     #[test]
+    fn mode_all_is_the_column_order_with_names_and_indices() {
+        // The sweep's result columns follow Mode::ALL: all seven modes, in
+        // this order, each at its own index, names round-tripping.
+        let names = [
+            "slide",
+            "tip_frontal",
+            "tip_sagittal",
+            "yaw",
+            "footprint",
+            "lift_off",
+            "fall",
+        ];
+        assert_eq!(Mode::ALL.len(), 7);
+        assert_eq!(Mode::ALL.map(Mode::name), names);
+        for (i, m) in Mode::ALL.into_iter().enumerate() {
+            assert_eq!(m.index(), i);
+            assert_eq!(m.name().parse::<Mode>().unwrap(), m);
+            assert_eq!(m.to_string(), names[i]);
+        }
+        assert!("tipping".parse::<Mode>().is_err());
+    }
+
+    #[test]
     fn garwood_intervals_match_published_tables() {
         // Exact Poisson 95% limits for the mean (standard tables; rechecked by bisection on
         // the Poisson CDF, which for integer n is the incomplete gamma in closed form).

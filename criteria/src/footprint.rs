@@ -141,6 +141,16 @@ impl Footprint {
             .map(|p| p.x.abs().max(p.y.abs()))
             .fold(0.0_f64, f64::max)
             .max(f64::MIN_POSITIVE);
+        // Areas and cross products are of order size^2 (times the vertex
+        // count in the shoelace sum): out of range, every later test would
+        // misreport (an infinite area looked "degenerate, collinear").
+        let area_scale = size * size * (4 * n) as f64;
+        if !area_scale.is_finite() {
+            return Err(Error::FootprintOutOfRange {
+                size,
+                how: "overflows",
+            });
+        }
         let tol = REL_TOL * size;
         // Duplicates (any pair).
         for i in 0..n {
@@ -176,6 +186,15 @@ impl Footprint {
         if off_line <= tol {
             return Err(Error::FootprintDegenerate {
                 area: shoelace(&pts).abs(),
+            });
+        }
+        // Tiny coordinates: the products of the simplicity and area tests
+        // would underflow to zero (checked after duplicates and collinearity,
+        // which have their own messages).
+        if size * size * REL_TOL < f64::MIN_POSITIVE {
+            return Err(Error::FootprintOutOfRange {
+                size,
+                how: "underflows",
             });
         }
         check_simple(&pts)?;
@@ -508,6 +527,46 @@ mod tests {
             [-0.2, 0.2],
         ])
         .unwrap()
+    }
+
+    #[test]
+    fn huge_or_tiny_coordinates_are_out_of_range_not_collinear() {
+        // A proper triangle around A scaled to 1e200 m: its area overflows.
+        let tri = |s: f64| [[-s, -s], [s, -s], [0.0, s]];
+        let e = Footprint::new(&tri(1e200)).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            matches!(
+                e,
+                Error::FootprintOutOfRange {
+                    how: "overflows",
+                    ..
+                }
+            ),
+            "{m}"
+        );
+        assert!(!m.contains("collinear") && m.contains("1e200"), "{m}");
+        // Scaled to 1e-160 m: the area underflows.
+        let e = Footprint::new(&tri(1e-160)).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::FootprintOutOfRange {
+                    how: "underflows",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        // The same triangle at sizes in range is valid, down to micrometres
+        // and up to kilometres.
+        for s in [1e-6, 0.2, 1e3] {
+            let fp = Footprint::new(&tri(s)).unwrap();
+            assert_relative_eq!(fp.area(), 2.0 * s * s, max_relative = 1e-12);
+        }
+        // Genuinely collinear input keeps its own message.
+        let e = Footprint::new(&[[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0]]).unwrap_err();
+        assert!(matches!(e, Error::FootprintDegenerate { .. }), "{e}");
     }
 
     #[test]
