@@ -79,6 +79,21 @@
 //!   `LoFE = f_x + (h/3) pitch''`, `VFE = g + f_z` (the linear part `f_z` is
 //!   returned), with `f` the specific force at the deck point A and roll,
 //!   pitch the rotations about the MO axes.
+//!
+//! # Relative vertical motion (slamming, deck wetness)
+//!
+//! The wave elevation at a point `p` fixed to the ship (SH, from G) is, for
+//! a component of wave frequency `w` and heading `mu` in deep water (`k =
+//! w^2/g`), `eta_p(t) = Re{A exp(-i k (p_x cos mu + p_y sin mu)) exp(i we t)}`:
+//! the earth-fixed wave `Re{A exp(i (w t - k X . d))}`, `d = (cos mu, sin
+//! mu)`, seen from the point `X = (U t + p_x, p_y)` moving with the ship,
+//! with its crest at G at `t = 0` as the RAOs are phased. In head seas the
+//! bow (`p_x > 0`) leads G. The relative vertical motion is `r = z_p - eta_p`
+//! with `z_p` the vertical displacement of the point (heave, roll and pitch
+//! lever arms; it does not depend on `p_z`, so the keel and the deck edge
+//! above it share `r`). A folded component stores the conjugate, like its
+//! RAOs. A ship that follows long waves (heave 1, pitch `i k cos mu`, roll
+//! `-i k sin mu`) has `r = O((k L)^2)`.
 
 use crate::encounter::{Branch, doppler_parameter, encounter_frequency};
 use crate::error::{Error, Result};
@@ -378,6 +393,31 @@ impl WaveComponent {
             y: a.y + self.rao[3] * g,
             z: a.z,
         }
+    }
+
+    /// Deep-water wave number of the component, `k = w^2/g` (rad/m), from its
+    /// wave frequency (not the encounter frequency).
+    pub fn wave_number(&self) -> f64 {
+        self.omega * self.omega / STANDARD_GRAVITY
+    }
+
+    /// Wave elevation at the ship-fixed point `p` (SH, m, from G; `p_z` does
+    /// not enter) per unit wave amplitude, phased like the RAOs (crest at G
+    /// at `t = 0`): `exp(-i k (p_x cos mu + p_y sin mu))`, conjugated when
+    /// the component is folded (module docs).
+    pub fn wave_elevation(&self, p: &ShVec) -> Complex64 {
+        let (s, c) = self.heading.sin_cos();
+        let e = Complex64::from_polar(1.0, -self.wave_number() * (p.x() * c + p.y() * s));
+        if self.is_folded() { e.conj() } else { e }
+    }
+
+    /// Relative vertical motion `r = z_p - eta_p` at the ship-fixed point `p`
+    /// (m per m of wave amplitude; positive when the point rises out of the
+    /// water): the point's vertical displacement minus the wave elevation
+    /// there (module docs). Its moments are [`SeawayComponents::moments`] of
+    /// this transfer (`m2` is that of the relative velocity).
+    pub fn relative_vertical_motion(&self, p: &ShVec) -> Complex64 {
+        self.point_displacement(p).z - self.wave_elevation(p)
     }
 
     /// Graham's force estimators per unit mass at `station` for a person
@@ -683,6 +723,13 @@ impl SeawayComponents {
             m.m4 += v * w2 * w2;
         }
         m
+    }
+
+    /// Moments of the relative vertical motion at the ship-fixed point `p`
+    /// (SH, m, from G): `m0` (m^2) and `m2` (m^2/s^2, the relative velocity)
+    /// for slamming and deck wetness ([`WaveComponent::relative_vertical_motion`]).
+    pub fn relative_vertical_motion_moments(&self, p: &ShVec) -> SpectralMoments {
+        self.moments(|c| c.relative_vertical_motion(p))
     }
 
     /// The variance (`m0`) of the quantity of `transfer`.
@@ -1058,5 +1105,125 @@ mod tests {
             EncounterGrid::for_record(2, 0.1).is_err()
                 && EncounterGrid::for_record(100, 0.0).is_err()
         );
+    }
+
+    /// A component built by hand (unfolded unless `we < 0`).
+    fn component(w: f64, mu: f64, speed: f64, rao: [Complex64; 6]) -> WaveComponent {
+        let we = encounter_frequency(w, speed, mu);
+        let folded = we < 0.0;
+        WaveComponent {
+            omega: w,
+            heading: mu,
+            omega_e: we.abs(),
+            bin: 1,
+            branch: if folded {
+                Branch::Reverse
+            } else {
+                Branch::Lower
+            },
+            energy: 0.5,
+            rao: if folded { rao.map(|h| h.conj()) } else { rao },
+        }
+    }
+
+    #[test]
+    fn relative_motion_vanishes_for_a_ship_following_long_waves() {
+        // Heave 1, pitch = i k cos mu (bow down), roll = -i k sin mu: the deck
+        // follows the surface, r = O((k L)^2); a wrong sign of the wave phase
+        // would leave r = 2 i k L.
+        let i = Complex64::new(0.0, 1.0);
+        let z = Complex64::new(0.0, 0.0);
+        let p = ShVec::new(60.0, -7.0, 9.0);
+        for mu in [PI, 0.0, 0.7, 2.4, -1.9] {
+            let mut prev = f64::INFINITY;
+            for w in [0.2, 0.1, 0.05, 0.02] {
+                let k = w * w / STANDARD_GRAVITY;
+                let (s, c) = f64::sin_cos(mu);
+                let rao = [z, z, Complex64::new(1.0, 0.0), -i * k * s, i * k * c, z];
+                let cmp = component(w, mu, 0.0, rao);
+                let r = cmp.relative_vertical_motion(&p).norm();
+                let kl = k * (p.x() * c + p.y() * s).abs().max(1.0);
+                assert!(
+                    r <= 0.51 * kl * kl + 1e-15,
+                    "mu {mu} w {w}: |r| {r} vs kL {kl}"
+                );
+                assert!(r < prev);
+                prev = r;
+            }
+            assert!(prev < 1e-5);
+        }
+    }
+
+    #[test]
+    fn relative_motion_matches_the_earth_fixed_wave_in_time() {
+        // Re{A T e^{i |we| t}} against z_p(t) - eta(X(t), t) written directly:
+        // eta = A cos(w t - k (X cos mu + Y sin mu)), X = U t + p_x, Y = p_y,
+        // z_p = Re{A H_zp e^{i we t}} with the unfolded RAOs and signed we.
+        // Head, beam, bow-quartering and following seas (one folded).
+        let p = ShVec::new(-35.0, 6.0, 2.0);
+        let (a, g) = (1.3, STANDARD_GRAVITY);
+        let mut folded = 0;
+        for (w, mu, u) in [
+            (0.7, PI, 10.0),
+            (0.9, 0.5 * PI, 6.0),
+            (0.6, 2.5, 8.0),
+            (1.4, 0.2, 9.0),
+        ] {
+            let rao = test_support::field(w, mu);
+            let cmp = component(w, mu, u, rao);
+            let we = encounter_frequency(w, u, mu);
+            folded += usize::from(cmp.is_folded());
+            let zp = rao[2] + rao[3] * p.y() - rao[4] * p.x();
+            let tr = cmp.relative_vertical_motion(&p);
+            let k = w * w / g;
+            for j in 0..40 {
+                let t = 0.37 * j as f64;
+                let direct = (a * zp * Complex64::from_polar(1.0, we * t)).re
+                    - a * (w * t - k * ((u * t + p.x()) * mu.cos() + p.y() * mu.sin())).cos();
+                let stored = (a * tr * Complex64::from_polar(1.0, cmp.omega_e * t)).re;
+                assert_relative_eq!(stored, direct, epsilon = 1e-9);
+            }
+        }
+        assert_eq!(folded, 1, "the following-sea case is on the reverse branch");
+    }
+
+    #[test]
+    fn relative_motion_of_a_point_at_rest_is_the_wave_elevation() {
+        // Zero RAOs: r = -eta_p, |r| = 1 per component, m0 = the components'
+        // wave variance = Hs^2/16 of the spectrum (up to the band's losses),
+        // m2 = the encounter-frequency moment of the elevation.
+        use crate::rao::{Fidelity, RaoProvenance};
+        let omegas: Vec<f64> = (0..=590).map(|i| 0.05 + 0.005 * f64::from(i)).collect();
+        let headings: Vec<f64> = (0..72).map(|i| (5.0 * f64::from(i)).to_radians()).collect();
+        let zero = [Complex64::new(0.0, 0.0); 6];
+        let rao = RaoSet::new(
+            omegas.clone(),
+            headings.clone(),
+            vec![zero; omegas.len() * headings.len()],
+            RaoProvenance {
+                fidelity: Fidelity::LowFidelityEstimate,
+                source: "zero test field".into(),
+                convention: "toolkit".into(),
+            },
+        )
+        .unwrap();
+        let hs = 3.0;
+        let s = Spectrum::bretschneider(hs, 9.7).unwrap();
+        let grid = EncounterGrid::new(0.002, 20.0).unwrap();
+        let p = ShVec::new(70.0, 4.0, 6.0);
+        for (mu, u) in [(PI, 0.0), (PI, 10.0), (0.3, 7.0)] {
+            let set = build(&s, None, &rao, mu, u, grid);
+            let m = set.relative_vertical_motion_moments(&p);
+            let b = set.budget();
+            assert_relative_eq!(m.m0, b.kept, max_relative = 1e-12);
+            assert!(b.kept / b.spectrum > 0.98, "{b:?}");
+            assert_relative_eq!(m.m0, hs * hs / 16.0, max_relative = 0.02);
+            let m2: f64 = set
+                .components()
+                .iter()
+                .map(|c| c.energy * c.omega_e * c.omega_e)
+                .sum();
+            assert_relative_eq!(m.m2, m2, max_relative = 1e-12);
+        }
     }
 }
