@@ -16,7 +16,8 @@
 //!    Rice rates from spectral moments ([`rate::spectral_mii_rates`]), exact
 //!    edge-by-edge outcrossing for polygons, closed-form limiting `Hs`.
 //! 4. Per case statistics meet a [`sets::CriteriaSet`] (STANAG 4154-style,
-//!    NORDFORSK 1987, user files; [`msi`] for motion sickness), and
+//!    NORDFORSK 1987, user files; [`msi`] for motion sickness, [`slamming`]
+//!    for slamming and deck wetness), and
 //!    [`operability`] turns verdicts over sea states into limiting sea states,
 //!    PTO and an operability index.
 //!
@@ -55,6 +56,7 @@ pub mod msi;
 pub mod operability;
 pub mod rate;
 pub mod sets;
+pub mod slamming;
 pub mod special;
 pub mod thresholds;
 

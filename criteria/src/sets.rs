@@ -31,6 +31,10 @@
 //! source = "..."             # optional (defaults to the set's)
 //! confirmed = false          # optional (defaults to the set's)
 //! note = "..."               # optional
+//! # slamming and deck_wetness only (required there, refused elsewhere):
+//! model = "ochi_slamming"    # ochi_slamming | ochi_deck_wetness
+//! needs = ["relative_motion", "draft", "lpp"]   # the model's inputs, spelt out
+//! threshold_velocity_coefficient = 0.093        # ochi_slamming only (default 0.093)
 //! ```
 //!
 //! Allowed combinations: angles (`roll`, `pitch`: deg, rad) and accelerations
@@ -48,11 +52,26 @@
 //! values only; linear is our assumption). Evaluating one needs the ship
 //! length ([`ShipContext`]).
 //!
+//! **Slamming and deck wetness** are computed from the relative vertical
+//! motion at the station the criterion applies to ([`crate::slamming`]):
+//! `ochi_slamming` needs the relative-motion moments, the draft at the point
+//! and the ship length Lpp (`P = exp(-(T^2/(2 m0) + v^2/(2 m2)))`, `v = c
+//! sqrt(g Lpp)`); `ochi_deck_wetness` the moments and the freeboard at the
+//! point (`P = exp(-f^2/(2 m0))`). The file lists these inputs in `needs`
+//! (checked against the model), so what a set asks of a study is written in
+//! the set. Evaluating such a criterion without its inputs is an error that
+//! names the criterion, the station and the missing input, never a silent
+//! skip; [`CriteriaSet::check_station_inputs`] finds it before a sweep.
+//!
 //! **Locations** match a station's name or any of its roles, ignoring case;
 //! `any` matches every station. A set whose locations no study station matches
 //! is reported by [`CriteriaSet::unmatched_locations`].
 
 use crate::error::{Error, Result};
+use crate::slamming::{
+    OCHI_THRESHOLD_COEFFICIENT, RelativeMotion, deck_wetness_probability, ochi_threshold_velocity,
+    slamming_probability,
+};
 use serde::{Deserialize, Serialize};
 use shipmotion::kinematics::STANDARD_GRAVITY;
 use std::path::Path;
@@ -167,6 +186,72 @@ impl Statistic {
             .find(|(q, _)| *q == self)
             .map(|(_, n)| *n)
             .unwrap_or("?")
+    }
+}
+
+/// An input a criterion needs from the study besides the case's motion
+/// statistics.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Input {
+    /// Moments `m0`, `m2` of the relative vertical motion at the station
+    /// ([`CaseStatistics::relative_motion`]).
+    RelativeMotion,
+    /// Draft at the station point (m; [`RelativeMotion::draft_m`]).
+    Draft,
+    /// Freeboard at the station point (m; [`RelativeMotion::freeboard_m`]).
+    Freeboard,
+    /// Ship length between perpendiculars (m; [`ShipContext::length_m`]).
+    Lpp,
+}
+
+impl Input {
+    const ALL: [(Input, &'static str); 4] = [
+        (Input::RelativeMotion, "relative_motion"),
+        (Input::Draft, "draft"),
+        (Input::Freeboard, "freeboard"),
+        (Input::Lpp, "lpp"),
+    ];
+
+    /// The file name of the input.
+    pub fn name(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(q, _)| *q == self)
+            .map(|(_, n)| *n)
+            .unwrap_or("?")
+    }
+}
+
+/// How a slamming or deck wetness probability is computed ([`crate::slamming`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum ProbabilityModel {
+    /// Ochi: `exp(-(T^2/(2 m0) + v^2/(2 m2)))`, `v = coefficient sqrt(g Lpp)`.
+    OchiSlamming {
+        /// Threshold velocity coefficient (0.093 in the original).
+        threshold_velocity_coefficient: f64,
+    },
+    /// Ochi: `exp(-f^2/(2 m0))`.
+    OchiDeckWetness,
+}
+
+impl ProbabilityModel {
+    /// The file name of the model.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ProbabilityModel::OchiSlamming { .. } => "ochi_slamming",
+            ProbabilityModel::OchiDeckWetness => "ochi_deck_wetness",
+        }
+    }
+
+    /// The inputs the model needs, sorted.
+    pub fn inputs(&self) -> &'static [Input] {
+        match self {
+            ProbabilityModel::OchiSlamming { .. } => {
+                &[Input::RelativeMotion, Input::Draft, Input::Lpp]
+            }
+            ProbabilityModel::OchiDeckWetness => &[Input::RelativeMotion, Input::Freeboard],
+        }
     }
 }
 
@@ -321,6 +406,12 @@ pub struct Criterion {
     pub confirmed: bool,
     /// Free text.
     pub note: Option<String>,
+    /// How a slamming or deck wetness probability is computed (`None` for
+    /// the other quantities).
+    pub model: Option<ProbabilityModel>,
+    /// The study inputs the criterion needs besides the motion statistics
+    /// (sorted; empty for most quantities).
+    pub needs: Vec<Input>,
 }
 
 /// The raw form of a criterion, as written in a criteria file or in a
@@ -353,6 +444,15 @@ pub struct CriterionSpec {
     /// Free text.
     #[serde(default)]
     pub note: Option<String>,
+    /// Probability model (slamming and deck wetness only).
+    #[serde(default)]
+    pub model: Option<String>,
+    /// Inputs the model needs, spelt out (slamming and deck wetness only).
+    #[serde(default)]
+    pub needs: Option<Vec<String>>,
+    /// Ochi's threshold velocity coefficient (`ochi_slamming` only).
+    #[serde(default)]
+    pub threshold_velocity_coefficient: Option<f64>,
 }
 
 /// A location as written: one name or a list.
@@ -540,6 +640,8 @@ impl CriterionSpec {
                     .collect(),
             )
         };
+        let model = self.resolve_model(quantity, origin, path)?;
+        let needs = model.map(|m| m.inputs().to_vec()).unwrap_or_default();
         Ok(Criterion {
             name: self.name.trim().to_string(),
             quantity,
@@ -553,8 +655,139 @@ impl CriterionSpec {
                 .unwrap_or_else(|| default_source.to_string()),
             confirmed: self.confirmed.unwrap_or(default_confirmed),
             note: self.note.clone(),
+            model,
+            needs,
         })
     }
+
+    /// The probability model of a slamming or deck wetness criterion, with
+    /// `needs` checked against it; `None` (and no model fields) otherwise.
+    fn resolve_model(
+        &self,
+        quantity: Quantity,
+        origin: &str,
+        path: &str,
+    ) -> Result<Option<ProbabilityModel>> {
+        let f = |name: &str| format!("{path}.{name}");
+        let (expected, default) = match quantity {
+            Quantity::Slamming => (
+                "ochi_slamming",
+                ProbabilityModel::OchiSlamming {
+                    threshold_velocity_coefficient: OCHI_THRESHOLD_COEFFICIENT,
+                },
+            ),
+            Quantity::DeckWetness => ("ochi_deck_wetness", ProbabilityModel::OchiDeckWetness),
+            _ => {
+                for (field, given) in [
+                    ("model", self.model.is_some()),
+                    ("needs", self.needs.is_some()),
+                    (
+                        "threshold_velocity_coefficient",
+                        self.threshold_velocity_coefficient.is_some(),
+                    ),
+                ] {
+                    if given {
+                        return Err(field_err(
+                            origin,
+                            f(field),
+                            format!(
+                                "applies to slamming and deck_wetness only, not to {}",
+                                quantity.name()
+                            ),
+                        ));
+                    }
+                }
+                return Ok(None);
+            }
+        };
+        let Some(model) = &self.model else {
+            return Err(field_err(
+                origin,
+                f("model"),
+                format!(
+                    "missing: {} needs model = \"{expected}\" and needs = [{}]",
+                    quantity.name(),
+                    quote_names(default.inputs())
+                ),
+            ));
+        };
+        if !model.trim().eq_ignore_ascii_case(expected) {
+            return Err(field_err(
+                origin,
+                f("model"),
+                format!(
+                    "unknown model \"{model}\" for {}; expected \"{expected}\"",
+                    quantity.name()
+                ),
+            ));
+        }
+        let model = match default {
+            ProbabilityModel::OchiSlamming { .. } => {
+                let c = self
+                    .threshold_velocity_coefficient
+                    .unwrap_or(OCHI_THRESHOLD_COEFFICIENT);
+                if !(c.is_finite() && c >= 0.0) {
+                    return Err(field_err(
+                        origin,
+                        f("threshold_velocity_coefficient"),
+                        format!("{c}: expected a non-negative number (Ochi: 0.093)"),
+                    ));
+                }
+                ProbabilityModel::OchiSlamming {
+                    threshold_velocity_coefficient: c,
+                }
+            }
+            ProbabilityModel::OchiDeckWetness => {
+                if self.threshold_velocity_coefficient.is_some() {
+                    return Err(field_err(
+                        origin,
+                        f("threshold_velocity_coefficient"),
+                        "applies to ochi_slamming only".into(),
+                    ));
+                }
+                default
+            }
+        };
+        let Some(needs) = &self.needs else {
+            return Err(field_err(
+                origin,
+                f("needs"),
+                format!(
+                    "missing: model {} needs [{}]",
+                    model.name(),
+                    quote_names(model.inputs())
+                ),
+            ));
+        };
+        let mut given = Vec::with_capacity(needs.len());
+        for (i, n) in needs.iter().enumerate() {
+            given.push(pick(&Input::ALL, n, origin, format!("{path}.needs[{i}]"))?);
+        }
+        given.sort();
+        given.dedup();
+        if given != model.inputs() {
+            return Err(field_err(
+                origin,
+                f("needs"),
+                format!(
+                    "model {} needs exactly [{}], the file lists [{}]",
+                    model.name(),
+                    quote_names(model.inputs()),
+                    quote_names(&given)
+                ),
+            ));
+        }
+        Ok(Some(model))
+    }
+}
+
+/// `"a", "b"` for messages.
+fn quote_names(inputs: &[Input]) -> String {
+    inputs
+        .iter()
+        .map(|i| format!("\"{}\"", i.name()))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[derive(Deserialize)]
@@ -605,7 +838,10 @@ pub struct ShipContext {
 
 /// The statistics of one case (station, speed, heading, sea state) that
 /// criteria are evaluated against. SI units; optional entries that are
-/// `None` leave their criteria unevaluated (reported as missing).
+/// `None` leave their criteria unevaluated (reported as missing), except
+/// slamming and deck wetness: without a probability given here they are
+/// computed from [`CaseStatistics::relative_motion`], and refused (an error)
+/// when that or the point's draft or freeboard is missing.
 #[derive(Copy, Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 pub struct CaseStatistics {
     /// Roll RMS (rad).
@@ -620,10 +856,17 @@ pub struct CaseStatistics {
     pub mii_per_min: Option<f64>,
     /// Motion sickness incidence (percent).
     pub msi_percent: Option<f64>,
-    /// Slamming probability (fraction).
+    /// Slamming probability (fraction) when computed elsewhere (e.g. counted
+    /// in a record); `None`: computed by the criterion's model.
     pub slamming_probability: Option<f64>,
-    /// Deck wetness probability (fraction).
+    /// Deck wetness probability (fraction) when computed elsewhere; `None`:
+    /// computed by the criterion's model.
     pub deck_wetness_probability: Option<f64>,
+    /// Relative vertical motion at the station point, with its draft and
+    /// freeboard: what slamming and deck wetness criteria are computed from
+    /// when the probabilities above are `None`.
+    #[serde(default)]
+    pub relative_motion: Option<RelativeMotion>,
 }
 
 impl CaseStatistics {
@@ -663,6 +906,9 @@ impl CaseStatistics {
             if let Some(v) = v {
                 nn(n, v)?;
             }
+        }
+        if let Some(r) = &self.relative_motion {
+            r.validate()?;
         }
         Ok(())
     }
@@ -810,6 +1056,16 @@ impl CriteriaSet {
     /// study.
     pub fn check_context(&self, ship: &ShipContext) -> Result<()> {
         for (i, c) in self.criteria.iter().enumerate() {
+            if c.needs.contains(&Input::Lpp) && ship.length_m.is_none() {
+                return Err(field_err(
+                    &self.origin,
+                    format!("criteria[{i}].needs"),
+                    format!(
+                        "criterion \"{}\" needs the ship length Lpp, which the study does not give",
+                        c.name
+                    ),
+                ));
+            }
             if c.limit.at(ship.length_m).is_none() {
                 return Err(field_err(
                     &self.origin,
@@ -817,6 +1073,44 @@ impl CriteriaSet {
                     format!(
                         "criterion \"{}\" depends on the ship length, which the study does not give",
                         c.name
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The study inputs (besides motion statistics) the criteria applying at
+    /// the station (`name`, `roles`) need: `(criterion name, input)` pairs.
+    pub fn required_inputs(&self, station: &str, roles: &[&str]) -> Vec<(String, Input)> {
+        self.criteria
+            .iter()
+            .filter(|c| c.location.matches(station, roles))
+            .flat_map(|c| c.needs.iter().map(|n| (c.name.clone(), *n)))
+            .collect()
+    }
+
+    /// `Err` naming the first criterion applying at the station that needs an
+    /// input not in `available` (call when resolving a study, before a sweep;
+    /// [`Input::Lpp`] is also checked by [`CriteriaSet::check_context`]).
+    pub fn check_station_inputs(
+        &self,
+        station: &str,
+        roles: &[&str],
+        available: &[Input],
+    ) -> Result<()> {
+        for (i, c) in self.criteria.iter().enumerate() {
+            if !c.location.matches(station, roles) {
+                continue;
+            }
+            if let Some(n) = c.needs.iter().find(|n| !available.contains(n)) {
+                return Err(field_err(
+                    &self.origin,
+                    format!("criteria[{i}].needs"),
+                    format!(
+                        "criterion \"{}\" at station \"{station}\" needs {}, which the study does not give",
+                        c.name,
+                        describe_input(*n)
                     ),
                 ));
             }
@@ -863,7 +1157,41 @@ impl CriteriaSet {
                     format!("criterion \"{}\" needs the ship length", c.name),
                 ));
             };
-            match stats.value(c.quantity, c.statistic) {
+            let value = match c.model {
+                Some(model) if stats.value(c.quantity, c.statistic).is_none() => {
+                    let refuse = |n: Input| {
+                        field_err(
+                            &self.origin,
+                            format!("criteria[{i}]"),
+                            format!(
+                                "criterion \"{}\" ({}) at station \"{station}\" needs {}, which the study does not give",
+                                c.name,
+                                model.name(),
+                                describe_input(n)
+                            ),
+                        )
+                    };
+                    let r = stats
+                        .relative_motion
+                        .ok_or_else(|| refuse(Input::RelativeMotion))?;
+                    Some(match model {
+                        ProbabilityModel::OchiSlamming {
+                            threshold_velocity_coefficient,
+                        } => {
+                            let draft = r.draft_m.ok_or_else(|| refuse(Input::Draft))?;
+                            let lpp = ship.length_m.ok_or_else(|| refuse(Input::Lpp))?;
+                            let v = ochi_threshold_velocity(lpp, threshold_velocity_coefficient)?;
+                            slamming_probability(r.m0, r.m2, draft, v)?
+                        }
+                        ProbabilityModel::OchiDeckWetness => {
+                            let f = r.freeboard_m.ok_or_else(|| refuse(Input::Freeboard))?;
+                            deck_wetness_probability(r.m0, f)?
+                        }
+                    })
+                }
+                _ => stats.value(c.quantity, c.statistic),
+            };
+            match value {
                 None => out.missing.push(c.name.clone()),
                 Some(si) => {
                     let value = c.unit.from_si(si);
@@ -880,6 +1208,18 @@ impl CriteriaSet {
             }
         }
         Ok(out)
+    }
+}
+
+/// What an input is, for messages.
+fn describe_input(n: Input) -> &'static str {
+    match n {
+        Input::RelativeMotion => {
+            "the relative vertical motion at the station (relative_motion: m0, m2)"
+        }
+        Input::Draft => "the draft at the station point (relative_motion.draft_m)",
+        Input::Freeboard => "the freeboard at the station point (relative_motion.freeboard_m)",
+        Input::Lpp => "the ship length Lpp",
     }
 }
 
@@ -968,6 +1308,7 @@ mod tests {
             msi_percent: None,
             slamming_probability: None,
             deck_wetness_probability: None,
+            relative_motion: None,
         }
     }
 
@@ -1023,6 +1364,9 @@ mod tests {
             source: None,
             confirmed: None,
             note: None,
+            model: None,
+            needs: None,
+            threshold_velocity_coefficient: None,
         };
         let extra = spec
             .resolve("study.toml", "criteria.extra[0]", "user", true)
@@ -1040,6 +1384,226 @@ mod tests {
         // Duplicate names are refused.
         let dup = s2.with_extra(vec![extra]).unwrap_err();
         assert!(dup.to_string().contains("already the name"), "{dup}");
+    }
+
+    fn bow_stats() -> CaseStatistics {
+        CaseStatistics {
+            relative_motion: Some(RelativeMotion {
+                m0: 0.8 * 0.8,
+                m2: 0.9 * 0.9,
+                draft_m: Some(2.5),
+                freeboard_m: Some(3.0),
+            }),
+            ..stats()
+        }
+    }
+
+    #[test]
+    fn slamming_and_deck_wetness_are_computed_from_relative_motion() {
+        let s = CriteriaSet::builtin("nordforsk-merchant").unwrap();
+        let ship = ShipContext {
+            length_m: Some(150.0),
+        };
+        let ev = s.evaluate("fp", &[], &bow_stats(), &ship).unwrap();
+        let v = |n: &str| {
+            ev.verdicts
+                .iter()
+                .find(|v| v.criterion == n)
+                .unwrap()
+                .clone()
+        };
+        // v = 0.093 sqrt(9.80665 * 150) = 3.566883426396214 m/s;
+        // exp(-(2.5^2/(2 0.64) + v^2/(2 0.81))) = 2.9423419610351407e-06.
+        let slam = v("slamming_probability");
+        assert_relative_eq!(slam.value, 2.942_341_961_035_140_7e-6, max_relative = 1e-12);
+        // Limit 0.03 at 100 m to 0.01 at 300 m: 0.025 at 150 m.
+        assert_relative_eq!(slam.limit, 0.025, epsilon = 1e-15);
+        assert!(slam.pass);
+        // exp(-3^2/(2 0.64)) = 8.838263069350515e-4.
+        let wet = v("deck_wetness_probability");
+        assert_relative_eq!(wet.value, 8.838_263_069_350_515e-4, max_relative = 1e-12);
+        assert_relative_eq!(wet.ratio, wet.value / 0.05, max_relative = 1e-15);
+        assert!(ev.missing.is_empty(), "{:?}", ev.missing);
+        // A probability given by the caller is used as it is.
+        let given = CaseStatistics {
+            slamming_probability: Some(0.04),
+            ..bow_stats()
+        };
+        let ev = s.evaluate("fp", &[], &given, &ship).unwrap();
+        let slam = ev
+            .verdicts
+            .iter()
+            .find(|v| v.criterion == "slamming_probability")
+            .unwrap();
+        assert_relative_eq!(slam.value, 0.04);
+        assert!(!slam.pass);
+        // The model and its inputs are recorded on the criterion.
+        let c = s
+            .criteria
+            .iter()
+            .find(|c| c.quantity == Quantity::Slamming)
+            .unwrap();
+        assert_eq!(
+            c.needs,
+            vec![Input::RelativeMotion, Input::Draft, Input::Lpp]
+        );
+        assert_eq!(
+            c.model,
+            Some(ProbabilityModel::OchiSlamming {
+                threshold_velocity_coefficient: 0.093
+            })
+        );
+    }
+
+    #[test]
+    fn slamming_without_its_inputs_is_refused_not_skipped() {
+        let s = CriteriaSet::builtin("nordforsk-naval").unwrap();
+        let ship = ShipContext {
+            length_m: Some(120.0),
+        };
+        let refused = |st: &CaseStatistics, ship: &ShipContext| {
+            s.evaluate("fp", &[], st, ship).unwrap_err().to_string()
+        };
+        let m = refused(&stats(), &ship);
+        assert!(
+            m.contains("slamming_probability")
+                && m.contains("\"fp\"")
+                && m.contains("relative vertical motion"),
+            "{m}"
+        );
+        let no_draft = CaseStatistics {
+            relative_motion: bow_stats()
+                .relative_motion
+                .map(|r| RelativeMotion { draft_m: None, ..r }),
+            ..stats()
+        };
+        let m = refused(&no_draft, &ship);
+        assert!(m.contains("draft_m") && m.contains("ochi_slamming"), "{m}");
+        let no_freeboard = CaseStatistics {
+            relative_motion: bow_stats().relative_motion.map(|r| RelativeMotion {
+                freeboard_m: None,
+                ..r
+            }),
+            ..stats()
+        };
+        let m = refused(&no_freeboard, &ship);
+        assert!(
+            m.contains("deck_wetness_probability") && m.contains("freeboard"),
+            "{m}"
+        );
+        let m = refused(&bow_stats(), &ShipContext::default());
+        assert!(m.contains("Lpp"), "{m}");
+        // Where the criteria do not apply, nothing is needed.
+        s.evaluate("midships", &[], &stats(), &ShipContext::default())
+            .unwrap();
+        // The same refusal before a sweep, from the set alone.
+        let req = s.required_inputs("FP", &[]);
+        assert_eq!(req.len(), 5, "{req:?}");
+        assert!(s.required_inputs("midships", &[]).is_empty());
+        let e = s
+            .check_station_inputs(
+                "fp",
+                &[],
+                &[Input::RelativeMotion, Input::Draft, Input::Lpp],
+            )
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("deck_wetness_probability") && e.contains("freeboard"),
+            "{e}"
+        );
+        s.check_station_inputs(
+            "fp",
+            &[],
+            &[
+                Input::RelativeMotion,
+                Input::Draft,
+                Input::Freeboard,
+                Input::Lpp,
+            ],
+        )
+        .unwrap();
+        let e = s
+            .check_context(&ShipContext::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("Lpp") && e.contains("slamming"), "{e}");
+    }
+
+    #[test]
+    fn probability_models_are_checked_in_files() {
+        let ok = r#"
+[set]
+name = "bow"
+source = "test"
+confirmed = true
+
+[[criteria]]
+name = "slam"
+quantity = "slamming"
+location = "fp"
+statistic = "probability"
+model = "ochi_slamming"
+needs = ["lpp", "relative_motion", "draft"]
+limit = 0.03
+unit = "fraction"
+"#;
+        let s = CriteriaSet::from_toml_str(ok, "bow.toml").unwrap();
+        assert_eq!(
+            s.criteria[0].model,
+            Some(ProbabilityModel::OchiSlamming {
+                threshold_velocity_coefficient: OCHI_THRESHOLD_COEFFICIENT
+            })
+        );
+        let cases = [
+            (
+                ok.replace("model = \"ochi_slamming\"\n", ""),
+                "criteria[0].model",
+                "missing",
+            ),
+            (
+                ok.replace("\"ochi_slamming\"", "\"ochi\""),
+                "criteria[0].model",
+                "expected \"ochi_slamming\"",
+            ),
+            (
+                ok.replace("needs = [\"lpp\", \"relative_motion\", \"draft\"]\n", ""),
+                "criteria[0].needs",
+                "missing",
+            ),
+            (
+                ok.replace("\"draft\"]", "\"freeboard\"]"),
+                "criteria[0].needs",
+                "needs exactly",
+            ),
+            (
+                ok.replace("\"draft\"]", "\"keel\"]"),
+                "criteria[0].needs[2]",
+                "unknown",
+            ),
+            (
+                ok.replace(
+                    "limit = 0.03",
+                    "limit = 0.03\nthreshold_velocity_coefficient = -1",
+                ),
+                "criteria[0].threshold_velocity_coefficient",
+                "non-negative",
+            ),
+            (
+                ok.replace("\"slamming\"", "\"msi\""),
+                "criteria[0].model",
+                "slamming and deck_wetness only",
+            ),
+        ];
+        for (text, field, what) in cases {
+            let m = CriteriaSet::from_toml_str(&text, "bow.toml")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                m.starts_with("bow.toml: ") && m.contains(field) && m.contains(what),
+                "{m}"
+            );
+        }
     }
 
     #[test]
