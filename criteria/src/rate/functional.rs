@@ -18,7 +18,7 @@
 //!
 //! (`k` is the index scale factor, `1/h` or 1.) Each `L` is Gaussian with mean
 //! `c . R_mean`, `m0 = c^T M0 c`, `m2 = c^T M2 c` from the 6x6 spectral-moment
-//! matrices of the reactions ([`ReactionMoments`](super::ReactionMoments)), so its rate is exact, and
+//! matrices of the reactions ([`ReactionMoments`]), so its rate is exact, and
 //! with `Fz` fluctuating too. The two sides of a tipping index are disjoint
 //! while `Fz > 0`, so their sum is the index's rate. For a convex polygon the
 //! sum over edges is an **upper bound** of the polygon's outcrossing rate:

@@ -10,15 +10,15 @@
 //! | [`functional`] | MII conditions as linear functionals of the reaction, [`Functional`] |
 //! | [`outcrossing`] | exact polygon (Belyaev) outcrossing, [`GaussianPoint`], [`footprint_exit_rate`] |
 //! | [`slide`] | the friction-circle slide, [`slide_exit_rate`] |
-//! | [`quadrature`] | Gaussian-weighted quadrature for the edge integrals |
+//! | `quadrature` (private) | Gaussian-weighted quadrature for the edge integrals |
 //! | [`mii_rates`] | the per-mode assembly, [`spectral_mii_rates`] |
-//! | [`limiting_hs`] | limiting significant wave heights, [`LimitingHs`] |
+//! | [`limiting`] | limiting significant wave heights, [`LimitingHs`], [`limiting_hs()`] |
 //!
 //! Every public item is re-exported here, so `criteria::rate::X` paths work
 //! whichever file `X` lives in.
 
 pub mod functional;
-pub mod limiting_hs;
+pub mod limiting;
 pub mod mii_rates;
 pub mod moments;
 pub mod outcrossing;
@@ -27,7 +27,7 @@ pub mod rice;
 pub mod slide;
 
 pub use functional::{Functional, functional_rate_sum};
-pub use limiting_hs::{LimitingHs, limiting_hs, limiting_hs_numeric};
+pub use limiting::{LimitingHs, limiting_hs, limiting_hs_numeric};
 pub use mii_rates::{
     PolygonMethod, SlideMethod, SpectralConfig, SpectralRates, spectral_mii_rates,
 };

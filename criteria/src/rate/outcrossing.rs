@@ -80,7 +80,7 @@ impl GaussianPoint {
     }
 
     /// The slide vector `(Fx, Fy)/Fz` (dimensionless) linearised about the
-    /// mean reaction (for tail rates use [`slide_exit_rate`]).
+    /// mean reaction (for tail rates use [`slide_exit_rate`](super::slide_exit_rate)).
     pub fn slide_vector(r: &ReactionMoments) -> Result<Self> {
         let [fx, fy, fz, _, _, _] = r.mean.to_array();
         positive("mean reaction Fz", fz)?;
