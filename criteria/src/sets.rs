@@ -1164,10 +1164,15 @@ impl CriteriaSet {
                             &self.origin,
                             format!("criteria[{i}]"),
                             format!(
-                                "criterion \"{}\" ({}) at station \"{station}\" needs {}, which the study does not give",
+                                "criterion \"{}\" ({}) at station \"{station}\" needs {}, which {} not give",
                                 c.name,
                                 model.name(),
-                                describe_input(n)
+                                describe_input(n),
+                                if n == Input::RelativeMotion {
+                                    "the case statistics do"
+                                } else {
+                                    "the study does"
+                                }
                             ),
                         )
                     };

@@ -25,6 +25,7 @@
 use crate::error::{Result, non_negative, positive};
 use serde::{Deserialize, Serialize};
 use shipmotion::kinematics::STANDARD_GRAVITY;
+use shipmotion::response::SpectralMoments;
 
 /// Ochi's threshold velocity coefficient: `v_th = 0.093 sqrt(g Lpp)`.
 pub const OCHI_THRESHOLD_COEFFICIENT: f64 = 0.093;
@@ -49,6 +50,22 @@ pub struct RelativeMotion {
 }
 
 impl RelativeMotion {
+    /// From the relative-motion moments of the point
+    /// (`SeawayComponents::relative_vertical_motion_moments`) and the point's
+    /// draft and freeboard (m), as the study gives them.
+    pub fn from_moments(
+        m: &SpectralMoments,
+        draft_m: Option<f64>,
+        freeboard_m: Option<f64>,
+    ) -> Self {
+        Self {
+            m0: m.m0,
+            m2: m.m2,
+            draft_m,
+            freeboard_m,
+        }
+    }
+
     /// `Err` naming the first non-finite or negative moment, or a draft or
     /// freeboard that is not positive.
     pub fn validate(&self) -> Result<()> {
@@ -180,6 +197,12 @@ mod tests {
             freeboard_m: Some(6.0),
         };
         ok.validate().unwrap();
+        let m = SpectralMoments {
+            m0: 1.0,
+            m2: 0.5,
+            m4: 3.0,
+        };
+        assert_eq!(RelativeMotion::from_moments(&m, Some(4.0), Some(6.0)), ok);
         let e = RelativeMotion { m2: -1.0, ..ok }.validate().unwrap_err();
         assert!(e.to_string().contains("relative_motion.m2"), "{e}");
         let e = RelativeMotion {
