@@ -25,7 +25,7 @@
 //!   which the ratio is exact for a fixed spectral shape ([`RatioModel`]).
 
 use crate::error::{Error, Result};
-use crate::sets::Evaluation;
+use crate::sets::{Evaluation, Quantity};
 use serde::{Deserialize, Serialize};
 
 /// One criterion's `value / limit` in one sea state.
@@ -289,6 +289,26 @@ pub enum RatioModel {
     Proportional,
     /// A Rice rate `C exp(-K / Hs^2)`: `ln(ratio)` linear in `1/Hs^2`.
     RiceRate,
+}
+
+impl RatioModel {
+    /// The model of a criterion on `quantity`: RMS and significant
+    /// amplitudes of motions and accelerations scale with `Hs`
+    /// ([`RatioModel::Proportional`]); an MII rate is a Rice rate, and the
+    /// slamming and deck wetness probabilities of [`crate::slamming`] are
+    /// `exp(-K / Hs^2)` exactly (their `m0`, `m2` scale with `Hs^2`), so
+    /// [`RatioModel::RiceRate`]; MSI, a normal distribution of `log Hs`, is
+    /// interpolated [`RatioModel::Linear`]ly.
+    pub fn of(quantity: Quantity) -> Self {
+        match quantity {
+            Quantity::Roll
+            | Quantity::Pitch
+            | Quantity::VerticalAcceleration
+            | Quantity::LateralAcceleration => RatioModel::Proportional,
+            Quantity::MiiRate | Quantity::Slamming | Quantity::DeckWetness => RatioModel::RiceRate,
+            Quantity::Msi => RatioModel::Linear,
+        }
+    }
 }
 
 /// Limiting `Hs` of one criterion from computed points.
@@ -587,5 +607,40 @@ mod tests {
             ),
         ];
         assert_eq!(lowest_limiting_hs(&list), Some(("b".to_string(), 2.5)));
+    }
+
+    #[test]
+    fn slamming_and_deck_wetness_limits_are_exact_as_rice_rates() {
+        // Relative-motion moments scale with Hs^2 for a fixed spectral shape:
+        // P = exp(-K / Hs^2), so interpolating ln(ratio) in 1/Hs^2 between
+        // any two sea states gives the exact limiting Hs = sqrt(K / -ln L).
+        use crate::slamming::{deck_wetness_probability, slamming_probability};
+        let (a0, a2, draft, v, f) = (0.09, 0.07, 4.0, 2.9, 5.5); // m0 = a0 Hs^2, m2 = a2 Hs^2
+        let limit = 0.03;
+        let finite = |e: &HsLimitEstimate| match e.limit {
+            HsLimit::Finite(h) => h,
+            other => panic!("expected a finite limit, got {other:?}"),
+        };
+        let slam = |hs: f64| slamming_probability(a0 * hs * hs, a2 * hs * hs, draft, v).unwrap();
+        let wet = |hs: f64| deck_wetness_probability(a0 * hs * hs, f).unwrap();
+        let k_slam = draft * draft / (2.0 * a0) + v * v / (2.0 * a2);
+        let k_wet = f * f / (2.0 * a0);
+        for (q, p, k) in [
+            (Quantity::Slamming, &slam as &dyn Fn(f64) -> f64, k_slam),
+            (Quantity::DeckWetness, &wet, k_wet),
+        ] {
+            let exact = (k / -f64::ln(limit)).sqrt();
+            let hs = [0.5 * exact, 0.9 * exact, 1.7 * exact];
+            let ratio: Vec<f64> = hs.iter().map(|&h| p(h) / limit).collect();
+            let est = limiting_hs_interpolated(&hs, &ratio, RatioModel::of(q)).unwrap();
+            assert!(est.monotone);
+            assert_relative_eq!(finite(&est), exact, max_relative = 1e-12);
+            // Plain linear interpolation would be off by far more.
+            let lin = limiting_hs_interpolated(&hs, &ratio, RatioModel::Linear).unwrap();
+            assert!((finite(&lin) / exact - 1.0).abs() > 1e-3);
+        }
+        assert_eq!(RatioModel::of(Quantity::Roll), RatioModel::Proportional);
+        assert_eq!(RatioModel::of(Quantity::MiiRate), RatioModel::RiceRate);
+        assert_eq!(RatioModel::of(Quantity::Msi), RatioModel::Linear);
     }
 }
