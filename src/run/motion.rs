@@ -7,6 +7,7 @@ use crate::error::{Error, Result};
 use shipmotion::kinematics::AngleSequence;
 use shipmotion::motion::analytic::{SineComponent, SineMotion, SweepMotion};
 use shipmotion::motion::tabulated::TabulatedMotion;
+use shipmotion::motion::file::{Column, MotionFileOptions};
 use shipmotion::motion::{DerivativeOrigin, MotionSource};
 
 /// A ready motion source and what the user should be told about it.
@@ -69,21 +70,33 @@ pub fn prepare_motion(case: &Case) -> Result<PreparedMotion> {
             sequence,
             columns,
         } => {
-            if columns.is_some() {
-                return Err(Error::config(
-                    &case.path,
-                    "motion.columns (a file without a header row) is not supported yet",
-                ));
-            }
-            let record = shipmotion::motion::file::read_motion_file(
-                path,
-                if *degrees {
-                    shipmotion::motion::file::AngleUnits::Deg
-                } else {
-                    shipmotion::motion::file::AngleUnits::Rad
-                },
-                *sequence,
-            )?;
+            let units = if *degrees {
+                shipmotion::motion::file::AngleUnits::Deg
+            } else {
+                shipmotion::motion::file::AngleUnits::Rad
+            };
+            let options = match columns {
+                None => MotionFileOptions::new(units, *sequence),
+                Some(names) => {
+                    let cols = names
+                        .iter()
+                        .map(|n| {
+                            Column::from_name(n).ok_or_else(|| {
+                                Error::config(
+                                    &case.path,
+                                    format!(
+                                        "motion.columns: unknown column {n:?}; expected names of \
+                                         the motion file header (t, x, y, z, roll, pitch, yaw, dx, \
+                                         ..., ddyaw)"
+                                    ),
+                                )
+                            })
+                        })
+                        .collect::<Result<Vec<_>>>()?;
+                    MotionFileOptions::headerless(units, *sequence, cols)
+                }
+            };
+            let record = shipmotion::motion::file::read_motion_file_with(path, &options)?;
             let mut notices = vec![];
             match record.derivatives {
                 DerivativeOrigin::Spline => notices.push(format!(

@@ -81,6 +81,47 @@ fn particulars(
     ))
 }
 
+/// Which RAOs of a Capytaine dataset a study uses, made explicit: `roll_damping
+/// = f` (fraction of critical: the RAOs rebuilt from the dataset's added
+/// mass, damping, stiffness, inertia and excitation with that extra roll
+/// damping) or `raos = "stored"` (the dataset's own `RAO` variable, with
+/// whatever damping its writer chose).
+fn capytaine_choice(
+    t: &toml::Table,
+    path: &Path,
+) -> Result<shipmotion::rao::capytaine::CapytaineRaos> {
+    use shipmotion::rao::capytaine::CapytaineRaos;
+    use shipmotion::rao::equations::RollDamping;
+    match (num(t, "roll_damping", path)?, t.get("raos").and_then(|v| v.as_str())) {
+        (Some(_), Some(_)) => Err(cfg(
+            path,
+            "ship.rao: give roll_damping (RAOs rebuilt) or raos = \"stored\", not both",
+        )),
+        (Some(f), None) => {
+            if !(f.is_finite() && (0.0..1.0).contains(&f)) {
+                return Err(cfg(
+                    path,
+                    format!("ship.rao.roll_damping = {f}: expected a fraction of critical in 0 ..< 1"),
+                ));
+            }
+            Ok(CapytaineRaos::Rebuilt {
+                roll_damping: RollDamping::FractionOfCritical(f),
+            })
+        }
+        (None, Some("stored")) => Ok(CapytaineRaos::Stored),
+        (None, Some(other)) => Err(cfg(
+            path,
+            format!("ship.rao.raos = {other:?}: expected \"stored\" (or give roll_damping instead)"),
+        )),
+        (None, None) => Err(cfg(
+            path,
+            "ship.rao: a Capytaine dataset's roll damping must be chosen: roll_damping = <fraction \
+             of critical> (the RAOs rebuilt from the dataset's coefficients with that damping) or \
+             raos = \"stored\" (the dataset's own RAO variable, with whatever damping its writer used)",
+        )),
+    }
+}
+
 /// Resolve `{ file, format, ... }` or `{ particulars = { ... } }`. RAOs read from a file are the same for
 /// every speed (zero-speed panel-code results used at the encounter
 /// frequency).
@@ -100,11 +141,14 @@ fn resolve_rao_table(
         return particulars(v, speeds_kn, path);
     }
     for k in t.keys() {
-        if !["file", "format", "length_scale", "cg", "convention"].contains(&k.as_str()) {
+        if !["file", "format", "length_scale", "cg", "convention", "roll_damping", "raos"]
+            .contains(&k.as_str())
+        {
             return Err(cfg(
                 path,
                 format!(
-                    "ship.rao.{k}: unknown field; expected file, format, length_scale, cg, convention"
+                    "ship.rao.{k}: unknown field; expected file, format, length_scale, cg, \
+                     convention, roll_damping, raos"
                 ),
             ));
         }
@@ -149,6 +193,12 @@ fn resolve_rao_table(
             ),
         ));
     }
+    if format != "capytaine" && (t.contains_key("roll_damping") || t.contains_key("raos")) {
+        return Err(cfg(
+            path,
+            format!("ship.rao: roll_damping and raos apply to format = \"capytaine\", not {format:?}"),
+        ));
+    }
     let set = match format.as_str() {
         "wamit4" => {
             let opts = WamitOptions {
@@ -165,7 +215,10 @@ fn resolve_rao_table(
             shipmotion::rao::wamit::read_4(&file, &opts, cg)?
         }
         "csv" => shipmotion::rao::csv::read_csv(&file)?,
-        "capytaine" => shipmotion::rao::capytaine::CapytaineDataset::open(&file)?.rao_set()?,
+        "capytaine" => {
+            let choice = capytaine_choice(t, path)?;
+            shipmotion::rao::capytaine::CapytaineDataset::open(&file)?.raos(&choice)?
+        }
         other => {
             return Err(cfg(
                 path,
