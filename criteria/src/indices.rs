@@ -18,7 +18,7 @@
 //!
 //! Centre of pressure: the moment at A is that of `Fz` acting at `(x, y)` in
 //! the deck plane, `Mx = y Fz` and `My = -x Fz`, so `x = -My/Fz`, `y = Mx/Fz`
-//! (the seed's eq. 61 drops the minus sign; MODELS.md). Hence
+//! (the seed's eq. 61 drops the minus sign). Hence
 //! `tip_frontal = abs(cop_y)` and `tip_sagittal = abs(cop_x)` in the raw form.
 //!
 //! ## Lift-off

@@ -2,7 +2,7 @@
 //! the ISO 2631-3 severe-discomfort (10% vomiting) boundary.
 //!
 //! **MSI** (O'Hanlon & McCauley 1974, 2 h exposure to vertical oscillation;
-//! as implemented in public seakeeping codes, REFERENCE.md):
+//! as implemented in public seakeeping codes):
 //! `mu = -0.819 + 2.32 (log10 w)^2` with `w` the frequency in rad/s, and
 //! `MSI = 100 Phi((log10(a/g) - mu) / 0.4)` percent, with `a` the mean
 //! absolute vertical acceleration (m/s^2). For a Gaussian process

@@ -429,7 +429,8 @@ mod tests {
         }
     }
 
-    /// North Atlantic SS 3-8 probabilities (REFERENCE.md).
+    /// North Atlantic sea states 3-8 with their probabilities of occurrence, as
+    /// commonly tabulated (test data only).
     fn north_atlantic(roll: [f64; 6], mii: [f64; 6]) -> Vec<SeaStateOutcome> {
         let hs = [0.88, 1.88, 3.25, 5.0, 7.5, 11.5];
         let p = [0.224, 0.287, 0.155, 0.187, 0.061, 0.012];

@@ -5,7 +5,7 @@
 //! metres for raw moment indices, `l/h` for the Graham convention. The slide
 //! threshold is a friction coefficient either way.
 //!
-//! Presets (REFERENCE.md, "Graham MII model", **recalled, to confirm**):
+//! Presets (Graham's MII model, **recalled, to confirm**):
 //! friction `mu_f = 0.7`; half stance width over CG height `l/h = 0.25`
 //! (lateral, i.e. `tip_frontal`); half stance length over height `0.17`
 //! (longitudinal, `tip_sagittal`). Graham has no yaw criterion; the preset's
@@ -25,7 +25,7 @@ pub const GRAHAM_MU: f64 = 0.7;
 pub const GRAHAM_LATERAL_L_OVER_H: f64 = 0.25;
 /// Half stance length over CG height, longitudinal tipping (recalled, to confirm).
 pub const GRAHAM_LONGITUDINAL_L_OVER_H: f64 = 0.17;
-/// Graham's default CG height of a standing person (m; REFERENCE.md, recalled).
+/// Graham's default CG height of a standing person (m; recalled, to confirm).
 pub const GRAHAM_HEIGHT: f64 = 0.91;
 
 /// Thresholds of the four ratio indices. Fields are public plain data (the

@@ -36,7 +36,7 @@ impl LimitingHs {
     }
 }
 
-/// Closed-form limiting `Hs` (REFERENCE.md):
+/// Closed-form limiting `Hs` (derived in the module docs):
 /// `Hs_lim = a / (sigma1 sqrt(2 ln(s / (Tz r_lim))))`.
 ///
 /// `level`: distance `a` of the level from the mean (unit of `X`; `<= 0`
