@@ -239,9 +239,26 @@ pub fn resolve_stations(
                 .iter()
                 .map(|r| r.to_lowercase())
                 .collect(),
+            draft_m: positive_opt(s.draft_m, path, &format!("stations[{}].draft_m", s.name))?,
+            freeboard_m: positive_opt(
+                s.freeboard_m,
+                path,
+                &format!("stations[{}].freeboard_m", s.name),
+            )?,
+            needs_relative_motion: false,
         });
     }
     Ok(stations)
+}
+
+fn positive_opt(v: Option<f64>, path: &Path, field: &str) -> Result<Option<f64>> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(cfg(
+            path,
+            format!("{field} = {x}: expected a positive length in m"),
+        )),
+        v => Ok(v),
+    }
 }
 
 /// Resolve `[[footprints]]` (a single `none`, no polygon, when absent).

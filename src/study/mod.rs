@@ -103,6 +103,13 @@ pub struct Station {
     pub loads: Vec<usize>,
     /// Roles that criteria locations select (`bridge`, `fp`, ...), lower case.
     pub roles: Vec<String>,
+    /// Draft at the station, m (slamming), when given.
+    pub draft_m: Option<f64>,
+    /// Freeboard at the station, m (deck wetness), when given.
+    pub freeboard_m: Option<f64>,
+    /// True when a criterion at the station needs the relative vertical
+    /// motion (slamming, deck wetness).
+    pub needs_relative_motion: bool,
 }
 
 /// A named person model.

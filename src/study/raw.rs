@@ -36,7 +36,8 @@ pub struct RawStudy {
     /// one so errors can name the person.
     #[serde(default)]
     pub persons: Vec<toml::Table>,
-    /// `[[footprints]]` (default: the person's rectangle from its thresholds).
+    /// `[[footprints]]` (default: one footprint named `none`, no polygon:
+    /// the standard indices only).
     #[serde(default)]
     pub footprints: Vec<RawFootprint>,
     /// `[[loads]]`: `name`, the `[load]` fields of a case (`position` and
@@ -91,8 +92,8 @@ pub struct RawShip {
     /// Port/starboard symmetric: polars mirror one side.
     #[serde(default)]
     pub symmetric: Option<bool>,
-    /// Length between perpendiculars, m (for length-dependent criteria;
-    /// default from the RAO set when it knows it).
+    /// Length between perpendiculars, m (for length-dependent criteria and
+    /// slamming; no default).
     #[serde(default)]
     pub lpp: Option<f64>,
 }
@@ -157,6 +158,14 @@ pub struct RawStudyStation {
     /// Roles criteria locations select (e.g. `bridge`, `fp`).
     #[serde(default)]
     pub roles: Option<Vec<String>>,
+    /// Draft of the hull at the station's longitudinal position, m (the
+    /// keel's depth below the still waterline: slamming criteria).
+    #[serde(default)]
+    pub draft_m: Option<f64>,
+    /// Freeboard at the station, m (deck edge above the still waterline:
+    /// deck-wetness criteria).
+    #[serde(default)]
+    pub freeboard_m: Option<f64>,
 }
 
 /// `[dynamics]`.

@@ -195,6 +195,35 @@ pub fn resolve(
         base,
         &mut defaults,
     )?;
+    let mut stations = stations;
+    for st in &mut stations {
+        let roles: Vec<&str> = st.roles.iter().map(String::as_str).collect();
+        let mut available = vec![criteria::sets::Input::RelativeMotion];
+        if st.draft_m.is_some() {
+            available.push(criteria::sets::Input::Draft);
+        }
+        if st.freeboard_m.is_some() {
+            available.push(criteria::sets::Input::Freeboard);
+        }
+        if raw.ship.lpp.is_some() {
+            available.push(criteria::sets::Input::Lpp);
+        }
+        criteria
+            .check_station_inputs(&st.name, &roles, &available)
+            .map_err(|e| {
+                cfg(
+                    path,
+                    format!(
+                        "stations[{}]: {e} (give the station's draft_m / freeboard_m, and ship.lpp)",
+                        st.name
+                    ),
+                )
+            })?;
+        st.needs_relative_motion = criteria
+            .required_inputs(&st.name, &roles)
+            .iter()
+            .any(|(_, i)| *i == criteria::sets::Input::RelativeMotion);
+    }
     let (speed_weights, heading_weights) = resolve_weights(
         raw.operability.as_ref(),
         raw.ship.speeds_kn.len(),

@@ -161,6 +161,14 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         r.stats.vertical_acc_rms = ps.vertical_acc_rms;
         r.stats.lateral_acc_rms = ps.lateral_acc_rms;
         r.longitudinal_acc_rms = ps.longitudinal_acc_rms;
+        if st.needs_relative_motion {
+            let m = comps.relative_vertical_motion_moments(&st.frame.position);
+            r.stats.relative_motion = Some(criteria::slamming::RelativeMotion::from_moments(
+                &m,
+                st.draft_m,
+                st.freeboard_m,
+            ));
+        }
         r.stats.msi_percent = if ps.vertical_acc_rms > 0.0 && ps.vertical_acc_omega > 0.0 {
             criteria::msi::msi_from_rms(ps.vertical_acc_rms, ps.vertical_acc_omega).ok()
         } else {

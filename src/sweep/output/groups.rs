@@ -214,14 +214,7 @@ pub(crate) fn criterion_index(study: &Study, name: &str) -> Result<u16> {
 
 /// The ratio model of a criterion (how its ratio grows with Hs).
 pub(crate) fn ratio_model(study: &Study, criterion: u16) -> RatioModel {
-    match study.criteria.criteria[criterion as usize].quantity {
-        Quantity::MiiRate => RatioModel::RiceRate,
-        Quantity::Roll
-        | Quantity::Pitch
-        | Quantity::VerticalAcceleration
-        | Quantity::LateralAcceleration => RatioModel::Proportional,
-        _ => RatioModel::Linear,
-    }
+    RatioModel::of(study.criteria.criteria[criterion as usize].quantity)
 }
 
 /// Limiting Hs of one criterion in a group (m): `None` when it cannot be

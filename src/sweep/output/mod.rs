@@ -34,7 +34,6 @@ use criteria::operability::{
     HsLimit, RatioModel, SeaStateOutcome, Weights, limiting_hs_interpolated, limiting_sea_state,
     operability_index, percent_time_operable,
 };
-use criteria::sets::Quantity;
 use reports::{
     Colormap, ColumnKind, ColumnSpec, CsvAppender, PolarPlot, PolarSpec, PolarValues, ReportPage,
     SummaryItem, Table, TableBuilder, TableSchema, Value, csv_to_parquet,
