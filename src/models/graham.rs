@@ -27,8 +27,11 @@
 use crate::error::{Error, Result};
 use criteria::indices::Reaction;
 use nalgebra::{Matrix3, Vector3};
-use shipmotion::frames::{InVec, MoVec};
-use shipmotion::kinematics::{STANDARD_GRAVITY, ShipState, StationFrame, StationState};
+use shipmotion::frames::{InVec, MoVec, Rot, ShVec};
+use shipmotion::kinematics::{
+    AngleSequence, PointMotion, STANDARD_GRAVITY, ShipMotionSample, ShipState, StationFrame,
+    StationState,
+};
 
 /// Mass properties of a rigid block standing at a station.
 #[derive(Clone, Debug, PartialEq)]
@@ -204,11 +207,42 @@ impl SharedSample {
 #[derive(Clone, Debug)]
 pub struct GrahamBatch {
     gravity: f64,
-    /// Per station, the matrix stored column by column (`cols[k][row]`), so
-    /// the evaluation streams each shared quantity over six contiguous rows
-    /// (vectorisable, independent accumulators).
+    /// Per station, the matrix stored column by column (`cols[k][row]`): the
+    /// reference kernel's layout ([`GrahamBatch::evaluate_into_reference`]).
     cols: Vec<[[f64; 6]; 12]>,
+    /// The same matrices packed [`LANES`] stations at a time, entry-major
+    /// (`packs[g][row * 12 + k][lane]`; the last pack padded with zero
+    /// stations), for the lane-parallel kernel.
+    packs: Vec<[[f64; LANES]; 72]>,
+    /// True when every station's matrix is zero wherever [`UPRIGHT_ZEROS`]
+    /// says (the upright symmetric block), so those terms can be skipped.
+    upright: bool,
 }
+
+/// Stations evaluated side by side by [`GrahamBatch::evaluate_into`]: one
+/// `[f64; LANES]` per matrix entry, so each multiply-add is `LANES`
+/// independent IEEE operations (two SSE2 instructions on baseline x86-64,
+/// one AVX instruction where the build enables it; the same bits either way).
+pub const LANES: usize = 4;
+
+/// Entries `(row, k)` of a station's 6 x 12 matrix that are exactly zero for
+/// a block with its CG on the MO z axis and inertia `diag(I1, I1, I3)` (the
+/// seed's person), at any station and heading: `Fx, Fy, Mx, My` do not see
+/// `g_z`; `Fz` sees neither `g_x, g_y`, `a_z`, `wz^2` nor `wx wy`; `Mz` sees
+/// only `a_z`. (Derived from the structure of [`GrahamBlock::reaction`];
+/// [`GrahamBatch::new`] checks every station's entries before relying on it.)
+const UPRIGHT_ZEROS: [[bool; 12]; 6] = {
+    const F: bool = false;
+    const T: bool = true;
+    [
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [T, T, F, F, F, T, F, F, T, T, F, F],
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [T, T, T, T, T, F, T, T, T, T, T, T],
+    ]
+};
 
 impl GrahamBatch {
     /// Build the batch for `(block, station)` pairs. All blocks must share one
@@ -227,14 +261,42 @@ impl GrahamBatch {
                 ),
             ));
         }
-        let cols = items
+        let cols: Vec<[[f64; 6]; 12]> = items
             .iter()
             .map(|(b, s)| {
                 let c = coefficients(b, s);
                 std::array::from_fn(|k| std::array::from_fn(|row| c[row][k]))
             })
             .collect();
-        Ok(Self { gravity, cols })
+        let packs = cols
+            .chunks(LANES)
+            .map(|chunk| {
+                let mut p = [[0.0; LANES]; 72];
+                for (lane, c) in chunk.iter().enumerate() {
+                    for row in 0..6 {
+                        for k in 0..12 {
+                            p[row * 12 + k][lane] = c[k][row];
+                        }
+                    }
+                }
+                p
+            })
+            .collect();
+        let upright = cols
+            .iter()
+            .all(|c| (0..6).all(|row| (0..12).all(|k| !UPRIGHT_ZEROS[row][k] || c[k][row] == 0.0)));
+        Ok(Self {
+            gravity,
+            cols,
+            packs,
+            upright,
+        })
+    }
+
+    /// True when the batch uses the kernel that skips the upright block's
+    /// zero entries (every station's block is upright and axisymmetric).
+    pub fn skips_upright_zeros(&self) -> bool {
+        self.upright
     }
 
     /// Number of stations.
@@ -259,9 +321,41 @@ impl GrahamBatch {
     }
 
     /// Reactions of every station for one shared sample, written into `out`
-    /// (one per station, in construction order).
+    /// (one per station, in construction order; `out` may be shorter).
+    ///
+    /// The same bits as [`GrahamBatch::evaluate_into_reference`]: each
+    /// entry's sum runs over `k = 0..12` in the same order with the same
+    /// products; the lanes are independent. Skipped terms (exact zero
+    /// entries, when [`GrahamBatch::skips_upright_zeros`]) change nothing:
+    /// a sum that starts at `+0` is never `-0` (in round-to-nearest `x + y`
+    /// is `-0` only when both are), so adding `0 * u_k = +-0` leaves it as it
+    /// is. That needs a finite `u`; a sample with a non-finite quantity goes
+    /// through the reference kernel, which propagates it exactly.
     #[inline]
     pub fn evaluate_into(&self, shared: &SharedSample, out: &mut [Reaction]) {
+        let u = &shared.u;
+        if !u.iter().all(|v| v.is_finite()) {
+            return self.evaluate_into_reference(shared, out);
+        }
+        for (p, o) in self.packs.iter().zip(out.chunks_mut(LANES)) {
+            let r = if self.upright {
+                apply_lanes::<true>(p, u)
+            } else {
+                apply_lanes::<false>(p, u)
+            };
+            for (lane, o) in o.iter_mut().enumerate() {
+                *o = Reaction {
+                    force: MoVec::new(r[0][lane], r[1][lane], r[2][lane]),
+                    moment: MoVec::new(r[3][lane], r[4][lane], r[5][lane]),
+                };
+            }
+        }
+    }
+
+    /// The reference kernel (the batch's original one, kept as the oracle
+    /// of [`GrahamBatch::evaluate_into`]): one station at a time, the six
+    /// rows accumulated column by column.
+    pub fn evaluate_into_reference(&self, shared: &SharedSample, out: &mut [Reaction]) {
         for (c, o) in self.cols.iter().zip(out.iter_mut()) {
             let r = Self::apply(c, &shared.u);
             *o = Reaction {
@@ -294,6 +388,98 @@ impl GrahamBatch {
     #[inline]
     pub fn evaluate_one(&self, i: usize, shared: &SharedSample) -> [f64; 6] {
         Self::apply(&self.cols[i], &shared.u)
+    }
+}
+
+/// `C u` for [`LANES`] stations at once; `SKIP` leaves out the entries of
+/// [`UPRIGHT_ZEROS`] (resolved at compile time: the loops have constant
+/// bounds and are unrolled).
+#[inline(always)]
+fn apply_lanes<const SKIP: bool>(c: &[[f64; LANES]; 72], u: &[f64; 12]) -> [[f64; LANES]; 6] {
+    let mut r = [[0.0; LANES]; 6];
+    for row in 0..6 {
+        let acc = &mut r[row];
+        for k in 0..12 {
+            if SKIP && UPRIGHT_ZEROS[row][k] {
+                continue;
+            }
+            let ck = &c[row * 12 + k];
+            let uk = u[k];
+            for lane in 0..LANES {
+                acc[lane] += ck[lane] * uk;
+            }
+        }
+    }
+    r
+}
+
+/// The ship state of a motion sample, with the same bits as
+/// [`ShipState::from_sample`] but three `sin_cos` evaluations instead of
+/// seven (the rotation, the rate matrix and its derivative share the
+/// angles' sines and cosines; every other operation is the same, in the same
+/// order). The sweep's per-sample cost for a batch of stations.
+pub fn ship_state(sample: &ShipMotionSample, sequence: AngleSequence) -> ShipState {
+    let a = &sample.angles;
+    let r = &sample.angle_rates;
+    let (sa, ca) = a.roll.sin_cos();
+    let (sb, cb) = a.pitch.sin_cos();
+    let (sc, cc) = a.yaw.sin_cos();
+    // frames::rot_x, rot_y, rot_z from the shared sines and cosines.
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+    let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+    let rz = Matrix3::new(cc, -sc, 0.0, sc, cc, 0.0, 0.0, 0.0, 1.0);
+    // AngleSequence::rotation, rate_matrix, rate_matrix_dot.
+    let (m, e, e_dot) = match sequence {
+        AngleSequence::Xyz => {
+            let (db, dc) = (r.pitch, r.yaw);
+            (
+                rx * ry * rz,
+                Matrix3::new(cb * cc, sc, 0.0, -cb * sc, cc, 0.0, sb, 0.0, 1.0),
+                Matrix3::new(
+                    -sb * db * cc - cb * sc * dc,
+                    cc * dc,
+                    0.0,
+                    sb * db * sc - cb * cc * dc,
+                    -sc * dc,
+                    0.0,
+                    cb * db,
+                    0.0,
+                    0.0,
+                ),
+            )
+        }
+        AngleSequence::Zyx => {
+            let (da, db) = (r.roll, r.pitch);
+            (
+                rz * ry * rx,
+                Matrix3::new(1.0, 0.0, -sb, 0.0, ca, sa * cb, 0.0, -sa, ca * cb),
+                Matrix3::new(
+                    0.0,
+                    0.0,
+                    -cb * db,
+                    0.0,
+                    -sa * da,
+                    ca * da * cb - sa * sb * db,
+                    0.0,
+                    -ca * da,
+                    -sa * da * cb - ca * sb * db,
+                ),
+            )
+        }
+    };
+    let rates = sample.angle_rates.as_vector();
+    let omega = e * rates;
+    let alpha = e * sample.angle_accelerations.as_vector() + e_dot * rates;
+    ShipState {
+        t: sample.t,
+        origin: PointMotion {
+            position: sample.position,
+            velocity: sample.velocity,
+            acceleration: sample.acceleration,
+        },
+        rotation: Rot::from_matrix_unchecked(m),
+        omega: ShVec::from_raw(omega),
+        alpha: ShVec::from_raw(alpha),
     }
 }
 

@@ -7,5 +7,7 @@ pub mod graham;
 pub mod legacy;
 pub mod link;
 pub mod pendulum;
+pub mod pendulum_batch;
+pub mod pendulum_linear;
 pub mod slung;
 pub mod stepper;

@@ -254,7 +254,7 @@ pub fn vertical_angles(st: &StationState) -> ([f64; 2], [f64; 2]) {
 
 /// `S = Rx(qi) Ry(qj)` from the sines and cosines.
 #[inline]
-fn s_matrix(si: f64, ci: f64, sj: f64, cj: f64) -> Matrix3<f64> {
+pub(crate) fn s_matrix(si: f64, ci: f64, sj: f64, cj: f64) -> Matrix3<f64> {
     Matrix3::new(cj, 0.0, sj, si * sj, ci, -si * cj, -ci * sj, si, ci * cj)
 }
 
@@ -508,6 +508,17 @@ impl Pendulum {
         &self.inertia_a
     }
 
+    /// The per-DOF lock flags `[qi, qj]`.
+    pub fn locked(&self) -> [bool; 2] {
+        self.locked
+    }
+
+    /// True when the ankle controller acts (its torque needs the vertical
+    /// angles of the station state).
+    pub fn has_controller(&self) -> bool {
+        self.controller.is_some()
+    }
+
     /// The ankle command before saturation, per axis, N m.
     #[inline]
     fn command(
@@ -544,9 +555,40 @@ impl Pendulum {
         link: &InVec,
     ) -> PendulumSolution {
         let vert = self.controller.as_ref().map(|_| vertical_angles(st));
-        let cmd = self.command(&q, &qd, vert.as_ref());
-        let (si, ci) = q[0].sin_cos();
-        let (sj, cj) = q[1].sin_cos();
+        self.solve_pre(
+            q,
+            qd,
+            [q[0].sin_cos(), q[1].sin_cos()],
+            st,
+            vert.as_ref(),
+            Some(link),
+        )
+    }
+
+    /// [`Pendulum::solve`] with its pieces that do not depend on the case
+    /// computed by the caller (the batch stepper shares them): `sc` the sines
+    /// and cosines of `q`, `vert` the [`vertical_angles`] of `st` (used only
+    /// with a controller; `None` without one), and `link` `None` for no link
+    /// force. With `link = None` the result has the same bits as with a zero
+    /// link force: its LO components are signed zeros and `+0 + (+-0) = +0`,
+    /// so the external-force sums start from the same `+0` either way.
+    #[inline(always)]
+    pub(crate) fn solve_pre(
+        &self,
+        q: [f64; 2],
+        qd: [f64; 2],
+        sc: [(f64, f64); 2],
+        st: &StationState,
+        vert: Option<&([f64; 2], [f64; 2])>,
+        link: Option<&InVec>,
+    ) -> PendulumSolution {
+        let vert = if self.controller.is_some() {
+            vert
+        } else {
+            None
+        };
+        let cmd = self.command(&q, &qd, vert);
+        let [(si, ci), (sj, cj)] = sc;
         let s = s_matrix(si, ci, sj, cj);
         let c = &self.c;
         let m = self.mass;
@@ -597,9 +639,11 @@ impl Pendulum {
         // External forces in LO and their moments about the CG.
         let mut f_ext = Vector3::zeros();
         let mut m_ext = Vector3::zeros();
-        let link_lo = s.tr_mul(&q_mo.tr_mul(link.raw()));
-        f_ext += link_lo;
-        m_ext += (self.link_point - c).cross(&link_lo);
+        if let Some(link) = link {
+            let link_lo = s.tr_mul(&q_mo.tr_mul(link.raw()));
+            f_ext += link_lo;
+            m_ext += (self.link_point - c).cross(&link_lo);
+        }
         if let Some((fe, pe)) = &self.external {
             let fl = s.tr_mul(&q_mo.tr_mul(fe));
             f_ext += fl;
@@ -663,18 +707,29 @@ impl Pendulum {
     /// Cosine of [`Pendulum::inclination`].
     #[inline]
     fn inclination_cos(&self, q: [f64; 2], st: &StationState) -> f64 {
+        self.inclination_cos_pre([q[0].sin_cos(), q[1].sin_cos()], st)
+    }
+
+    /// [`Pendulum::inclination_cos`] from the sines and cosines of `q`.
+    #[inline]
+    fn inclination_cos_pre(&self, sc: [(f64, f64); 2], st: &StationState) -> f64 {
         let n = self.c.norm();
         if n == 0.0 {
             return 1.0;
         }
-        let (si, ci) = q[0].sin_cos();
-        let (sj, cj) = q[1].sin_cos();
+        let [(si, ci), (sj, cj)] = sc;
         let r = s_matrix(si, ci, sj, cj) * self.c / n;
         let cos = r.dot(&st.up().into_raw());
         if self.c.z >= 0.0 { cos } else { -cos }
     }
 
-    fn fall_condition(&self, q: [f64; 2], qd: [f64; 2], st: &StationState) -> Option<FallReason> {
+    fn fall_condition(
+        &self,
+        q: [f64; 2],
+        qd: [f64; 2],
+        st: &StationState,
+        pre: Option<&CheckPre>,
+    ) -> Option<FallReason> {
         // The limit-and-saturation criterion needs the controller command
         // only while a joint is against a stop.
         let against = |k: usize| {
@@ -686,7 +741,10 @@ impl Pendulum {
             }
         };
         if self.controller.is_some() && (against(0).is_some() || against(1).is_some()) {
-            let vert = vertical_angles(st);
+            let vert = match pre {
+                Some(p) => p.vert,
+                None => vertical_angles(st),
+            };
             let cmd = self.command(&q, &qd, Some(&vert));
             for k in 0..2 {
                 let [tlo, thi] = self.torque_limits[k];
@@ -697,7 +755,11 @@ impl Pendulum {
                 }
             }
         }
-        if self.fall_inclination.is_some() && self.inclination_cos(q, st) < self.fall_cos {
+        let cos = |q: [f64; 2]| match pre {
+            Some(p) => self.inclination_cos_pre(p.sc, st),
+            None => self.inclination_cos(q, st),
+        };
+        if self.fall_inclination.is_some() && cos(q) < self.fall_cos {
             let angle = self.inclination(q, st);
             return Some(FallReason::Inclination { angle });
         }
@@ -804,6 +866,40 @@ impl Model for Pendulum {
 
     fn check(&mut self, t: f64, y: &[f64], st: &StationState, _link: &InVec) -> Vec<Event> {
         let mut events = Vec::new();
+        self.check_pre(t, y, st, None, &mut events);
+        events
+    }
+
+    fn stiff_frequency(&self) -> Option<f64> {
+        let finite = (0..2).any(|k| {
+            !self.locked[k] && (self.limits[k][0].is_finite() || self.limits[k][1].is_finite())
+        });
+        finite.then_some(self.stop.frequency)
+    }
+}
+
+/// What [`Pendulum::check_pre`] may take from the caller instead of
+/// recomputing: the vertical angles of the station state and the sines and
+/// cosines of the joint angles.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct CheckPre {
+    /// [`vertical_angles`] of the station state (any value without a controller).
+    pub vert: ([f64; 2], [f64; 2]),
+    /// `[qi.sin_cos(), qj.sin_cos()]`.
+    pub sc: [(f64, f64); 2],
+}
+
+impl Pendulum {
+    /// [`Model::check`] appending its events to `events` (no allocation once
+    /// the buffer has room), with optionally precomputed pieces.
+    pub(crate) fn check_pre(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        st: &StationState,
+        pre: Option<&CheckPre>,
+        events: &mut Vec<Event>,
+    ) {
         let source = self.source;
         for k in 0..2 {
             if self.locked[k] {
@@ -839,7 +935,7 @@ impl Model for Pendulum {
             }
         }
         match (
-            self.fall_condition([y[0], y[1]], [y[2], y[3]], st),
+            self.fall_condition([y[0], y[1]], [y[2], y[3]], st, pre),
             self.fallen,
         ) {
             (Some(reason), false) => {
@@ -860,14 +956,6 @@ impl Model for Pendulum {
             }
             _ => {}
         }
-        events
-    }
-
-    fn stiff_frequency(&self) -> Option<f64> {
-        let finite = (0..2).any(|k| {
-            !self.locked[k] && (self.limits[k][0].is_finite() || self.limits[k][1].is_finite())
-        });
-        finite.then_some(self.stop.frequency)
     }
 }
 

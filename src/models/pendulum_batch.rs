@@ -1,0 +1,584 @@
+//! Many pendulum persons stepped together over one ship motion: the
+//! time-domain throughput path of the sweep.
+//!
+//! A condition's dynamic cases often differ only in their station and
+//! person parameters while sharing the ship record, the run's time grid and
+//! the integrator. Stepping them one coupled run at a time repeats, per case,
+//! work that depends only on the ship: the motion samples and their
+//! [`ShipState`]s, the station frame's attitude and angular motion (which
+//! depend on the station's heading `beta` only), and the controller's
+//! vertical angles (a function of the station attitude). [`PendulumBatch`]
+//! computes those once per sample (the ship) or once per sample and heading
+//! (the frame's attitude, the vertical angles) and keeps per case only what
+//! is the case's own: its state (stored structure-of-arrays), the position
+//! of its station point, and the equations of motion.
+//!
+//! # Same bits as the single-case run
+//!
+//! Every case evolves exactly as [`CoupledRun`] evolves it alone (a person
+//! model without load or link, fixed-step RK4): the same sequence of IEEE-754
+//! operations in the same order on the same inputs, so the same bits. The
+//! equations are the single-case code itself ([`Pendulum::solve`]'s body,
+//! reached through its crate-internal entry point with the shared pieces
+//! passed in); what is shared is computed by the same functions on the same
+//! inputs. In particular:
+//!
+//! * the stage-1 derivative of a step and the output row of the previous
+//!   step are both the solution at the same state and ship state, so the
+//!   batch evaluates it once;
+//! * the fall check's sines and cosines are those of that same solution.
+//!
+//! Nothing here depends on the CPU: plain `f64` arithmetic, no fused
+//! multiply-add (Rust never contracts `a * b + c`), no runtime feature
+//! dispatch. (The sines and cosines come from the platform's libm, as in
+//! the single-case run; the same binary and libm give the same bytes.)
+//! The test `tests/pendulum_batch.rs` compares every state, reaction,
+//! channel and event bit for bit with [`CoupledRun`].
+//!
+//! # What the batch covers
+//!
+//! [`PendulumBatch::supports`] accepts a [`CoupledConfig`] with a pendulum
+//! person ([`PersonConfig::Pendulum`]: either joint model, passive joint,
+//! controller or none, joint limits and stops, torque saturation, locked
+//! DOFs, a constant external force, fall detection by limit-and-saturation
+//! and by inclination) and no load and no link, integrated by
+//! [`Integrator::Rk4`] (the coupling scheme is irrelevant without a link).
+//! Everything else (loads, links, the adaptive integrator, Graham persons)
+//! goes through [`CoupledRun`] one case at a time. All cases of one batch
+//! share the run's start, duration, step and fall action.
+//!
+//! # Cost
+//!
+//! Per step and case: four evaluations of the equations of motion (each two
+//! `sin_cos`, one 3 x 3 solve), the motion of the station point at two
+//! instants, the fall check. Per step and heading: the frame attitude and
+//! vertical angles at two instants. Per step: two motion samples and ship
+//! states. No allocation in the step (the event buffer grows only when
+//! events happen and keeps its capacity).
+
+use crate::error::{Error, Result};
+use crate::models::coupled::{CoupledConfig, CoupledRun, FallAction, Integrator, PersonConfig};
+use crate::models::pendulum::{CheckPre, Pendulum, PendulumSolution, vertical_angles};
+use crate::models::stepper::{Channels, Event, Model, ModelOutput, StopReason};
+use criteria::indices::Reaction;
+use shipmotion::frames::{In, Mo, MoVec, Rot};
+use shipmotion::kinematics::{AngleSequence, ShipState, StationFrame, StationState};
+use shipmotion::motion::MotionSource;
+
+/// Vertical angles and their rates (see [`vertical_angles`]).
+type Vert = ([f64; 2], [f64; 2]);
+
+/// What the batch delivers: per case, its events and then its output row
+/// at every grid time (the initial row first), as [`CoupledRun::run`]
+/// delivers them to its sink.
+pub trait BatchSink {
+    /// The output of case `case` at time `t` (s): the reaction at A (MO)
+    /// and the person channels (`qi, qj, qi_dot, qj_dot, tau_i, tau_j`).
+    fn row(&mut self, case: usize, t: f64, out: &ModelOutput) -> Result<()>;
+    /// An event of case `case`, delivered before that step's row.
+    fn event(&mut self, _case: usize, _event: &Event) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// How a case of the batch stands.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CaseStatus {
+    /// Still stepping (or finished its run normally).
+    Running,
+    /// Ended by a fall (with [`FallAction::Stop`]): the fall event's step was
+    /// the last one delivered.
+    Fell {
+        /// Time of the fall's step, s.
+        t: f64,
+    },
+    /// Ended by a non-finite state or output (what [`CoupledRun`] reports as
+    /// [`Error::NonFinite`]); nothing was delivered for that step.
+    Failed {
+        /// What went non-finite.
+        quantity: String,
+        /// Time of the step, s.
+        t: f64,
+    },
+}
+
+/// The frame attitude and angular motion of one heading group at one instant
+/// (the parts of [`StationState`] that do not depend on the station point).
+#[derive(Copy, Clone, Debug)]
+struct FrameMotion {
+    q: Rot<Mo, In>,
+    omega: MoVec,
+    alpha: MoVec,
+    vert: Vert,
+}
+
+impl FrameMotion {
+    fn new(ship: &ShipState, frame: &StationFrame, controlled: bool) -> Self {
+        // The same expressions as `ShipState::station`.
+        let st = StationState {
+            origin: Default::default(),
+            q: ship.rotation * frame.mo_to_sh,
+            omega: frame.mo_to_sh.inverse_apply(&ship.omega),
+            alpha: frame.mo_to_sh.inverse_apply(&ship.alpha),
+        };
+        let vert = if controlled {
+            vertical_angles(&st)
+        } else {
+            ([0.0; 2], [0.0; 2])
+        };
+        Self {
+            q: st.q,
+            omega: st.omega,
+            alpha: st.alpha,
+            vert,
+        }
+    }
+
+    #[inline]
+    fn station(&self, ship: &ShipState, frame: &StationFrame) -> StationState {
+        StationState {
+            origin: ship.point(&frame.position),
+            q: self.q,
+            omega: self.omega,
+            alpha: self.alpha,
+        }
+    }
+}
+
+/// Many pendulum persons on one ship motion, stepped together (module docs).
+pub struct PendulumBatch<'m> {
+    motion: &'m dyn MotionSource,
+    sequence: AngleSequence,
+    models: Vec<Pendulum>,
+    frames: Vec<StationFrame>,
+    locked: Vec<[bool; 2]>,
+    /// Heading group of each case.
+    group: Vec<usize>,
+    /// A representative frame of each heading group, and whether any case of
+    /// the group has a controller.
+    heads: Vec<(StationFrame, bool)>,
+    start: f64,
+    dt: f64,
+    steps: usize,
+    index: usize,
+    on_fall: FallAction,
+    ship: ShipState,
+    // The state, structure of arrays: qi, qj, qi', qj'.
+    y: [Vec<f64>; 4],
+    // At the current time, per case: the full solution (derivative and
+    // output).
+    sol: Vec<PendulumSolution>,
+    // Per heading group at the current, mid and end instants.
+    frame_now: Vec<FrameMotion>,
+    frame_mid: Vec<FrameMotion>,
+    frame_end: Vec<FrameMotion>,
+    status: Vec<CaseStatus>,
+    events: Vec<Event>,
+    // Per-step scratch (allocated once): running flags, the station states
+    // at mid and end, the stage state, the stage derivatives, the end
+    // state's sines and cosines.
+    active: Vec<bool>,
+    st_mid: Vec<StationState>,
+    st_end: Vec<StationState>,
+    tmp: Vec<[f64; 4]>,
+    ks: Vec<[[f64; 4]; 3]>,
+    sc: Vec<[(f64, f64); 2]>,
+}
+
+impl std::fmt::Debug for PendulumBatch<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PendulumBatch")
+            .field("cases", &self.models.len())
+            .field("headings", &self.heads.len())
+            .field("t", &self.time())
+            .field("status", &self.status)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'m> PendulumBatch<'m> {
+    /// Whether the batch can run `cfg` (module docs); `Err` says why not.
+    pub fn supports(cfg: &CoupledConfig) -> std::result::Result<(), &'static str> {
+        if !matches!(cfg.person, Some(PersonConfig::Pendulum(_))) {
+            return Err("the person is not a pendulum");
+        }
+        if cfg.load.is_some() {
+            return Err("the case has a load");
+        }
+        if cfg.link.is_some() {
+            return Err("the case has a link");
+        }
+        if !matches!(cfg.integrator, Integrator::Rk4) {
+            return Err("the integrator is adaptive");
+        }
+        Ok(())
+    }
+
+    /// Validate the cases (each as [`CoupledRun::new`] would, with the same
+    /// errors) and build the batch over `motion`. Every case must be
+    /// [supported](Self::supports) and share the first case's start,
+    /// duration, step and fall action.
+    pub fn new(cases: &[&CoupledConfig], motion: &'m dyn MotionSource) -> Result<Self> {
+        let first = cases
+            .first()
+            .ok_or_else(|| Error::model("batch", "a pendulum batch needs at least one case"))?;
+        let mut models = Vec::with_capacity(cases.len());
+        for (i, c) in cases.iter().enumerate() {
+            if let Err(why) = Self::supports(c) {
+                return Err(Error::model(
+                    "batch",
+                    format!("case {i}: {why}; run it with the coupled driver"),
+                ));
+            }
+            if c.start.to_bits() != first.start.to_bits()
+                || c.duration.to_bits() != first.duration.to_bits()
+                || c.dt.to_bits() != first.dt.to_bits()
+                || c.on_fall != first.on_fall
+            {
+                return Err(Error::model(
+                    "batch",
+                    format!("case {i}: start, duration, dt or fall action differ from case 0"),
+                ));
+            }
+            // The single-case driver's own validation (run timing, the model,
+            // stop frequency against dt), so the batch refuses exactly what
+            // it refuses.
+            CoupledRun::new(c, motion)?;
+            let Some(PersonConfig::Pendulum(p)) = &c.person else {
+                unreachable!("checked by supports")
+            };
+            models.push(Pendulum::new(p, "stability")?);
+        }
+        let n = models.len();
+        let frames: Vec<StationFrame> = models.iter().map(|m| *m.station()).collect();
+        let mut heads: Vec<(StationFrame, bool)> = Vec::new();
+        let mut group = Vec::with_capacity(n);
+        let key = |f: &StationFrame| f.mo_to_sh.matrix().map(f64::to_bits);
+        for (f, m) in frames.iter().zip(&models) {
+            let k = key(f);
+            let g = match heads.iter().position(|(h, _)| key(h) == k) {
+                Some(g) => g,
+                None => {
+                    heads.push((*f, false));
+                    heads.len() - 1
+                }
+            };
+            heads[g].1 |= m.has_controller();
+            group.push(g);
+        }
+        let sequence = motion.sequence();
+        let ship = ShipState::from_sample(&motion.sample(first.start), sequence);
+        let frame_now: Vec<FrameMotion> = heads
+            .iter()
+            .map(|(f, c)| FrameMotion::new(&ship, f, *c))
+            .collect();
+        let mut y: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n]);
+        let mut sol = Vec::with_capacity(n);
+        for (i, m) in models.iter().enumerate() {
+            let mut yi = [0.0; 4];
+            m.initial_state(&mut yi);
+            for k in 0..4 {
+                y[k][i] = yi[k];
+            }
+            let fm = &frame_now[group[i]];
+            let s = fm.station(&ship, &frames[i]);
+            let c = [yi[0].sin_cos(), yi[1].sin_cos()];
+            sol.push(m.solve_pre([yi[0], yi[1]], [yi[2], yi[3]], c, &s, Some(&fm.vert), None));
+        }
+        let steps = (first.duration / first.dt + 1e-9).floor() as usize;
+        let st0 = ship.station(&frames[0]);
+        Ok(Self {
+            motion,
+            sequence,
+            locked: models.iter().map(|m| m.locked()).collect(),
+            models,
+            frames,
+            group,
+            frame_mid: frame_now.clone(),
+            frame_end: frame_now.clone(),
+            frame_now,
+            heads,
+            start: first.start,
+            dt: first.dt,
+            steps,
+            index: 0,
+            on_fall: first.on_fall,
+            ship,
+            y,
+            sol,
+            status: vec![CaseStatus::Running; n],
+            events: Vec::new(),
+            active: vec![false; n],
+            st_mid: vec![st0; n],
+            st_end: vec![st0; n],
+            tmp: vec![[0.0; 4]; n],
+            ks: vec![[[0.0; 4]; 3]; n],
+            sc: vec![[(0.0, 1.0); 2]; n],
+        })
+    }
+
+    /// Number of cases.
+    pub fn len(&self) -> usize {
+        self.models.len()
+    }
+
+    /// True without cases (never: [`PendulumBatch::new`] refuses it).
+    pub fn is_empty(&self) -> bool {
+        self.models.is_empty()
+    }
+
+    /// Number of distinct station headings (frames whose attitude is shared).
+    pub fn headings(&self) -> usize {
+        self.heads.len()
+    }
+
+    /// The current time, s.
+    pub fn time(&self) -> f64 {
+        self.start + self.index as f64 * self.dt
+    }
+
+    /// Number of steps of the whole run.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The state `[qi, qj, qi', qj']` of case `i` (rad, rad/s).
+    pub fn state(&self, i: usize) -> [f64; 4] {
+        std::array::from_fn(|k| self.y[k][i])
+    }
+
+    /// How case `i` stands.
+    pub fn status(&self, i: usize) -> &CaseStatus {
+        &self.status[i]
+    }
+
+    /// The output of case `i` at the current time (what its coupled run's
+    /// row holds for the person).
+    pub fn output(&self, i: usize) -> ModelOutput {
+        output_of(&self.sol[i], &self.state(i), self.models[i].channel_names())
+    }
+
+    /// The full solution of case `i` at the current time.
+    pub fn solution(&self, i: usize) -> &PendulumSolution {
+        &self.sol[i]
+    }
+
+    /// Deliver the initial rows (time `start`) of every case.
+    pub fn initial_rows(&self, sink: &mut dyn BatchSink) -> Result<()> {
+        let t = self.time();
+        for i in 0..self.len() {
+            let out = self.output(i);
+            if !out.is_finite() {
+                return Err(Error::NonFinite {
+                    quantity: format!("case {i}: person output"),
+                    t,
+                });
+            }
+            sink.row(i, t, &out)?;
+        }
+        Ok(())
+    }
+
+    /// Advance every running case by one step and deliver its events and
+    /// row. Returns `false` (without stepping) once the run is complete or
+    /// no case is running.
+    pub fn step(&mut self, sink: &mut dyn BatchSink) -> Result<bool> {
+        if self.index >= self.steps || !self.status.contains(&CaseStatus::Running) {
+            return Ok(false);
+        }
+        let t = self.time();
+        let h = self.dt;
+        let t_end = self.start + (self.index + 1) as f64 * h;
+        let end_ship = ShipState::from_sample(&self.motion.sample(t_end), self.sequence);
+        let mid_ship = ShipState::from_sample(&self.motion.sample(t + 0.5 * h), self.sequence);
+        for (g, (f, c)) in self.heads.iter().enumerate() {
+            self.frame_mid[g] = FrameMotion::new(&mid_ship, f, *c);
+            self.frame_end[g] = FrameMotion::new(&end_ship, f, *c);
+        }
+        let h6 = h / 6.0;
+        let n = self.len();
+        // Stage by stage over the cases (the stages of `stepper::rk4`,
+        // operation for operation, per case): the cases' independent chains
+        // of dependent operations overlap in the processor.
+        for i in 0..n {
+            self.active[i] = self.status[i] == CaseStatus::Running;
+            if !self.active[i] {
+                continue;
+            }
+            let frame = &self.frames[i];
+            let g = self.group[i];
+            self.st_mid[i] = self.frame_mid[g].station(&mid_ship, frame);
+            self.st_end[i] = self.frame_end[g].station(&end_ship, frame);
+            let y: [f64; 4] = std::array::from_fn(|k| self.y[k][i]);
+            let k1 = derivative(&y, &self.sol[i], self.locked[i]);
+            for k in 0..4 {
+                self.tmp[i][k] = y[k] + 0.5 * h * k1[k];
+            }
+            self.ks[i][0] = k1;
+        }
+        for i in 0..n {
+            if !self.active[i] {
+                continue;
+            }
+            let fm = &self.frame_mid[self.group[i]];
+            let k2 = stage(
+                &self.models[i],
+                &self.tmp[i],
+                &self.st_mid[i],
+                &fm.vert,
+                self.locked[i],
+            );
+            for k in 0..4 {
+                self.tmp[i][k] = self.y[k][i] + 0.5 * h * k2[k];
+            }
+            self.ks[i][1] = k2;
+        }
+        for i in 0..n {
+            if !self.active[i] {
+                continue;
+            }
+            let fm = &self.frame_mid[self.group[i]];
+            let k3 = stage(
+                &self.models[i],
+                &self.tmp[i],
+                &self.st_mid[i],
+                &fm.vert,
+                self.locked[i],
+            );
+            for k in 0..4 {
+                self.tmp[i][k] = self.y[k][i] + h * k3[k];
+            }
+            self.ks[i][2] = k3;
+        }
+        for i in 0..n {
+            if !self.active[i] {
+                continue;
+            }
+            let fe = &self.frame_end[self.group[i]];
+            let k4 = stage(
+                &self.models[i],
+                &self.tmp[i],
+                &self.st_end[i],
+                &fe.vert,
+                self.locked[i],
+            );
+            let [k1, k2, k3] = [self.ks[i][0], self.ks[i][1], self.ks[i][2]];
+            let mut yn: [f64; 4] = std::array::from_fn(|k| self.y[k][i]);
+            for k in 0..4 {
+                yn[k] += h6 * (k1[k] + 2.0 * (k2[k] + k3[k]) + k4[k]);
+            }
+            if !yn.iter().all(|v| v.is_finite()) {
+                self.status[i] = CaseStatus::Failed {
+                    quantity: "coupled state (is dt too large for the link, stop or controller \
+                               stiffness? try a smaller dt or the adaptive integrator)"
+                        .into(),
+                    t: t_end,
+                };
+                self.active[i] = false;
+                continue;
+            }
+            for k in 0..4 {
+                self.y[k][i] = yn[k];
+            }
+            // The end of the step: its solution is this row's output and the
+            // next step's first stage.
+            let sc = [yn[0].sin_cos(), yn[1].sin_cos()];
+            self.sol[i] = self.models[i].solve_pre(
+                [yn[0], yn[1]],
+                [yn[2], yn[3]],
+                sc,
+                &self.st_end[i],
+                Some(&fe.vert),
+                None,
+            );
+            self.sc[i] = sc;
+        }
+        for i in 0..n {
+            if !self.active[i] {
+                continue;
+            }
+            let yn: [f64; 4] = std::array::from_fn(|k| self.y[k][i]);
+            let fe = &self.frame_end[self.group[i]];
+            self.events.clear();
+            let pre = CheckPre {
+                vert: fe.vert,
+                sc: self.sc[i],
+            };
+            self.models[i].check_pre(t_end, &yn, &self.st_end[i], Some(&pre), &mut self.events);
+            let out = output_of(&self.sol[i], &yn, self.models[i].channel_names());
+            if !out.is_finite() {
+                self.status[i] = CaseStatus::Failed {
+                    quantity: "person output".into(),
+                    t: t_end,
+                };
+                continue;
+            }
+            for e in &self.events {
+                sink.event(i, e)?;
+            }
+            sink.row(i, t_end, &out)?;
+            if let StopReason::Fell(_) = StopReason::from_events(&self.events)
+                && self.on_fall == FallAction::Stop
+            {
+                self.status[i] = CaseStatus::Fell { t: t_end };
+            }
+        }
+        self.ship = end_ship;
+        std::mem::swap(&mut self.frame_now, &mut self.frame_end);
+        self.index += 1;
+        Ok(true)
+    }
+
+    /// Run to the end: the initial rows, then every step.
+    pub fn run(&mut self, sink: &mut dyn BatchSink) -> Result<()> {
+        if self.index == 0 {
+            self.initial_rows(sink)?;
+        }
+        while self.step(sink)? {}
+        Ok(())
+    }
+}
+
+/// The RK4 stage derivative from a solution (as `Pendulum::derivative`).
+#[inline(always)]
+fn derivative(y: &[f64; 4], sol: &PendulumSolution, locked: [bool; 2]) -> [f64; 4] {
+    [
+        if locked[0] { 0.0 } else { y[2] },
+        if locked[1] { 0.0 } else { y[3] },
+        sol.qdd[0],
+        sol.qdd[1],
+    ]
+}
+
+/// One stage: the derivative at `y` for the station state `st`.
+#[inline(always)]
+fn stage(
+    model: &Pendulum,
+    y: &[f64; 4],
+    st: &StationState,
+    vert: &Vert,
+    locked: [bool; 2],
+) -> [f64; 4] {
+    let sc = [y[0].sin_cos(), y[1].sin_cos()];
+    let sol = model.solve_pre([y[0], y[1]], [y[2], y[3]], sc, st, Some(vert), None);
+    derivative(y, &sol, locked)
+}
+
+/// The model output from a solution (as `Pendulum::output`).
+fn output_of(sol: &PendulumSolution, y: &[f64; 4], names: &'static [&'static str]) -> ModelOutput {
+    let values = [
+        y[0],
+        y[1],
+        y[2],
+        y[3],
+        sol.joint_torque[0],
+        sol.joint_torque[1],
+    ];
+    ModelOutput {
+        reaction: Reaction {
+            force: sol.force,
+            moment: sol.moment,
+        },
+        channels: Channels::new(names, &values),
+    }
+}
