@@ -210,20 +210,34 @@ pub struct GrahamBatch {
     /// Per station, the matrix stored column by column (`cols[k][row]`): the
     /// reference kernel's layout ([`GrahamBatch::evaluate_into_reference`]).
     cols: Vec<[[f64; 6]; 12]>,
-    /// The same matrices packed [`LANES`] stations at a time, entry-major
-    /// (`packs[g][row * 12 + k][lane]`; the last pack padded with zero
-    /// stations), for the lane-parallel kernel.
-    packs: Vec<[[f64; LANES]; 72]>,
+    /// For the upright kernel: per station, column by column, the rows in
+    /// the pairs of [`PAIR_ROWS`] (`pairs[k][p] = [C[r0][k], C[r1][k]]`).
+    pairs: Vec<[[[f64; 2]; 3]; 12]>,
     /// True when every station's matrix is zero wherever [`UPRIGHT_ZEROS`]
     /// says (the upright symmetric block), so those terms can be skipped.
     upright: bool,
 }
 
-/// Stations evaluated side by side by [`GrahamBatch::evaluate_into`]: one
-/// `[f64; LANES]` per matrix entry, so each multiply-add is `LANES`
-/// independent IEEE operations (two SSE2 instructions on baseline x86-64,
-/// one AVX instruction where the build enables it; the same bits either way).
-pub const LANES: usize = 4;
+/// The rows of a station's matrix taken two at a time by the upright
+/// kernel (one SSE2 multiply and add per pair and column): `(Fx, Fy)`,
+/// `(Mx, My)`, `(Fz, Mz)`, so that the pairs share their zero columns.
+const PAIR_ROWS: [[usize; 2]; 3] = [[0, 1], [3, 4], [2, 5]];
+
+/// Columns `k` where both rows of a pair of [`PAIR_ROWS`] are zero for the
+/// upright block ([`UPRIGHT_ZEROS`]): skipped by the upright kernel.
+const PAIR_ZEROS: [[bool; 12]; 3] = {
+    let mut z = [[false; 12]; 3];
+    let mut p = 0;
+    while p < 3 {
+        let mut k = 0;
+        while k < 12 {
+            z[p][k] = UPRIGHT_ZEROS[PAIR_ROWS[p][0]][k] && UPRIGHT_ZEROS[PAIR_ROWS[p][1]][k];
+            k += 1;
+        }
+        p += 1;
+    }
+    z
+};
 
 /// Entries `(row, k)` of a station's 6 x 12 matrix that are exactly zero for
 /// a block with its CG on the MO z axis and inertia `diag(I1, I1, I3)` (the
@@ -268,18 +282,10 @@ impl GrahamBatch {
                 std::array::from_fn(|k| std::array::from_fn(|row| c[row][k]))
             })
             .collect();
-        let packs = cols
-            .chunks(LANES)
-            .map(|chunk| {
-                let mut p = [[0.0; LANES]; 72];
-                for (lane, c) in chunk.iter().enumerate() {
-                    for row in 0..6 {
-                        for k in 0..12 {
-                            p[row * 12 + k][lane] = c[k][row];
-                        }
-                    }
-                }
-                p
+        let pairs = cols
+            .iter()
+            .map(|c| {
+                std::array::from_fn(|k| std::array::from_fn(|p| PAIR_ROWS[p].map(|row| c[k][row])))
             })
             .collect();
         let upright = cols
@@ -288,7 +294,7 @@ impl GrahamBatch {
         Ok(Self {
             gravity,
             cols,
-            packs,
+            pairs,
             upright,
         })
     }
@@ -323,32 +329,34 @@ impl GrahamBatch {
     /// Reactions of every station for one shared sample, written into `out`
     /// (one per station, in construction order; `out` may be shorter).
     ///
-    /// The same bits as [`GrahamBatch::evaluate_into_reference`]: each
-    /// entry's sum runs over `k = 0..12` in the same order with the same
-    /// products; the lanes are independent. Skipped terms (exact zero
-    /// entries, when [`GrahamBatch::skips_upright_zeros`]) change nothing:
-    /// a sum that starts at `+0` is never `-0` (in round-to-nearest `x + y`
-    /// is `-0` only when both are), so adding `0 * u_k = +-0` leaves it as it
-    /// is. That needs a finite `u`; a sample with a non-finite quantity goes
-    /// through the reference kernel, which propagates it exactly.
+    /// The same bits as [`GrahamBatch::evaluate_into_reference`]. When every
+    /// block is upright ([`GrahamBatch::skips_upright_zeros`]) the kernel
+    /// takes the rows in pairs that share their zero columns and skips those
+    /// terms; each entry's sum still runs over `k = 0..12` in the same order
+    /// with the same products, and a skipped term changes nothing: a sum
+    /// that starts at `+0` is never `-0` (in round-to-nearest `x + y` is
+    /// `-0` only when both are), so adding `0 * u_k = +-0` leaves it as it
+    /// is. That needs a finite `u`; a sample with a non-finite quantity, and
+    /// any batch with a block that is not upright, goes through the
+    /// reference kernel.
     #[inline]
     pub fn evaluate_into(&self, shared: &SharedSample, out: &mut [Reaction]) {
         let u = &shared.u;
-        if !u.iter().all(|v| v.is_finite()) {
+        if !self.upright || !u.iter().all(|v| v.is_finite()) {
             return self.evaluate_into_reference(shared, out);
         }
-        for (p, o) in self.packs.iter().zip(out.chunks_mut(LANES)) {
-            let r = if self.upright {
-                apply_lanes::<true>(p, u)
-            } else {
-                apply_lanes::<false>(p, u)
-            };
-            for (lane, o) in o.iter_mut().enumerate() {
-                *o = Reaction {
-                    force: MoVec::new(r[0][lane], r[1][lane], r[2][lane]),
-                    moment: MoVec::new(r[3][lane], r[4][lane], r[5][lane]),
-                };
+        for (c, o) in self.pairs.iter().zip(out.iter_mut()) {
+            let r = apply_pairs(c, u);
+            let mut v = [0.0; 6];
+            for p in 0..3 {
+                for l in 0..2 {
+                    v[PAIR_ROWS[p][l]] = r[p][l];
+                }
             }
+            *o = Reaction {
+                force: MoVec::new(v[0], v[1], v[2]),
+                moment: MoVec::new(v[3], v[4], v[5]),
+            };
         }
     }
 
@@ -391,22 +399,20 @@ impl GrahamBatch {
     }
 }
 
-/// `C u` for [`LANES`] stations at once; `SKIP` leaves out the entries of
-/// [`UPRIGHT_ZEROS`] (resolved at compile time: the loops have constant
-/// bounds and are unrolled).
+/// `C u` for one upright station in the [`PAIR_ROWS`] layout, skipping
+/// [`PAIR_ZEROS`] (constant bounds: unrolled, the skips resolved at compile
+/// time).
 #[inline(always)]
-fn apply_lanes<const SKIP: bool>(c: &[[f64; LANES]; 72], u: &[f64; 12]) -> [[f64; LANES]; 6] {
-    let mut r = [[0.0; LANES]; 6];
-    for row in 0..6 {
-        let acc = &mut r[row];
-        for k in 0..12 {
-            if SKIP && UPRIGHT_ZEROS[row][k] {
+fn apply_pairs(c: &[[[f64; 2]; 3]; 12], u: &[f64; 12]) -> [[f64; 2]; 3] {
+    let mut r = [[0.0; 2]; 3];
+    for k in 0..12 {
+        let uk = u[k];
+        for p in 0..3 {
+            if PAIR_ZEROS[p][k] {
                 continue;
             }
-            let ck = &c[row * 12 + k];
-            let uk = u[k];
-            for lane in 0..LANES {
-                acc[lane] += ck[lane] * uk;
+            for l in 0..2 {
+                r[p][l] += c[k][p][l] * uk;
             }
         }
     }
