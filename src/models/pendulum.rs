@@ -773,14 +773,24 @@ impl Pendulum {
 }
 
 /// Solve `[c0 c1 c2] x = r` by Cramer's rule; NaN when singular (quarantined
-/// by the integrators).
-#[inline]
+/// by the integrators): `|det| <= 1e-13 |c0| |c1| |c2|`.
+#[inline(always)]
 fn solve3(cols: &[Vector3<f64>; 3], r: &Vector3<f64>) -> [f64; 3] {
     let c12 = cols[1].cross(&cols[2]);
     let det = cols[0].dot(&c12);
-    let scale = cols[0].norm() * cols[1].norm() * cols[2].norm();
-    if det.is_nan() || det.abs() <= 1e-13 * scale {
-        return [f64::NAN; 3];
+    // The singularity test without its three square roots when the answer
+    // is clear: `det^2 >= 1e-24 |c0|^2 |c1|^2 |c2|^2` puts `|det|` ten
+    // times above the threshold, far beyond the rounding of either form, so
+    // the test below would pass; otherwise (near the threshold, NaN,
+    // overflow, underflow) it is evaluated as it always was.
+    let d2 = det * det;
+    let p2 = cols[0].norm_squared() * cols[1].norm_squared() * cols[2].norm_squared();
+    let clear = d2.is_finite() && p2.is_finite() && p2 > f64::MIN_POSITIVE && d2 >= 1e-24 * p2;
+    if !clear {
+        let scale = cols[0].norm() * cols[1].norm() * cols[2].norm();
+        if det.is_nan() || det.abs() <= 1e-13 * scale {
+            return [f64::NAN; 3];
+        }
     }
     let inv = 1.0 / det;
     [
