@@ -29,10 +29,13 @@
 //!   batch evaluates it once;
 //! * the fall check's sines and cosines are those of that same solution.
 //!
-//! Nothing here depends on the CPU: plain `f64` arithmetic, no fused
-//! multiply-add (Rust never contracts `a * b + c`), no runtime feature
-//! dispatch. (The sines and cosines come from the platform's libm, as in
-//! the single-case run; the same binary and libm give the same bytes.)
+//! Nothing in this code depends on the CPU: plain `f64` arithmetic, no
+//! fused multiply-add (Rust never contracts `a * b + c`), no runtime feature
+//! dispatch. The sines, cosines and arc functions come from the platform's
+//! libm, as in the single-case run; glibc picks FMA variants of them at run
+//! time on CPUs that have FMA, so bytes are guaranteed equal for the same
+//! binary, libm and CPU family (a pure-Rust libm would remove that caveat
+//! for the whole program).
 //! The test `tests/pendulum_batch.rs` compares every state, reaction,
 //! channel and event bit for bit with [`CoupledRun`].
 //!
