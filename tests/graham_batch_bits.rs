@@ -1,4 +1,4 @@
-//! The Graham batch's lane-parallel kernel and its fast ship state give the
+//! The Graham batch's paired-row kernel and its fast ship state give the
 //! same bits as the reference kernel and `ShipState::from_sample`.
 
 use criteria::indices::Reaction;
@@ -71,7 +71,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
     #[test]
-    fn lane_kernel_has_the_reference_bits(v in prop::array::uniform18(-2.0f64..2.0),
+    fn batch_kernel_has_the_reference_bits(v in prop::array::uniform18(-2.0f64..2.0),
         n in 1usize..12, general in any::<bool>(), seed in 0.0f64..5.0, zyx in any::<bool>()) {
         let seq = if zyx { AngleSequence::Zyx } else { AngleSequence::Xyz };
         let batch = GrahamBatch::new(&stations(n, general, seed)).unwrap();
