@@ -10,7 +10,9 @@
 //! * `batch_20_stations_1_heading`: all stations share `beta = 0` (the usual
 //!   deck layout);
 //! * `single_20_stations`: the same 20 cases as 20 coupled runs stepped one
-//!   after the other (the path the batch replaces).
+//!   after the other (the path the batch replaces);
+//! * `batch_20_stations_1_heading_tabulated_dt_0.05`: as the sweep runs it:
+//!   the motion a tabulated record (10 Hz, interpolated), `dt = 0.05` s.
 //!
 //! Run: `cargo bench --bench pendulum_batch`
 
@@ -21,7 +23,9 @@ use mii::models::pendulum_batch::{BatchSink, PendulumBatch};
 use mii::models::stepper::ModelOutput;
 use shipmotion::frames::ShVec;
 use shipmotion::kinematics::{AngleSequence, Dof, StationFrame};
+use shipmotion::motion::MotionRecord;
 use shipmotion::motion::analytic::{SineComponent, SineMotion};
+use shipmotion::motion::tabulated::TabulatedMotion;
 use std::hint::black_box;
 
 fn motion() -> SineMotion {
@@ -36,6 +40,15 @@ fn motion() -> SineMotion {
         })
         .collect();
     SineMotion::new(comps, AngleSequence::Xyz).unwrap()
+}
+
+fn cases_dt(shared_heading: bool, dt: f64) -> Vec<CoupledConfig> {
+    let mut c = cases(shared_heading);
+    for c in &mut c {
+        c.dt = dt;
+        c.duration = 3000.0;
+    }
+    c
 }
 
 fn cases(shared_heading: bool) -> Vec<CoupledConfig> {
@@ -89,6 +102,20 @@ fn bench(c: &mut Criterion) {
         });
         black_box(sink.0);
     }
+    let rec = MotionRecord::from_source(&m, 0.0, 0.1, 36_000).unwrap();
+    let tab = TabulatedMotion::new(&rec).unwrap();
+    let cs = cases_dt(true, 0.05);
+    let refs: Vec<&CoupledConfig> = cs.iter().collect();
+    let mut batch = PendulumBatch::new(&refs, &tab).unwrap();
+    let mut sink = Acc(0.0);
+    g.bench_function("batch_20_stations_1_heading_tabulated_dt_0.05", |b| {
+        b.iter(|| {
+            if !batch.step(&mut sink).unwrap() {
+                batch = PendulumBatch::new(&refs, &tab).unwrap();
+            }
+        })
+    });
+    black_box(sink.0);
     let cs = cases(false);
     let mut runs: Vec<CoupledRun> = cs.iter().map(|c| CoupledRun::new(c, &m).unwrap()).collect();
     g.bench_function("single_20_stations", |b| {
