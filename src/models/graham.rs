@@ -27,8 +27,11 @@
 use crate::error::{Error, Result};
 use criteria::indices::Reaction;
 use nalgebra::{Matrix3, Vector3};
-use shipmotion::frames::{InVec, MoVec};
-use shipmotion::kinematics::{STANDARD_GRAVITY, ShipState, StationFrame, StationState};
+use shipmotion::frames::{InVec, MoVec, Rot, ShVec};
+use shipmotion::kinematics::{
+    AngleSequence, PointMotion, STANDARD_GRAVITY, ShipMotionSample, ShipState, StationFrame,
+    StationState,
+};
 
 /// Mass properties of a rigid block standing at a station.
 #[derive(Clone, Debug, PartialEq)]
@@ -204,11 +207,56 @@ impl SharedSample {
 #[derive(Clone, Debug)]
 pub struct GrahamBatch {
     gravity: f64,
-    /// Per station, the matrix stored column by column (`cols[k][row]`), so
-    /// the evaluation streams each shared quantity over six contiguous rows
-    /// (vectorisable, independent accumulators).
+    /// Per station, the matrix stored column by column (`cols[k][row]`): the
+    /// reference kernel's layout ([`GrahamBatch::evaluate_into_reference`]).
     cols: Vec<[[f64; 6]; 12]>,
+    /// For the upright kernel: per station, column by column, the rows in
+    /// the pairs of [`PAIR_ROWS`] (`pairs[k][p] = [C[r0][k], C[r1][k]]`).
+    pairs: Vec<[[[f64; 2]; 3]; 12]>,
+    /// True when every station's matrix is zero wherever [`UPRIGHT_ZEROS`]
+    /// says (the upright symmetric block), so those terms can be skipped.
+    upright: bool,
 }
+
+/// The rows of a station's matrix taken two at a time by the upright
+/// kernel (one SSE2 multiply and add per pair and column): `(Fx, Fy)`,
+/// `(Mx, My)`, `(Fz, Mz)`, so that the pairs share their zero columns.
+const PAIR_ROWS: [[usize; 2]; 3] = [[0, 1], [3, 4], [2, 5]];
+
+/// Columns `k` where both rows of a pair of [`PAIR_ROWS`] are zero for the
+/// upright block ([`UPRIGHT_ZEROS`]): skipped by the upright kernel.
+const PAIR_ZEROS: [[bool; 12]; 3] = {
+    let mut z = [[false; 12]; 3];
+    let mut p = 0;
+    while p < 3 {
+        let mut k = 0;
+        while k < 12 {
+            z[p][k] = UPRIGHT_ZEROS[PAIR_ROWS[p][0]][k] && UPRIGHT_ZEROS[PAIR_ROWS[p][1]][k];
+            k += 1;
+        }
+        p += 1;
+    }
+    z
+};
+
+/// Entries `(row, k)` of a station's 6 x 12 matrix that are exactly zero for
+/// a block with its CG on the MO z axis and inertia `diag(I1, I1, I3)` (the
+/// seed's person), at any station and heading: `Fx, Fy, Mx, My` do not see
+/// `g_z`; `Fz` sees neither `g_x, g_y`, `a_z`, `wz^2` nor `wx wy`; `Mz` sees
+/// only `a_z`. (Derived from the structure of [`GrahamBlock::reaction`];
+/// [`GrahamBatch::new`] checks every station's entries before relying on it.)
+const UPRIGHT_ZEROS: [[bool; 12]; 6] = {
+    const F: bool = false;
+    const T: bool = true;
+    [
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [T, T, F, F, F, T, F, F, T, T, F, F],
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [T, T, T, T, T, F, T, T, T, T, T, T],
+    ]
+};
 
 impl GrahamBatch {
     /// Build the batch for `(block, station)` pairs. All blocks must share one
@@ -227,14 +275,34 @@ impl GrahamBatch {
                 ),
             ));
         }
-        let cols = items
+        let cols: Vec<[[f64; 6]; 12]> = items
             .iter()
             .map(|(b, s)| {
                 let c = coefficients(b, s);
                 std::array::from_fn(|k| std::array::from_fn(|row| c[row][k]))
             })
             .collect();
-        Ok(Self { gravity, cols })
+        let pairs = cols
+            .iter()
+            .map(|c| {
+                std::array::from_fn(|k| std::array::from_fn(|p| PAIR_ROWS[p].map(|row| c[k][row])))
+            })
+            .collect();
+        let upright = cols
+            .iter()
+            .all(|c| (0..6).all(|row| (0..12).all(|k| !UPRIGHT_ZEROS[row][k] || c[k][row] == 0.0)));
+        Ok(Self {
+            gravity,
+            cols,
+            pairs,
+            upright,
+        })
+    }
+
+    /// True when the batch uses the kernel that skips the upright block's
+    /// zero entries (every station's block is upright and axisymmetric).
+    pub fn skips_upright_zeros(&self) -> bool {
+        self.upright
     }
 
     /// Number of stations.
@@ -259,9 +327,43 @@ impl GrahamBatch {
     }
 
     /// Reactions of every station for one shared sample, written into `out`
-    /// (one per station, in construction order).
+    /// (one per station, in construction order; `out` may be shorter).
+    ///
+    /// The same bits as [`GrahamBatch::evaluate_into_reference`]. When every
+    /// block is upright ([`GrahamBatch::skips_upright_zeros`]) the kernel
+    /// takes the rows in pairs that share their zero columns and skips those
+    /// terms; each entry's sum still runs over `k = 0..12` in the same order
+    /// with the same products, and a skipped term changes nothing: a sum
+    /// that starts at `+0` is never `-0` (in round-to-nearest `x + y` is
+    /// `-0` only when both are), so adding `0 * u_k = +-0` leaves it as it
+    /// is. That needs a finite `u`; a sample with a non-finite quantity, and
+    /// any batch with a block that is not upright, goes through the
+    /// reference kernel.
     #[inline]
     pub fn evaluate_into(&self, shared: &SharedSample, out: &mut [Reaction]) {
+        let u = &shared.u;
+        if !self.upright || !u.iter().all(|v| v.is_finite()) {
+            return self.evaluate_into_reference(shared, out);
+        }
+        for (c, o) in self.pairs.iter().zip(out.iter_mut()) {
+            let r = apply_pairs(c, u);
+            let mut v = [0.0; 6];
+            for p in 0..3 {
+                for l in 0..2 {
+                    v[PAIR_ROWS[p][l]] = r[p][l];
+                }
+            }
+            *o = Reaction {
+                force: MoVec::new(v[0], v[1], v[2]),
+                moment: MoVec::new(v[3], v[4], v[5]),
+            };
+        }
+    }
+
+    /// The reference kernel (the batch's original one, kept as the oracle
+    /// of [`GrahamBatch::evaluate_into`]): one station at a time, the six
+    /// rows accumulated column by column.
+    pub fn evaluate_into_reference(&self, shared: &SharedSample, out: &mut [Reaction]) {
         for (c, o) in self.cols.iter().zip(out.iter_mut()) {
             let r = Self::apply(c, &shared.u);
             *o = Reaction {
@@ -294,6 +396,96 @@ impl GrahamBatch {
     #[inline]
     pub fn evaluate_one(&self, i: usize, shared: &SharedSample) -> [f64; 6] {
         Self::apply(&self.cols[i], &shared.u)
+    }
+}
+
+/// `C u` for one upright station in the [`PAIR_ROWS`] layout, skipping
+/// [`PAIR_ZEROS`] (constant bounds: unrolled, the skips resolved at compile
+/// time).
+#[inline(always)]
+fn apply_pairs(c: &[[[f64; 2]; 3]; 12], u: &[f64; 12]) -> [[f64; 2]; 3] {
+    let mut r = [[0.0; 2]; 3];
+    for k in 0..12 {
+        let uk = u[k];
+        for p in 0..3 {
+            if PAIR_ZEROS[p][k] {
+                continue;
+            }
+            for l in 0..2 {
+                r[p][l] += c[k][p][l] * uk;
+            }
+        }
+    }
+    r
+}
+
+/// The ship state of a motion sample, with the same bits as
+/// [`ShipState::from_sample`] but three `sin_cos` evaluations instead of
+/// seven (the rotation, the rate matrix and its derivative share the
+/// angles' sines and cosines; every other operation is the same, in the same
+/// order). The sweep's per-sample cost for a batch of stations.
+pub fn ship_state(sample: &ShipMotionSample, sequence: AngleSequence) -> ShipState {
+    let a = &sample.angles;
+    let r = &sample.angle_rates;
+    let (sa, ca) = a.roll.sin_cos();
+    let (sb, cb) = a.pitch.sin_cos();
+    let (sc, cc) = a.yaw.sin_cos();
+    // frames::rot_x, rot_y, rot_z from the shared sines and cosines.
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+    let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+    let rz = Matrix3::new(cc, -sc, 0.0, sc, cc, 0.0, 0.0, 0.0, 1.0);
+    // AngleSequence::rotation, rate_matrix, rate_matrix_dot.
+    let (m, e, e_dot) = match sequence {
+        AngleSequence::Xyz => {
+            let (db, dc) = (r.pitch, r.yaw);
+            (
+                rx * ry * rz,
+                Matrix3::new(cb * cc, sc, 0.0, -cb * sc, cc, 0.0, sb, 0.0, 1.0),
+                Matrix3::new(
+                    -sb * db * cc - cb * sc * dc,
+                    cc * dc,
+                    0.0,
+                    sb * db * sc - cb * cc * dc,
+                    -sc * dc,
+                    0.0,
+                    cb * db,
+                    0.0,
+                    0.0,
+                ),
+            )
+        }
+        AngleSequence::Zyx => {
+            let (da, db) = (r.roll, r.pitch);
+            (
+                rz * ry * rx,
+                Matrix3::new(1.0, 0.0, -sb, 0.0, ca, sa * cb, 0.0, -sa, ca * cb),
+                Matrix3::new(
+                    0.0,
+                    0.0,
+                    -cb * db,
+                    0.0,
+                    -sa * da,
+                    ca * da * cb - sa * sb * db,
+                    0.0,
+                    -ca * da,
+                    -sa * da * cb - ca * sb * db,
+                ),
+            )
+        }
+    };
+    let rates = sample.angle_rates.as_vector();
+    let omega = e * rates;
+    let alpha = e * sample.angle_accelerations.as_vector() + e_dot * rates;
+    ShipState {
+        t: sample.t,
+        origin: PointMotion {
+            position: sample.position,
+            velocity: sample.velocity,
+            acceleration: sample.acceleration,
+        },
+        rotation: Rot::from_matrix_unchecked(m),
+        omega: ShVec::from_raw(omega),
+        alpha: ShVec::from_raw(alpha),
     }
 }
 

@@ -6,5 +6,7 @@ pub mod coupled;
 pub mod graham;
 pub mod link;
 pub mod pendulum;
+pub mod pendulum_batch;
+pub mod pendulum_linear;
 pub mod slung;
 pub mod stepper;
