@@ -99,6 +99,30 @@ pub enum Error {
         /// Which headings the set covers, described.
         covered: String,
     },
+    /// A signal too short for an operation (e.g. the padding of a
+    /// zero-phase filter).
+    #[error("signal of {len} samples is too short for {what}: needs at least {needed}")]
+    SignalTooShort {
+        /// Samples given.
+        len: usize,
+        /// Samples needed.
+        needed: usize,
+        /// The operation.
+        what: String,
+    },
+    /// A malformed field of a CSV file: names the file, the 1-based line and
+    /// the column.
+    #[error("{path}:{line}: column {column}: {message}")]
+    CsvField {
+        /// The file (or a label such as `<string>`).
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// Column name (as in the header).
+        column: String,
+        /// What was wrong and what was expected.
+        message: String,
+    },
 }
 
 /// Result alias of the crate.

@@ -11,6 +11,7 @@
 
 pub mod encounter;
 pub mod error;
+pub mod filter;
 pub mod frames;
 pub mod kinematics;
 pub mod motion;
