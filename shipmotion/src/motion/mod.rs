@@ -13,6 +13,7 @@ use crate::kinematics::{AngleSequence, Euler, ShipMotionSample};
 
 pub mod analytic;
 pub mod file;
+pub mod mru;
 pub mod spline;
 pub mod tabulated;
 
