@@ -178,6 +178,26 @@ pub enum Error {
     /// Operability input that does not fit together.
     #[error("operability: {0}")]
     Operability(String),
+
+    /// A malformed line or field of a CSV input (trial event logs): names
+    /// the file, the 1-based line and the column.
+    #[error("{path}:{line}: {column}: {message}")]
+    CsvField {
+        /// File path (or a label).
+        path: String,
+        /// 1-based line number.
+        line: usize,
+        /// Column name (`t`, `station`, `kind`, or `header`/`line` for the
+        /// whole line).
+        column: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+
+    /// Calibration input that does not fit together (names the run and
+    /// station).
+    #[error("calibration: {0}")]
+    Calibration(String),
 }
 
 /// Result alias of the crate.

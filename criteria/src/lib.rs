@@ -47,6 +47,7 @@
 //! # Ok::<(), criteria::Error>(())
 //! ```
 
+pub mod calibration;
 pub mod error;
 pub mod events;
 pub mod footprint;
