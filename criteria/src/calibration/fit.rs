@@ -440,27 +440,65 @@ impl Trials {
         let coarse = self.fit_full(&slots, &grids, start, false)?;
         // Refine: between the levels at which the episode set changes,
         // inside the coarse interval widened by two coarse steps.
-        let fine: Vec<Grid> = slots
-            .iter()
-            .zip(&grids)
+        // Windows in coarse steps below and above the coarse interval; a
+        // window whose edge holds the estimate or bounds the interval is
+        // widened and the refined fit redone (a sharp likelihood can fall
+        // between coarse points).
+        let mut ext: Vec<(f64, f64)> = vec![(2.0, 2.0); slots.len()];
+        let mut fine: Vec<Grid>;
+        let mut out;
+        let mut rounds = 0;
+        loop {
+            fine = slots
+                .iter()
+                .zip(&grids)
+                .zip(&coarse.fitted)
+                .zip(&ext)
+                .map(|(((&k, g), f), &(el, eh))| {
+                    let step = g.points[1] - g.points[0];
+                    let lo = (f.ci95_low - el * step).max(g.points[0]);
+                    let hi = f.ci95_high.map_or(g.top, |h| (h + eh * step).min(g.top));
+                    self.refined_grid(k, lo, hi, g.top)
+                })
+                .collect();
+            out = self.fit_full(&slots, &fine, thresholds_array(&coarse.tuned), true)?;
+            rounds += 1;
+            let mut widened = false;
+            for (((f, g), c), e) in out.fitted.iter().zip(&fine).zip(&grids).zip(ext.iter_mut()) {
+                let n = g.len();
+                let lo_edge = g.low[0] > c.points[0]
+                    && (f.ci95_low <= g.low[0] || f.estimate <= g.points[1.min(n - 1)]);
+                let hi_edge = g.high[n - 1] < c.top
+                    && (f.ci95_high.is_some_and(|h| h >= g.high[n - 1])
+                        || f.estimate >= g.points[n.saturating_sub(2)]);
+                if lo_edge {
+                    e.0 *= 3.0;
+                    widened = true;
+                }
+                if hi_edge {
+                    e.1 *= 3.0;
+                    widened = true;
+                }
+            }
+            if !widened || rounds >= 5 {
+                break;
+            }
+        }
+        for (((f, c), g), cg) in out
+            .fitted
+            .iter_mut()
             .zip(&coarse.fitted)
-            .map(|((&k, g), f)| {
-                let step = g.points[1] - g.points[0];
-                let lo = (f.ci95_low - 2.0 * step).max(g.points[0]);
-                let hi = f.ci95_high.map_or(g.top, |h| (h + 2.0 * step).min(g.top));
-                self.refined_grid(k, lo, hi, g.top)
-            })
-            .collect();
-        let mut out = self.fit_full(&slots, &fine, thresholds_array(&coarse.tuned), true)?;
-        for ((f, c), g) in out.fitted.iter_mut().zip(&coarse.fitted).zip(&fine) {
-            if f.low_at_grid_edge && g.points[0] > grids[0].points[0] {
+            .zip(&fine)
+            .zip(&grids)
+        {
+            if f.low_at_grid_edge && g.low[0] > cg.points[0] {
                 out.notes.push(format!(
                     "{}: the 95% interval reaches the lower end of the refined grid ({}); it may \
                      extend further",
                     f.mode, g.low[0]
                 ));
             }
-            f.low_at_grid_edge = f.low_at_grid_edge && g.points[0] <= grids[0].points[0];
+            f.low_at_grid_edge = f.low_at_grid_edge && g.low[0] <= cg.points[0];
             // Profile for plots: the coarse points outside the refined window too.
             let mut all: Vec<ProfilePoint> = c
                 .profile
@@ -477,8 +515,8 @@ impl Trials {
 
     /// Candidate thresholds for slot `k` in `[lo, hi]`: one between each
     /// two consecutive levels at which some series' episode set changes (at
-    /// most about 800; thinned evenly beyond), plus `top` itself when `hi`
-    /// reaches it.
+    /// most about 800 levels; thinned evenly beyond), gaps wider than
+    /// `(hi - lo) / 100` cut evenly, plus `top` itself when `hi` reaches it.
     fn refined_grid(&self, k: usize, lo: f64, hi: f64, top: f64) -> Grid {
         let mut b = vec![lo, hi];
         for u in &self.problem.units {
@@ -500,10 +538,19 @@ impl Trials {
             high: Vec::new(),
             top,
         };
+        // Gaps wider than 1/100 of the window are cut into sub-intervals:
+        // within a gap the crossing times still move with the threshold,
+        // which matters when the timing spread is small.
+        let max_w = (hi - lo) / 100.0;
         for w in b.windows(2) {
-            g.points.push(0.5 * (w[0] + w[1]));
-            g.low.push(w[0]);
-            g.high.push(w[1]);
+            let parts = (((w[1] - w[0]) / max_w).ceil() as usize).clamp(1, 100);
+            let h = (w[1] - w[0]) / parts as f64;
+            for i in 0..parts {
+                let (a, c) = (w[0] + h * i as f64, w[0] + h * (i + 1) as f64);
+                g.points.push(0.5 * (a + c));
+                g.low.push(a);
+                g.high.push(c);
+            }
         }
         if hi >= top {
             g.points.push(top);

@@ -278,10 +278,10 @@ impl Problem {
 
     /// Maximise over the nuisance parameters not held. `sigma` is searched
     /// on a log grid over `[SIGMA_MIN, SIGMA_MAX]` then refined by golden
-    /// section (`around = None`), or by golden section on
-    /// `[s / 3, 3 s]` around a previous estimate (`around = Some(nu)`, for
-    /// scans over neighbouring thresholds; its `p`, `lambda0` start the
-    /// Newton steps).
+    /// section (`around = None`), or, near a previous estimate
+    /// (`around = Some(nu)`, for scans over neighbouring thresholds), by two
+    /// parabolic steps in log sigma (half-widths 0.1 and 0.03) keeping the
+    /// best point seen; `nu`'s `p`, `lambda0` start the Newton steps.
     pub fn fit_nuisance(&self, eps: &Episodes, hold: Hold, around: Option<Nuisance>) -> Nuisance {
         let mut sc = Scratch::default();
         let start = around.map(|n| (n.p, n.lambda0));
@@ -290,25 +290,48 @@ impl Problem {
         }
         let eval = |ls: f64, sc: &mut Scratch| self.at_sigma(eps, ls.exp(), hold, start, sc);
         let (lmin, lmax) = (SIGMA_MIN.ln(), SIGMA_MAX.ln());
-        let tol = if around.is_some() { 1e-2 } else { 1e-6 };
-        let (mut lo, mut hi, mut best) = match around {
-            Some(nu) => {
-                let c = nu.sigma.clamp(SIGMA_MIN, SIGMA_MAX).ln();
-                let lo = (c - 3f64.ln()).max(lmin);
-                let hi = (c + 3f64.ln()).min(lmax);
-                (lo, hi, eval(c, &mut sc))
+        let tol = 1e-6;
+        if let Some(nu) = around {
+            // Near a previous optimum: Newton steps on a parabola through
+            // three points in log sigma (at most two), keeping the best seen.
+            let mut c = nu.sigma.clamp(SIGMA_MIN, SIGMA_MAX).ln();
+            let mut best = eval(c, &mut sc);
+            for h in [0.1, 0.03] {
+                let fc = best.ll;
+                let (a, b) = ((c - h).max(lmin), (c + h).min(lmax));
+                let (fa, fb) = (eval(a, &mut sc), eval(b, &mut sc));
+                for f in [fa, fb] {
+                    if f.ll > best.ll {
+                        best = f;
+                    }
+                }
+                let curv = fa.ll - 2.0 * fc + fb.ll;
+                let v = if curv < 0.0 && b - a > 0.0 {
+                    c + 0.5 * h * (fa.ll - fb.ll) / curv
+                } else if fb.ll > fa.ll {
+                    c + 4.0 * h
+                } else {
+                    c - 4.0 * h
+                };
+                let v = v.clamp((c - 0.7).max(lmin), (c + 0.7).min(lmax));
+                let fv = eval(v, &mut sc);
+                if fv.ll > best.ll {
+                    best = fv;
+                }
+                c = best.sigma.ln();
             }
-            None => {
-                let k = 28;
-                let grid: Vec<f64> = (0..=k)
-                    .map(|i| lmin + (lmax - lmin) * i as f64 / k as f64)
-                    .collect();
-                let vals: Vec<Nuisance> = grid.iter().map(|g| eval(*g, &mut sc)).collect();
-                let ib = (0..vals.len())
-                    .max_by(|i, j| vals[*i].ll.total_cmp(&vals[*j].ll))
-                    .unwrap_or(0);
-                (grid[ib.saturating_sub(1)], grid[(ib + 1).min(k)], vals[ib])
-            }
+            return best;
+        }
+        let (mut lo, mut hi, mut best) = {
+            let k = 28;
+            let grid: Vec<f64> = (0..=k)
+                .map(|i| lmin + (lmax - lmin) * i as f64 / k as f64)
+                .collect();
+            let vals: Vec<Nuisance> = grid.iter().map(|g| eval(*g, &mut sc)).collect();
+            let ib = (0..vals.len())
+                .max_by(|i, j| vals[*i].ll.total_cmp(&vals[*j].ll))
+                .unwrap_or(0);
+            (grid[ib.saturating_sub(1)], grid[(ib + 1).min(k)], vals[ib])
         };
         // Golden section on log sigma.
         let r = 0.5 * (5f64.sqrt() - 1.0);

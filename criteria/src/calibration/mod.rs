@@ -40,17 +40,23 @@
 //!   projected Newton with `p in [0, 1]`, `lambda_0 >= 0`; `sigma` by a log
 //!   grid over `[0.01, 30]` s refined by golden section.
 //! * Episode starts jump with `theta` (an episode appears when the level
-//!   drops below a peak), so each fitted threshold is profiled on a fine grid
-//!   (default 300 points from 5% of the largest `|index|` seen to that
-//!   largest value, at which no episode is left). Maximum likelihood by
-//!   scanning each fitted threshold's grid in turn; then the profile of each
-//!   fitted threshold, in which the other fitted thresholds are re-chosen at
-//!   every grid point (within 25 grid steps of their estimate, at the
-//!   current nuisance values) and the nuisance parameters re-maximised. If a
-//!   profile finds a higher maximum, the estimate moves there and the
-//!   profiles are redone.
+//!   drops below a peak), so each fitted threshold is profiled on a grid, in
+//!   two stages. Coarse: 100 points from 5% of the largest `|index|` seen to
+//!   that largest value (at which no episode is left); each fitted threshold
+//!   scanned in turn, then its profile with the others held. Refined: inside
+//!   the coarse interval widened by two coarse steps, one candidate between
+//!   each two consecutive levels at which some series' episode set changes
+//!   (the bottoms and tops of its rising runs), wide gaps cut into 100ths of
+//!   the window (crossing times still move inside a gap, which matters when
+//!   `sigma` is small); the window is widened and the stage redone when the
+//!   estimate or the interval reaches its edge. In the refined profiles the
+//!   other fitted thresholds are re-chosen at every point (within 12 grid
+//!   steps of their estimate, at the current nuisance values) and the
+//!   nuisance parameters re-maximised; if a profile finds a higher maximum,
+//!   the estimate moves there and the profiles are redone.
 //! * 95% profile-likelihood intervals: the grid points with
-//!   `2 (log L_max - log L) < 3.84` (their hull; resolution one grid step).
+//!   `2 (log L_max - log L) < 3.84`; the interval runs from the lower edge
+//!   of the lowest such candidate's gap to the upper edge of the highest's.
 //!   When the set reaches the top of the grid (no episode predicted), the
 //!   data only bound the threshold from below: a one-sided bound.
 //! * Nuisance parameters (`p`, `sigma`, `lambda_0` reported per minute, `q`)
