@@ -822,10 +822,9 @@ impl Trials {
                 let g = &grids[jj];
                 let lo = idx[jj].saturating_sub(PROFILE_WINDOW);
                 let hi = (idx[jj] + PROFILE_WINDOW).min(g.len() - 1);
+                let lls = pr.ll_mode_values(&mut eps, &nu, k, &g.points[lo..=hi]);
                 let mut best = (idx[jj], f64::NEG_INFINITY);
-                for (ii, &w) in g.points.iter().enumerate().take(hi + 1).skip(lo) {
-                    pr.set_mode(&mut eps, k, w);
-                    let ll = pr.ll_at(&eps, &nu);
+                for (ii, ll) in (lo..=hi).zip(lls) {
                     if ll > best.1 {
                         best = (ii, ll);
                     }

@@ -239,6 +239,59 @@ impl Problem {
         objective(&a, &b, big_a, self.total_time, nu.p, nu.lambda0)
     }
 
+    /// Log-likelihood at fixed nuisance `nu` for each value of mode `k`'s
+    /// threshold in `values` (the other modes as in `eps`), computed
+    /// incrementally: only the events of kind `k` and `unknown` and mode
+    /// `k`'s window mass change. Leaves `eps` with mode `k` at the last value.
+    pub fn ll_mode_values(
+        &self,
+        eps: &mut Episodes,
+        nu: &Nuisance,
+        k: usize,
+        values: &[f64],
+    ) -> Vec<f64> {
+        let sigma = nu.sigma;
+        let (p, l) = (nu.p, nu.lambda0);
+        // Fixed part: events not touching mode k, and the other modes' mass.
+        let mut fixed = -l * self.total_time;
+        let mut affected: Vec<(usize, f64, f64, f64)> = Vec::new(); // (unit, t, a without k, b)
+        for (ui, (u, e)) in self.units.iter().zip(eps.iter()).enumerate() {
+            for m in (0..4).filter(|m| *m != k) {
+                fixed -= p * window_mass(&e[m], u.t0, u.t1, sigma);
+            }
+            for &(t, slot) in &u.events {
+                if slot == k {
+                    affected.push((ui, t, 0.0, 0.25));
+                } else if slot == 4 {
+                    let a: f64 = (0..4)
+                        .filter(|m| *m != k)
+                        .map(|m| kernel_sum(&e[m], t, sigma))
+                        .sum();
+                    affected.push((ui, t, a, 1.0));
+                } else {
+                    let v = p * kernel_sum(&e[slot], t, sigma) + l * 0.25;
+                    fixed += if v > 0.0 { v.ln() } else { f64::NEG_INFINITY };
+                }
+            }
+        }
+        values
+            .iter()
+            .map(|&v| {
+                self.set_mode(eps, k, v);
+                let mut s = fixed;
+                for (u, e) in self.units.iter().zip(eps.iter()) {
+                    s -= p * window_mass(&e[k], u.t0, u.t1, sigma);
+                }
+                for &(ui, t, a0, b) in &affected {
+                    let a = a0 + kernel_sum(&eps[ui][k], t, sigma);
+                    let x = p * a + l * b;
+                    s += if x > 0.0 { x.ln() } else { f64::NEG_INFINITY };
+                }
+                s
+            })
+            .collect()
+    }
+
     /// Expected window mass per unit and mode at `sigma` (the expected
     /// number of detectable episodes inside each record).
     pub fn masses(&self, eps: &Episodes, sigma: f64) -> Vec<[f64; 4]> {
@@ -418,6 +471,55 @@ mod tests {
         let (p, l, _) = maximize_pl(&a, &[0.25; 3], 6.0, 100.0, None, None, None);
         assert_relative_eq!(p, 0.5, epsilon = 1e-9);
         assert!(l < 1e-9);
+    }
+
+    #[test]
+    /// The incremental scan equals full evaluations.
+    #[test]
+    fn incremental_mode_scan_equals_full_evaluation() {
+        let t: Vec<f64> = (0..4000).map(|i| 0.05 * i as f64).collect();
+        let series = |w: f64, ph: f64| -> Vec<f64> {
+            t.iter()
+                .map(|t| (w * t + ph).sin() + 0.4 * (2.1 * w * t).sin())
+                .collect()
+        };
+        let mk = |w, ph, name: &str| Crossings::new(&t, &series(w, ph), name).unwrap();
+        let unit = Unit {
+            run: 0,
+            station: 0,
+            t0: 0.0,
+            t1: t[t.len() - 1],
+            crossings: [
+                mk(0.5, 0.1, "a"),
+                mk(0.7, 0.2, "b"),
+                mk(0.9, 0.3, "c"),
+                mk(1.1, 0.4, "d"),
+            ],
+            events: (0..40).map(|i| (4.9 * i as f64 + 0.3, i % 5)).collect(),
+        };
+        let pr = Problem {
+            units: vec![unit],
+            total_time: t[t.len() - 1],
+            n_events: 40,
+        };
+        let th = [0.8, 0.9, 1.0, 1.1];
+        let nu = Nuisance {
+            p: 0.7,
+            sigma: 0.8,
+            lambda0: 0.01,
+            ll: 0.0,
+        };
+        for k in 0..4 {
+            let mut eps = pr.episodes(&th);
+            let values = [0.5, 0.75, 1.0, 1.2];
+            let inc = pr.ll_mode_values(&mut eps, &nu, k, &values);
+            for (v, got) in values.iter().zip(&inc) {
+                let mut th2 = th;
+                th2[k] = *v;
+                let full = pr.ll_at(&pr.episodes(&th2), &nu);
+                assert_relative_eq!(*got, full, epsilon = 1e-9, max_relative = 1e-12);
+            }
+        }
     }
 
     #[test]

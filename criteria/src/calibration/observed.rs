@@ -24,9 +24,9 @@ pub fn index_mode_position(mode: Mode) -> Option<usize> {
     INDEX_MODES.iter().position(|m| *m == mode)
 }
 
-/// What the observer logged.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
+/// What the observer logged (serialised as its file name, e.g.
+/// `"tip_frontal"` or `"unknown"`).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum EventKind {
     /// One of the four index modes.
     Mode(Mode),
@@ -69,6 +69,12 @@ impl EventKind {
             EventKind::Mode(m) => index_mode_position(m).unwrap_or(4),
             EventKind::Unknown => 4,
         }
+    }
+}
+
+impl Serialize for EventKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 

@@ -45,8 +45,8 @@
 //! fast it moves** (integrating accelerations drifts): the positions and
 //! velocities of G are set to zero. Station models that use only
 //! accelerations, orientation and angular motion (the quasi-static Graham
-//! model; the dynamic models, which are Galilean invariant) are unaffected;
-//! anything that needs absolute displacement cannot use a sensor record.
+//! model) are unaffected; a model or output that uses G's absolute position
+//! or velocity would see zeros (not checked here for the dynamic models).
 
 use crate::error::{Error, Result};
 use crate::filter::Butterworth;
