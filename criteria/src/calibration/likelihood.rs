@@ -232,7 +232,9 @@ impl Problem {
         big_a
     }
 
-    /// Log-likelihood of the times at given nuisance parameters.
+    /// Log-likelihood of the times at given nuisance parameters (the full
+    /// evaluation; the oracle of [`Problem::ll_mode_values`]).
+    #[cfg(test)]
     pub fn ll_at(&self, eps: &Episodes, nu: &Nuisance) -> f64 {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         let big_a = self.terms(eps, nu.sigma, &mut a, &mut b);
@@ -473,7 +475,6 @@ mod tests {
         assert!(l < 1e-9);
     }
 
-    #[test]
     /// The incremental scan equals full evaluations.
     #[test]
     fn incremental_mode_scan_equals_full_evaluation() {
