@@ -220,3 +220,44 @@ fn recovers_thresholds_and_observer_parameters() {
     let observed: u64 = cal.counts.iter().map(|r| r.observed).sum();
     assert_eq!(observed as usize, cal.events);
 }
+
+/// The same trials with every label erased (`unknown` only): the thresholds
+/// are identified through the union of the modes' episodes alone: still
+/// within 5% with the 95% intervals covering the truth, from Graham's
+/// defaults as the start.
+#[test]
+fn unlabelled_log_still_locates_the_thresholds() {
+    let (truth, mut runs) = load();
+    for r in &mut runs {
+        for e in &mut r.events {
+            e.kind = criteria::calibration::EventKind::Unknown;
+        }
+    }
+    let trials = Trials::new(runs).unwrap();
+    let true_th = truth_thresholds(&truth);
+    let start = Thresholds {
+        tip_frontal: 0.25,
+        tip_sagittal: 0.17,
+        ..true_th
+    };
+    let spec = CalibrationSpec::new(vec![Mode::TipFrontal, Mode::TipSagittal], start);
+    let cal = trials.calibrate(&spec).unwrap();
+    for f in &cal.fitted {
+        let t = if f.mode == Mode::TipFrontal {
+            true_th.tip_frontal
+        } else {
+            true_th.tip_sagittal
+        };
+        eprintln!(
+            "unlabelled {}: {:.4} [{:.4}, {:?}] truth {t}",
+            f.mode, f.estimate, f.ci95_low, f.ci95_high
+        );
+        assert!((f.estimate - t).abs() < 0.05 * t);
+        assert!(f.ci95_low <= t && t <= f.ci95_high.unwrap());
+    }
+    let p = cal.detection_probability;
+    eprintln!("p {p:?}");
+    let p_true = truth["detection_probability"].as_f64().unwrap();
+    assert!(p.ci95_low <= p_true && p_true <= p.ci95_high);
+    assert_eq!(cal.label_probability.estimate, Some(0.0));
+}

@@ -105,7 +105,9 @@ pub struct ThresholdFit {
     pub grid_step: f64,
     /// The largest `|index|` seen (no episode at or above it).
     pub largest_index: f64,
-    /// The profile over the grid.
+    /// The profile, ascending in threshold: the refined points inside the
+    /// refined window, and outside it the coarse points (other fitted
+    /// thresholds held at their estimates there), for plots.
     pub profile: Vec<ProfilePoint>,
 }
 
