@@ -305,17 +305,36 @@ impl Butterworth {
              cutoff {} Hz at {} Hz sampling, odd-extension padding of {} samples, \
              steady-state initial conditions",
             self.order,
-            self.cutoff_hz,
-            self.sample_rate_hz,
+            short(self.cutoff_hz),
+            short(self.sample_rate_hz),
             self.padlen()
         )
     }
+}
+
+/// `v` with at most 9 significant decimals, trailing zeros dropped (a rate
+/// of `1 / median step` reads `20`, not `20.000000000001137`).
+fn short(v: f64) -> String {
+    let s = format!("{v:.9}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn description_names_the_filter() {
+        let f = Butterworth::low_pass(4, 2.0, 20.000000000001137).unwrap();
+        let d = f.describe();
+        assert!(
+            d.contains("order 4") && d.contains("cutoff 2 Hz at 20 Hz") && d.contains("15 samples"),
+            "{d}"
+        );
+        assert_eq!(short(0.25), "0.25");
+    }
 
     /// |H(e^{i w})| of the section cascade.
     fn magnitude(f: &Butterworth, freq_hz: f64) -> f64 {
