@@ -4,17 +4,17 @@
 //! inputs, and that the screenshot is not blank and shows the polars' cell
 //! colours.
 //!
-//! Chromium is found and run as in the `reports` crate's browser test
-//! (`reports/tests/report_browser.rs`): `$CHROMIUM`, else `chromium`,
-//! `chromium-browser`, `google-chrome` or `google-chrome-stable` on `PATH`.
-//! Same policy too: when the browser is missing the test fails if `CI` is
-//! set, and is skipped with a notice otherwise.
+//! Chromium is found and run by `testkit::chromium`, as in the `reports`
+//! crate's browser test: `$CHROMIUM`, else `chromium`, `chromium-browser`,
+//! `google-chrome` or `google-chrome-stable` on `PATH`. When the browser is
+//! missing the test fails if `CI` is set, and is skipped with a notice
+//! otherwise.
 
 use std::collections::HashSet;
-use std::io::Cursor;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
+
+use testkit::chromium;
 
 const WINDOW: (u32, u32) = (1280, 2200);
 
@@ -60,83 +60,6 @@ plots = true
 
 const STATIONS: [&str; 3] = ["bridge", "flight-deck", "bow"];
 
-/// The browser to use: `$CHROMIUM`, else the first of the usual names on
-/// `PATH` (as in `reports/tests/report_browser.rs`).
-fn find_chromium() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    let path = std::env::var_os("PATH")?;
-    for dir in std::env::split_paths(&path) {
-        for name in [
-            "chromium",
-            "chromium-browser",
-            "google-chrome",
-            "google-chrome-stable",
-        ] {
-            let p = dir.join(name);
-            if p.is_file() {
-                return Some(p);
-            }
-        }
-    }
-    None
-}
-
-/// Runs the browser headless on `page` with `extra` arguments, stdout to a
-/// file; kills it after two minutes (as in `reports/tests/report_browser.rs`).
-fn run_chromium(chromium: &Path, page: &Path, extra: &[String], work: &Path) -> String {
-    let profile = tempfile::tempdir_in(work).unwrap();
-    let stdout_path = work.join(format!("stdout-{}.txt", extra.len()));
-    let stderr_path = work.join(format!("stderr-{}.txt", extra.len()));
-    let mut child = Command::new(chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--disable-dev-shm-usage",
-            "--disable-extensions",
-            "--mute-audio",
-            "--hide-scrollbars",
-        ])
-        .arg(format!("--user-data-dir={}", profile.path().display()))
-        .arg(format!("--window-size={},{}", WINDOW.0, WINDOW.1))
-        .args(extra)
-        .arg(format!("file://{}", page.display()))
-        .current_dir(work)
-        .stdin(Stdio::null())
-        .stdout(std::fs::File::create(&stdout_path).unwrap())
-        .stderr(std::fs::File::create(&stderr_path).unwrap())
-        .spawn()
-        .unwrap_or_else(|e| panic!("cannot start {}: {e}", chromium.display()));
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > Duration::from_secs(120) {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!(
-                "chromium did not finish in 120 s; stderr:\n{}",
-                std::fs::read_to_string(&stderr_path).unwrap_or_default()
-            );
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    };
-    assert!(
-        status.success(),
-        "chromium failed ({status}); stderr:\n{}",
-        std::fs::read_to_string(&stderr_path).unwrap_or_default()
-    );
-    std::fs::read_to_string(&stdout_path).unwrap()
-}
-
 /// Runs the study in `dir` with the `mii-sweep` binary; returns the output
 /// folder.
 fn run_study(dir: &Path) -> PathBuf {
@@ -181,17 +104,7 @@ fn polygon_fills(markup: &str) -> HashSet<[u8; 3]> {
 
 #[test]
 fn sweep_report_renders_in_headless_chromium() {
-    let Some(chromium) = find_chromium() else {
-        if std::env::var_os("CI").is_some() {
-            panic!(
-                "CI is set but no Chromium was found: install the Debian package `chromium` \
-                 (apt-get install -y chromium) or set CHROMIUM to the browser"
-            );
-        }
-        eprintln!(
-            "NOTICE: sweep_report_renders_in_headless_chromium skipped: no chromium on PATH \
-             (apt-get install -y chromium); it fails instead when CI is set"
-        );
+    let Some(browser) = chromium::find_or_skip("sweep_report_renders_in_headless_chromium") else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -210,7 +123,7 @@ fn sweep_report_renders_in_headless_chromium() {
     assert!(!html.contains("<script") && !html.contains("<link"));
 
     // The DOM as rendered.
-    let dom = run_chromium(&chromium, &page, &["--dump-dom".to_string()], dir.path());
+    let dom = chromium::dump_dom(&browser, &page, WINDOW, dir.path());
     assert!(
         dom.contains("Render check: tiny frigate study"),
         "no study title in the DOM"
@@ -287,36 +200,20 @@ fn sweep_report_renders_in_headless_chromium() {
 
     // The screenshot is the window's size and not blank, and shows the
     // polars' cells in their colours.
-    let shot = dir.path().join("shot.png");
-    run_chromium(
-        &chromium,
-        &page,
-        &[format!("--screenshot={}", shot.display())],
-        dir.path(),
-    );
-    let bytes = std::fs::read(&shot).expect("no screenshot written");
-    let mut reader = png::Decoder::new(Cursor::new(bytes)).read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!((info.width, info.height), WINDOW);
-    let channels = match info.color_type {
-        png::ColorType::Rgb => 3,
-        png::ColorType::Rgba => 4,
-        other => panic!("unexpected colour type {other:?}"),
-    };
-    let n = (info.width * info.height) as usize;
+    let shot = chromium::screenshot(&browser, &page, WINDOW, dir.path());
+    assert_eq!((shot.width, shot.height), WINDOW);
+    let n = (shot.width * shot.height) as usize;
     let mut colours = HashSet::new();
     let mut inked = 0usize;
     let mut cell_pixels = 0usize;
-    for k in 0..n {
-        let p = &buf[k * channels..k * channels + 3];
-        colours.insert([p[0], p[1], p[2]]);
+    for p in shot.pixels() {
+        colours.insert(p);
         if p.iter().any(|&c| c < 240) {
             inked += 1;
         }
         if fills
             .iter()
-            .any(|f| f.iter().zip(p).all(|(a, b)| a.abs_diff(*b) <= 2))
+            .any(|f| f.iter().zip(&p).all(|(a, b)| a.abs_diff(*b) <= 2))
         {
             cell_pixels += 1;
         }

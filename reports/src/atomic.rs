@@ -1,16 +1,20 @@
-//! Atomic file writes: write to a temporary name in the target's folder, then
-//! rename over the target.
+//! Atomic file writes: write a temporary file in the target's folder, then
+//! rename it over the target.
 //!
 //! A reader never sees a half-written output, and a failed write leaves
-//! neither a partial target nor the temporary file behind: the temporary is
-//! removed when an [`AtomicFile`] is dropped without [`AtomicFile::commit`].
-//! The rename is atomic because source and target are in the same folder
-//! (same file system).
+//! neither a partial target nor the temporary file behind: the temporary
+//! (a `tempfile` named file, `.<name>.<random>.tmp`) is removed when an
+//! [`AtomicFile`] is dropped without [`AtomicFile::commit`], and when the
+//! rename fails. The rename is atomic because source and target are in the
+//! same folder (same file system). The file gets the permissions
+//! `File::create` would give it (`0o666` less the umask), not the `0o600`
+//! of a plain temporary file.
 
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+
+use tempfile::TempPath;
 
 use crate::error::{Error, Result};
 
@@ -27,55 +31,51 @@ pub enum Durability {
     Staged,
 }
 
-/// Distinguishes the temporaries of several writers in one process.
-static COUNTER: AtomicU64 = AtomicU64::new(0);
-
 /// A file being written under a temporary name, renamed to its target on
 /// [`commit`](Self::commit), removed if dropped before.
 #[derive(Debug)]
 pub struct AtomicFile {
     target: PathBuf,
-    temp: PathBuf,
-    file: Option<BufWriter<File>>,
-}
-
-/// The temporary name used for `target`: a hidden file in the same folder,
-/// unique per process and writer.
-fn temp_path(target: &Path) -> Result<PathBuf> {
-    let name = target.file_name().ok_or_else(|| {
-        Error::Invalid(format!(
-            "output path `{}` does not name a file",
-            target.display()
-        ))
-    })?;
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let temp_name = format!(
-        ".{}.{}-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id(),
-        n
-    );
-    Ok(target.with_file_name(temp_name))
+    /// The temporary's path; deletes the file when dropped.
+    temp: TempPath,
+    file: BufWriter<File>,
 }
 
 impl AtomicFile {
     /// Opens a new temporary file beside `target` (which need not exist; its
     /// folder must).
     pub fn create(target: &Path) -> Result<Self> {
-        let temp = temp_path(target)?;
-        let file = OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&temp)
-            .map_err(|source| Error::Io {
-                action: "create temporary file",
-                path: temp.clone(),
-                source,
-            })?;
+        let name = target.file_name().ok_or_else(|| {
+            Error::Invalid(format!(
+                "output path `{}` does not name a file",
+                target.display()
+            ))
+        })?;
+        let folder = match target.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let mut prefix = std::ffi::OsString::from(".");
+        prefix.push(name);
+        prefix.push(".");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".tmp");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            // Masked by the umask, as for `File::create`.
+            builder.permissions(std::fs::Permissions::from_mode(0o666));
+        }
+        let temp = builder.tempfile_in(folder).map_err(|source| Error::Io {
+            action: "create a temporary file beside",
+            path: target.to_path_buf(),
+            source,
+        })?;
+        let (file, temp) = temp.into_parts();
         Ok(Self {
             target: target.to_path_buf(),
             temp,
-            file: Some(BufWriter::with_capacity(1 << 16, file)),
+            file: BufWriter::with_capacity(1 << 16, file),
         })
     }
 
@@ -86,17 +86,14 @@ impl AtomicFile {
 
     /// The buffered writer of the temporary file.
     pub fn writer(&mut self) -> &mut BufWriter<File> {
-        // `file` is `Some` from `create` until `commit` consumes `self`.
-        self.file
-            .as_mut()
-            .expect("AtomicFile writer used after commit")
+        &mut self.file
     }
 
     /// Wraps an I/O error of a write into the temporary file.
     pub fn write_error(&self, source: std::io::Error) -> Error {
         Error::Io {
             action: "write",
-            path: self.temp.clone(),
+            path: self.temp.to_path_buf(),
             source,
         }
     }
@@ -107,43 +104,30 @@ impl AtomicFile {
     }
 
     /// Flushes, syncs to disk when `durability` says so, and renames the
-    /// temporary over the target.
-    pub fn commit_with(mut self, durability: Durability) -> Result<()> {
-        let writer = self
-            .file
-            .take()
-            .expect("AtomicFile committed twice (impossible: commit takes self)");
-        let file = writer.into_inner().map_err(|e| Error::Io {
+    /// temporary over the target (replacing it). On error the temporary is
+    /// removed and an existing target is left as it was.
+    pub fn commit_with(self, durability: Durability) -> Result<()> {
+        let Self { target, temp, file } = self;
+        let file = file.into_inner().map_err(|e| Error::Io {
             action: "flush",
-            path: self.temp.clone(),
+            path: temp.to_path_buf(),
             source: e.into_error(),
         })?;
         if durability == Durability::Synced {
             file.sync_all().map_err(|source| Error::Io {
                 action: "sync",
-                path: self.temp.clone(),
+                path: temp.to_path_buf(),
                 source,
             })?;
         }
         drop(file);
-        std::fs::rename(&self.temp, &self.target).map_err(|source| Error::Io {
+        // A failed rename gives the temporary back in the error; dropping it
+        // removes the file.
+        temp.persist(&target).map_err(|e| Error::Io {
             action: "rename temporary file to",
-            path: self.target.clone(),
-            source,
-        })?;
-        // Renamed: nothing left to clean up in `drop`.
-        self.temp = PathBuf::new();
-        Ok(())
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if !self.temp.as_os_str().is_empty() {
-            self.file = None;
-            // Best effort: the temporary may already be gone.
-            let _ = std::fs::remove_file(&self.temp);
-        }
+            path: target,
+            source: e.error,
+        })
     }
 }
 
@@ -208,6 +192,27 @@ mod tests {
     }
 
     #[test]
+    fn a_path_without_a_file_name_is_refused() {
+        for p in ["", "/", "some/folder/.."] {
+            let err = AtomicFile::create(Path::new(p)).unwrap_err();
+            assert!(matches!(err, Error::Invalid(_)), "{p:?}: {err:?}");
+        }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn the_file_gets_the_permissions_of_file_create() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain.txt");
+        std::fs::write(&plain, b"x").unwrap();
+        let atomic = dir.path().join("atomic.txt");
+        write_bytes_atomic(&atomic, b"x").unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&atomic), mode(&plain));
+    }
+
+    #[test]
     fn replaces_existing_target_whole() {
         let dir = tempfile::tempdir().unwrap();
         let target = dir.path().join("out.txt");
@@ -239,7 +244,12 @@ mod tests {
             let mut f = AtomicFile::create(&target).unwrap();
             f.writer().write_all(b"abc").unwrap();
             f.writer().flush().unwrap();
-            assert_eq!(entries(dir.path()).len(), 1);
+            let names = entries(dir.path());
+            assert_eq!(names.len(), 1);
+            assert!(
+                names[0].starts_with(".out.txt.") && names[0].ends_with(".tmp"),
+                "{names:?}"
+            );
         }
         assert!(entries(dir.path()).is_empty());
     }

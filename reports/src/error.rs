@@ -72,6 +72,28 @@ pub enum Error {
         value: f64,
     },
 
+    /// A NaN or an infinity in a row of numbers streamed to a CSV file
+    /// ([`crate::CsvStream::row`]), located by the value of the row's first
+    /// column (the time of a time series).
+    #[error(
+        "{path}, row {row} (0-based), column `{column}` at {key_column} = {key}: \
+         {value} is not a finite number"
+    )]
+    NonFiniteInRow {
+        /// The file being written (its final path).
+        path: PathBuf,
+        /// The 0-based data row.
+        row: u64,
+        /// The column holding the value.
+        column: String,
+        /// The name of the first column.
+        key_column: String,
+        /// The row's value in the first column.
+        key: f64,
+        /// The offending value (NaN or +-inf).
+        value: f64,
+    },
+
     /// A null was given for a column that is not nullable.
     #[error("column `{column}`, row {row} (0-based): null in a column not declared nullable")]
     NullInRequired {

@@ -6,6 +6,8 @@
 //! - per-case rows are streamed to `cases.csv` with a [`CsvAppender`]
 //!   (memory independent of the number of cases), then converted to
 //!   `cases.parquet` by [`csv_to_parquet`], chunk by chunk;
+//! - any other CSV file written row by row (a time series, a list of
+//!   events) goes through the same writer, a [`CsvStream`];
 //! - small tables (`operability.csv`) are built as a [`Table`] (or row by row
 //!   with a [`TableBuilder`]) and written with [`Table::write_csv`] /
 //!   [`Table::write_parquet`];
@@ -14,10 +16,10 @@
 //! - `report.html`, a self-contained [`ReportPage`].
 //!
 //! Invariants: no output holds NaN or infinity (a missing number is a null
-//! in a nullable column), every file is written atomically (temporary file in
-//! the same folder, then rename; nothing partial is left on error), and the
-//! same inputs give the same bytes. Text in images uses the embedded DejaVu
-//! Sans font, never the machine's fonts.
+//! in a nullable column), every file is written atomically ([`atomic`]:
+//! temporary file in the same folder, then rename; nothing partial is left on
+//! error), and the same inputs give the same bytes. Text in images uses the
+//! embedded DejaVu Sans font, never the machine's fonts.
 //!
 //! ```
 //! use reports::{Column, PolarPlot, PolarSpec, PolarValues, Colormap, ReportPage, Table};
@@ -67,16 +69,22 @@
 //! ```
 
 pub mod atomic;
+pub mod csv_stream;
 pub mod error;
 pub mod html;
 pub mod polar;
 mod polar_cache;
+mod raster_record;
 pub mod render;
 pub mod stream;
+mod svg_record;
 pub mod table;
 pub mod timeseries;
 
-pub use atomic::{Durability, write_atomic, write_bytes_atomic};
+pub use atomic::{
+    AtomicFile, Durability, write_atomic, write_bytes_atomic, write_bytes_atomic_with,
+};
+pub use csv_stream::{CsvStream, FloatFormat};
 pub use error::{Error, Result};
 pub use html::{ReportPage, SummaryItem};
 pub use polar::{Category, Colormap, PolarLayout, PolarPlot, PolarSpec, PolarValues, Sector};

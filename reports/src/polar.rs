@@ -20,22 +20,17 @@
 //! starts at 0 when `U_0 = 0`, the last ends half a spacing beyond the
 //! largest speed (a single speed is a disc of radius 1.25 `U`, or 1 kn).
 
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::prelude::{
-    BitMapBackend, Circle, DrawingArea, DrawingAreaErrorKind, DrawingBackend, EmptyElement,
-    IntoDrawingArea, IntoFont, PathElement, Polygon, Rectangle, Text,
+    Circle, DrawingArea, DrawingAreaErrorKind, DrawingBackend, EmptyElement, IntoFont, PathElement,
+    Polygon, Rectangle, Text,
 };
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, RGBColor, ShapeStyle, TextStyle, WHITE};
 
-use crate::atomic::write_bytes_atomic;
 use crate::error::{Error, Result};
-use crate::polar_cache::{CACHE, LegendKey, SVG_CLOSE, StaticKey, svg_phase};
 use crate::render::{
-    Drawing, FONT_FAMILY, NO_DATA, Rgb, drawing_error, encode_png, ensure_font, format_number,
-    nice_ticks, render_png, render_svg, write_rendered,
+    Drawing, FONT_FAMILY, NO_DATA, Rgb, format_number, nice_ticks, render_png, render_svg,
 };
 
 /// A sequential colour map for continuous values.
@@ -506,104 +501,6 @@ impl PolarPlot {
         self.range
     }
 
-    /// The plot as an SVG document (text as `<text>` elements).
-    ///
-    /// The cells' elements (with this plot's colours put in) and everything
-    /// drawn over them (grid, labels, caption, legend) come from a
-    /// process-wide cache of study templates (module `polar_cache`), shared
-    /// by the polars with the same axes, subtitle and legend; only the title
-    /// and the "no data" swatch are drawn for each plot. The document is the
-    /// same bytes as [`Self::render_svg_uncached`].
-    pub fn render_svg(&self) -> Result<String> {
-        ensure_font(&self.spec.title)?;
-        let fail = |reason: String| Error::Drawing {
-            plot: self.spec.title.clone(),
-            reason,
-        };
-        let template = CACHE.get(self.static_key());
-        let layers = template.svg(self).map_err(fail)?;
-        let (head, title) = svg_phase(self.spec.size_px, |root| {
-            root.fill(&WHITE)?;
-            self.draw_title(root)?;
-            self.draw_subtitle(root)
-        })
-        .map_err(fail)?;
-        if head != layers.head {
-            return Err(fail(format!(
-                "SVG opening tag {head:?} differs from the template's {:?}",
-                layers.head
-            )));
-        }
-        let cells = match &layers.cells {
-            Some(cells) if cells.len() == self.sectors.len() => {
-                let mut out = String::with_capacity(cells.iter().map(|c| c.len()).sum());
-                for (c, s) in cells.iter().zip(&self.sectors) {
-                    c.write(&mut out, s.fill);
-                }
-                out
-            }
-            _ => {
-                svg_phase(self.spec.size_px, |root| self.draw_cells(root, || {}))
-                    .map_err(fail)?
-                    .1
-            }
-        };
-        let (_, missing) =
-            svg_phase(self.spec.size_px, |root| self.draw_missing(root)).map_err(fail)?;
-        let mut out = String::with_capacity(
-            head.len()
-                + title.len()
-                + cells.len()
-                + layers.overlay.len()
-                + missing.len()
-                + SVG_CLOSE.len(),
-        );
-        for part in [&head, &title, &cells, &layers.overlay, &missing] {
-            out.push_str(part);
-        }
-        out.push_str(SVG_CLOSE);
-        Ok(out)
-    }
-
-    /// The plot as a PNG image (text rasterised with the embedded font).
-    ///
-    /// The subtitle, the cells (in this plot's colours) and everything
-    /// drawn over them are replayed from the study template cache (module
-    /// `polar_cache`), recorded by the first polar of the study; only the
-    /// title and the "no data" swatch are drawn for each plot. While another
-    /// thread records the template the plot is drawn directly. Either way the
-    /// bytes are those of [`Self::render_png_uncached`].
-    pub fn render_png(&self) -> Result<Vec<u8>> {
-        ensure_font(&self.spec.title)?;
-        let title = self.spec.title.as_str();
-        let fail = |reason: String| Error::Drawing {
-            plot: title.to_string(),
-            reason,
-        };
-        let template = CACHE.get(self.static_key());
-        let Some(layers) = template.png(self) else {
-            // Another thread is recording the template: draw directly.
-            return self.render_png_uncached();
-        };
-        let layers = layers.map_err(fail)?;
-        let (w, h) = self.spec.size_px;
-        // White, as `root.fill(&WHITE)` leaves it.
-        let mut rgb = vec![255u8; w as usize * h as usize * 3];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-            self.draw_title(&root).map_err(drawing_error(title))?;
-            root.present().map_err(drawing_error(title))?;
-        }
-        let fills: Vec<Rgb> = self.sectors.iter().map(|s| s.fill).collect();
-        layers.program.run(&mut rgb, &fills).map_err(fail)?;
-        if self.has_missing {
-            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-            self.draw_missing(&root).map_err(drawing_error(title))?;
-            root.present().map_err(drawing_error(title))?;
-        }
-        encode_png(&rgb, w, h).map_err(fail)
-    }
-
     /// The SVG drawn directly by plotters, without the template cache: the
     /// reference [`Self::render_svg`] is checked against, and the cost it
     /// saves (`cargo bench -p reports --bench polar`).
@@ -617,56 +514,10 @@ impl PolarPlot {
         render_png(self)
     }
 
-    /// Writes the SVG to `path`, atomically.
-    pub fn write_svg(&self, path: &Path) -> Result<()> {
-        write_bytes_atomic(path, self.render_svg()?.as_bytes())
-    }
-
-    /// Writes the PNG to `path`, atomically.
-    pub fn write_png(&self, path: &Path) -> Result<()> {
-        write_bytes_atomic(path, &self.render_png()?)
-    }
-
-    /// Writes `<stem>.png` and `<stem>.svg` (same drawing), each atomically;
-    /// e.g. `stem = plots/bridge_limiting_hs`.
-    pub fn write_png_and_svg(&self, stem: &Path) -> Result<()> {
-        self.write_png_and_svg_with(stem, crate::atomic::Durability::Synced)
-    }
-
-    /// [`Self::write_png_and_svg`] with the given durability
-    /// ([`crate::atomic::Durability::Staged`] inside a folder that is
-    /// published as a whole).
-    pub fn write_png_and_svg_with(
-        &self,
-        stem: &Path,
-        durability: crate::atomic::Durability,
-    ) -> Result<()> {
-        write_rendered(stem, &self.render_svg()?, &self.render_png()?, durability)
-    }
-
-    /// Everything the static drawing phases depend on.
-    pub(crate) fn static_key(&self) -> StaticKey {
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect();
-        StaticKey {
-            size_px: self.spec.size_px,
-            headings_bits: bits(&self.spec.headings_deg),
-            speeds_bits: bits(&self.spec.speeds_kn),
-            symmetric: self.spec.symmetric,
-            subtitle: self.spec.subtitle.clone(),
-            legend_title: self.spec.legend_title.clone(),
-            legend: match &self.spec.values {
-                PolarValues::Continuous { colormap, .. } => LegendKey::Continuous {
-                    range_bits: (self.range.0.to_bits(), self.range.1.to_bits()),
-                    colormap: *colormap,
-                },
-                PolarValues::Categorical { categories, .. } => LegendKey::Categorical(
-                    categories
-                        .iter()
-                        .map(|c| (c.label.clone(), c.colour))
-                        .collect(),
-                ),
-            },
-        }
+    /// Whether some cell has no value (the legend then shows a "no data"
+    /// swatch).
+    pub(crate) fn has_missing(&self) -> bool {
+        self.has_missing
     }
 }
 
@@ -740,9 +591,9 @@ impl Drawing for PolarPlot {
 pub(crate) type DrawResult<DB> =
     std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-/// The drawing phases. Static phases (the same for every plot of one
-/// [`StaticKey`]): subtitle, cell geometry, overlay. Per plot: title, cell
-/// colours, "no data" swatch.
+/// The drawing phases. Static phases (the same for every plot of one study
+/// template, module `polar_cache`): subtitle, cell geometry, overlay. Per
+/// plot: title, cell colours, "no data" swatch.
 impl PolarPlot {
     /// The title (on a white image).
     pub(crate) fn draw_title<DB: DrawingBackend>(
@@ -1073,11 +924,12 @@ fn legend_bar_bottom(h: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
 
-    fn spec() -> PolarSpec {
+    /// A continuous polar of 24 headings and 5 speeds.
+    pub(crate) fn spec() -> PolarSpec {
         let headings: Vec<f64> = (0..24).map(|k| f64::from(k) * 15.0).collect();
         let speeds = vec![0.0, 5.0, 10.0, 15.0, 20.0];
         let cells = headings
@@ -1254,160 +1106,6 @@ mod tests {
         };
         let e = PolarPlot::new(s).unwrap_err();
         assert!(e.to_string().contains("category index"), "{e}");
-    }
-
-    /// Decoded RGB pixels of a PNG.
-    fn pixels(png: &[u8]) -> (u32, u32, Vec<u8>) {
-        let mut reader = png::Decoder::new(std::io::Cursor::new(png))
-            .read_info()
-            .unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!(info.color_type, png::ColorType::Rgb);
-        buf.truncate(info.buffer_size());
-        (info.width, info.height, buf)
-    }
-
-    /// Specs covering every phase: continuous with and without missing cells,
-    /// symmetric, categorical with and without missing cells, no subtitle, a
-    /// legend title that must shrink, another image size, a single speed.
-    fn variety() -> Vec<PolarSpec> {
-        let mut out = vec![spec()];
-        let mut s = spec();
-        if let PolarValues::Continuous { cells, range, .. } = &mut s.values {
-            cells[3] = None;
-            cells[77] = None;
-            *range = Some((0.0, 8.0));
-        }
-        s.subtitle.clear();
-        s.legend_title = "A rather long legend title that must shrink (m)".into();
-        out.push(s);
-        let headings: Vec<f64> = (0..=12).map(|k| 15.0 * f64::from(k)).collect();
-        let speeds = vec![0.0, 12.0, 24.0];
-        let n = headings.len() * speeds.len();
-        out.push(PolarSpec {
-            title: "Symmetric, pass/fail".into(),
-            subtitle: "flight deck".into(),
-            headings_deg: headings.clone(),
-            speeds_kn: speeds.clone(),
-            values: PolarValues::Categorical {
-                cells: (0..n).map(|k| (k % 7 != 3).then_some(k % 2)).collect(),
-                categories: Category::pass_fail(),
-            },
-            legend_title: "Verdict".into(),
-            symmetric: true,
-            size_px: (640, 520),
-        });
-        out.push(PolarSpec {
-            title: "Symmetric, continuous, one speed".into(),
-            headings_deg: headings.clone(),
-            speeds_kn: vec![15.0],
-            values: PolarValues::Continuous {
-                cells: (0..headings.len()).map(|k| Some(k as f64)).collect(),
-                range: None,
-                colormap: Colormap::Viridis,
-            },
-            legend_title: "Index".into(),
-            symmetric: true,
-            ..PolarSpec::default()
-        });
-        out.push(PolarSpec {
-            title: "Categorical, all present".into(),
-            headings_deg: headings,
-            speeds_kn: speeds,
-            values: PolarValues::Categorical {
-                cells: (0..n).map(|k| Some(k % 2)).collect(),
-                categories: Category::pass_fail(),
-            },
-            legend_title: "Verdict".into(),
-            symmetric: true,
-            ..PolarSpec::default()
-        });
-        out
-    }
-
-    #[test]
-    fn cached_rendering_is_the_direct_rendering() {
-        for s in variety() {
-            let p = PolarPlot::new(s).unwrap();
-            let title = &p.spec().title;
-            let direct_png = p.render_png_uncached().unwrap();
-            let direct_svg = p.render_svg_uncached().unwrap();
-            let template = CACHE.get(p.static_key());
-            let layers = template.svg(&p).unwrap();
-            assert!(layers.cells.is_some(), "{title}: SVG cells not templated");
-            // No other test draws this spec: this call records the raster
-            // template, the renderings below replay it.
-            assert!(matches!(template.png(&p), Some(Ok(_))), "{title}");
-            // First call builds the template, the second replays it.
-            for pass in 0..2 {
-                let (w, h, px) = pixels(&p.render_png().unwrap());
-                let (dw, dh, dpx) = pixels(&direct_png);
-                assert_eq!((w, h), (dw, dh), "{title}");
-                let differing = px
-                    .chunks(3)
-                    .zip(dpx.chunks(3))
-                    .filter(|(a, b)| a != b)
-                    .count();
-                assert_eq!(differing, 0, "{title}, pass {pass}: pixels differ");
-                assert_eq!(p.render_svg().unwrap(), direct_svg, "{title}, pass {pass}");
-            }
-        }
-    }
-
-    #[test]
-    fn polars_sharing_a_template_keep_their_own_title_and_cells() {
-        // Same axes and legend, different titles, values and missing cells:
-        // one template, each plot equal to its own direct rendering.
-        let plots: Vec<PolarPlot> = (0..4)
-            .map(|k| {
-                let mut s = spec();
-                s.title = format!("Station {k}: limiting Hs");
-                if let PolarValues::Continuous { cells, range, .. } = &mut s.values {
-                    *range = Some((0.0, 9.0));
-                    for (i, c) in cells.iter_mut().enumerate() {
-                        *c = if (i + k) % 11 == 0 && k % 2 == 1 {
-                            None
-                        } else {
-                            Some(((i * (k + 3)) % 9) as f64)
-                        };
-                    }
-                }
-                PolarPlot::new(s).unwrap()
-            })
-            .collect();
-        let keys: Vec<StaticKey> = plots.iter().map(PolarPlot::static_key).collect();
-        assert!(keys.windows(2).all(|k| k[0] == k[1]));
-        // Rendered from several threads at once, in a different order each.
-        let rendered: Vec<Vec<(Vec<u8>, String)>> = std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..3)
-                .map(|t| {
-                    let plots = &plots;
-                    scope.spawn(move || {
-                        (0..plots.len())
-                            .map(|i| {
-                                let p = &plots[(i + t) % plots.len()];
-                                (p.render_png().unwrap(), p.render_svg().unwrap())
-                            })
-                            .collect::<Vec<_>>()
-                    })
-                })
-                .collect();
-            handles.into_iter().map(|h| h.join().unwrap()).collect()
-        });
-        for (t, run) in rendered.iter().enumerate() {
-            for (i, (png, svg)) in run.iter().enumerate() {
-                let p = &plots[(i + t) % plots.len()];
-                assert_eq!(
-                    png,
-                    &rendered[0][(i + t) % plots.len()].0,
-                    "PNG bytes, thread {t}"
-                );
-                assert_eq!(pixels(png), pixels(&p.render_png_uncached().unwrap()));
-                assert_eq!(svg, &p.render_svg_uncached().unwrap());
-                assert!(svg.contains(&p.spec().title));
-            }
-        }
     }
 
     #[test]

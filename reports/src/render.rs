@@ -15,6 +15,7 @@ use plotters::prelude::{BitMapBackend, DrawingArea, DrawingAreaErrorKind, IntoDr
 use plotters::prelude::{DrawingBackend, SVGBackend};
 use plotters::style::{FontStyle, RGBColor};
 
+use crate::atomic::{Durability, write_bytes_atomic_with};
 use crate::error::{Error, Result};
 
 /// The embedded font: DejaVu Sans 2.37 (Debian `fonts-dejavu-core`).
@@ -143,32 +144,21 @@ pub fn encode_png(rgb: &[u8], width: u32, height: u32) -> std::result::Result<Ve
     Ok(out)
 }
 
-/// Writes the SVG and PNG renderings of a drawing to `<stem>.svg` and
-/// `<stem>.png` (the extension is appended, so dots in `stem` stay), each
-/// atomically.
-pub(crate) fn write_both<D: Drawing>(d: &D, stem: &Path) -> Result<()> {
-    write_rendered(
-        stem,
-        &render_svg(d)?,
-        &render_png(d)?,
-        crate::atomic::Durability::Synced,
-    )
-}
-
-/// Writes `svg` to `<stem>.svg` and `png` to `<stem>.png`, each atomically.
+/// Writes `svg` to `<stem>.svg` and `png` to `<stem>.png` (the extension
+/// is appended, so dots in `stem` stay), each atomically.
 pub(crate) fn write_rendered(
     stem: &Path,
     svg: &str,
     png: &[u8],
-    durability: crate::atomic::Durability,
+    durability: Durability,
 ) -> Result<()> {
     let with_ext = |ext: &str| {
         let mut p = stem.as_os_str().to_owned();
         p.push(ext);
         std::path::PathBuf::from(p)
     };
-    crate::atomic::write_bytes_atomic_with(&with_ext(".svg"), svg.as_bytes(), durability)?;
-    crate::atomic::write_bytes_atomic_with(&with_ext(".png"), png, durability)
+    write_bytes_atomic_with(&with_ext(".svg"), svg.as_bytes(), durability)?;
+    write_bytes_atomic_with(&with_ext(".png"), png, durability)
 }
 
 /// A "nice" tick step (1, 2, 2.5 or 5 times a power of ten) giving about

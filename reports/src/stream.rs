@@ -6,86 +6,55 @@
 //! Parquet with [`csv_to_parquet`], which reads the CSV in chunks of
 //! [`CSV_CHUNK_ROWS`] rows and writes one Parquet row group per chunk.
 //!
-//! The appender formats exactly as polars' CSV writer does (same float
-//! formatter, same quoting), so a file streamed row by row has the same bytes
-//! as [`Table::write_csv`](crate::Table::write_csv) of the same rows.
+//! The appender is a [`CsvStream`] (the crate's one CSV writer) that checks
+//! each row against a schema. It formats exactly as polars' CSV writer does
+//! (same float formatter, same quoting), so a file streamed row by row has
+//! the same bytes as [`Table::write_csv`](crate::Table::write_csv) of the
+//! same rows.
 //! The order of the rows is the order of the calls: a parallel caller that
 //! wants deterministic files must append in a deterministic order.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader, Cursor, Write};
+use std::io::{BufRead, BufReader, Cursor};
 use std::path::Path;
 use std::sync::Arc;
 
 use polars::prelude::{CsvReadOptions, DataFrame, SerReader};
 
-use crate::atomic::AtomicFile;
+use crate::atomic::{AtomicFile, Durability};
+use crate::csv_stream::{CsvStream, FloatFormat};
 use crate::error::{Error, Result};
 use crate::table::{ColumnKind, Table, TableSchema, Value, check_csv_header, parquet_writer};
 
 /// Rows per chunk in [`csv_to_parquet`] (and per Parquet row group).
 pub const CSV_CHUNK_ROWS: usize = 8_192;
 
-/// Appends one CSV field for `v` to `buf`, formatted as polars' CSV writer
-/// does: shortest round-trip float (`zmij`), decimal integers, `true`/`false`,
-/// empty for null, `""` for an empty string, and a quoted field (inner quotes
-/// doubled) when the text holds a comma, quote, CR or LF.
-pub(crate) fn push_csv_field(buf: &mut Vec<u8>, v: &Value<'_>) {
-    match v {
-        Value::Null => {}
-        Value::F64(x) => buf.extend_from_slice(zmij::Buffer::new().format(*x).as_bytes()),
-        Value::I64(x) => {
-            // Writing to a Vec cannot fail.
-            let _ = write!(buf, "{x}");
-        }
-        Value::U64(x) => {
-            let _ = write!(buf, "{x}");
-        }
-        Value::Bool(x) => buf.extend_from_slice(if *x { b"true" } else { b"false" }),
-        Value::Str(s) => {
-            if s.is_empty() {
-                buf.extend_from_slice(b"\"\"");
-            } else if s.contains([',', '"', '\r', '\n']) {
-                buf.push(b'"');
-                for b in s.bytes() {
-                    if b == b'"' {
-                        buf.push(b'"');
-                    }
-                    buf.push(b);
-                }
-                buf.push(b'"');
-            } else {
-                buf.extend_from_slice(s.as_bytes());
-            }
-        }
-    }
-}
-
-/// Writes CSV rows one at a time to a temporary file that becomes `path` on
-/// [`finish`](Self::finish). Dropped without `finish` (an aborted sweep), it
-/// leaves nothing behind. Memory use is one line buffer plus a 64 KiB write
-/// buffer, whatever the number of rows.
+/// Writes CSV rows one at a time, each checked against a [`TableSchema`], to
+/// a temporary file that becomes `path` on [`finish`](Self::finish): a
+/// [`CsvStream`] with polars' float spelling ([`FloatFormat::Polars`]).
+/// Dropped without `finish` (an aborted sweep), it leaves nothing behind.
+/// Memory use is one line buffer plus a 64 KiB write buffer, whatever the
+/// number of rows.
 #[derive(Debug)]
 pub struct CsvAppender {
     schema: TableSchema,
-    file: AtomicFile,
-    line: Vec<u8>,
-    rows: u64,
+    csv: CsvStream,
 }
 
 impl CsvAppender {
-    /// Creates the temporary file beside `path` and writes the header.
+    /// Creates the temporary file beside `path` and writes the header. The
+    /// file is synced before the rename unless [`Self::durability`] says
+    /// otherwise.
     pub fn create(path: &Path, schema: TableSchema) -> Result<Self> {
-        let mut file = AtomicFile::create(path)?;
-        let header = schema.names().join(",");
-        let res = writeln!(file.writer(), "{header}");
-        res.map_err(|e| file.write_error(e))?;
-        Ok(Self {
-            schema,
-            file,
-            line: Vec::with_capacity(256),
-            rows: 0,
-        })
+        let csv = CsvStream::create(path, schema.names())?.floats(FloatFormat::Polars);
+        Ok(Self { schema, csv })
+    }
+
+    /// Sets whether [`Self::finish`] syncs the file before the rename
+    /// ([`Durability::Staged`] inside a folder published as a whole).
+    pub fn durability(mut self, durability: Durability) -> Self {
+        self.csv = self.csv.durability(durability);
+        self
     }
 
     /// The schema rows are checked against.
@@ -95,26 +64,15 @@ impl CsvAppender {
 
     /// Rows appended so far.
     pub fn rows(&self) -> u64 {
-        self.rows
+        self.csv.rows()
     }
 
     /// Checks and appends one row. A refused row (wrong width or type, null
     /// in a required column, NaN) writes nothing; the appender stays usable.
     pub fn append_row(&mut self, values: &[Value<'_>]) -> Result<()> {
-        let row = usize::try_from(self.rows).unwrap_or(usize::MAX);
+        let row = usize::try_from(self.csv.rows()).unwrap_or(usize::MAX);
         self.schema.check_row(row, values)?;
-        self.line.clear();
-        for (i, v) in values.iter().enumerate() {
-            if i > 0 {
-                self.line.push(b',');
-            }
-            push_csv_field(&mut self.line, v);
-        }
-        self.line.push(b'\n');
-        let res = self.file.writer().write_all(&self.line);
-        res.map_err(|e| self.file.write_error(e))?;
-        self.rows += 1;
-        Ok(())
+        self.csv.value_row(values)
     }
 
     /// Appends every row of `table`, whose schema must equal the appender's.
@@ -132,16 +90,22 @@ impl CsvAppender {
         Ok(())
     }
 
-    /// Flushes, syncs and renames the file to its final path; returns the
-    /// number of data rows.
+    /// Flushes, syncs (unless staged) and renames the file to its final path;
+    /// returns the number of data rows.
     pub fn finish(self) -> Result<u64> {
-        self.file.commit()?;
-        Ok(self.rows)
+        self.csv.finish()
     }
 }
 
 /// Reads one CSV record (possibly several lines when a quoted field holds a
-/// line break) into `buf`; returns the number of lines read (0 at the end).
+/// line break) into `buf`, its bytes as they are in the file; returns the
+/// number of lines read (0 at the end).
+///
+/// This only finds where records end (an even number of quotes so far);
+/// polars parses the chunk's bytes. The `csv` crate cannot do this split:
+/// it skips blank lines, which in a one-column file are records (nulls), and
+/// it reads `""` (an empty text) and an empty field (a null) alike, so it
+/// could neither count the rows nor hand polars the text to parse.
 fn read_record(reader: &mut impl BufRead, buf: &mut Vec<u8>, path: &Path) -> Result<usize> {
     let mut lines = 0;
     let mut open_quote = false;
@@ -323,27 +287,6 @@ pub fn csv_to_parquet(csv_path: &Path, parquet_path: &Path, schema: &TableSchema
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn field(v: Value<'_>) -> String {
-        let mut b = Vec::new();
-        push_csv_field(&mut b, &v);
-        String::from_utf8(b).unwrap()
-    }
-
-    #[test]
-    fn fields_are_formatted_like_polars() {
-        assert_eq!(field(Value::Null), "");
-        assert_eq!(field(Value::F64(1.0)), "1.0");
-        assert_eq!(field(Value::F64(0.1)), "0.1");
-        assert_eq!(field(Value::I64(-12)), "-12");
-        assert_eq!(field(Value::U64(u64::MAX)), "18446744073709551615");
-        assert_eq!(field(Value::Bool(true)), "true");
-        assert_eq!(field(Value::Str("")), "\"\"");
-        assert_eq!(field(Value::Str("plain")), "plain");
-        assert_eq!(field(Value::Str("a,b")), "\"a,b\"");
-        assert_eq!(field(Value::Str("say \"hi\"")), "\"say \"\"hi\"\"\"");
-        assert_eq!(field(Value::Str("two\nlines")), "\"two\nlines\"");
-    }
 
     #[test]
     fn records_with_quoted_line_breaks_are_read_whole() {

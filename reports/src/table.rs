@@ -14,7 +14,6 @@
 
 use std::fmt;
 use std::fs::File;
-use std::io::{BufRead, BufReader};
 use std::path::Path;
 
 use polars::prelude::{
@@ -103,7 +102,7 @@ impl ColumnSpec {
 }
 
 /// Checks that `name` can be a CSV header field without quoting.
-fn check_name(name: &str) -> Result<()> {
+pub(crate) fn check_name(name: &str) -> Result<()> {
     let reason = if name.is_empty() {
         "is empty"
     } else if name.trim() != name {
@@ -753,27 +752,32 @@ fn column_values(spec: &ColumnSpec, c: &polars::prelude::Column) -> Result<Colum
     })
 }
 
-/// Reads the first line of a CSV file and checks it names the schema's
-/// columns in order.
+/// Reads the first record of a CSV file (with the `csv` crate) and checks
+/// it is on line 1 and names the schema's columns in order.
 pub(crate) fn check_csv_header(path: &Path, schema: &TableSchema) -> Result<()> {
     let file = File::open(path).map_err(|source| Error::Io {
         action: "open",
         path: path.to_path_buf(),
         source,
     })?;
-    let mut line = String::new();
-    BufReader::new(file)
-        .read_line(&mut line)
-        .map_err(|source| Error::Io {
-            action: "read",
-            path: path.to_path_buf(),
-            source,
-        })?;
-    let found: Vec<String> = line
-        .trim_end_matches(['\n', '\r'])
-        .split(',')
-        .map(str::to_string)
-        .collect();
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(file);
+    let mut record = csv::StringRecord::new();
+    let found: Vec<String> = match reader.read_record(&mut record) {
+        // The csv crate skips blank lines; a header must be the first line.
+        Ok(true) if record.position().is_none_or(|p| p.line() == 1) => {
+            record.iter().map(str::to_string).collect()
+        }
+        Ok(_) => Vec::new(),
+        Err(e) => {
+            return Err(Error::FileContent {
+                path: path.to_path_buf(),
+                reason: format!("line 1 (the header): {e}"),
+            });
+        }
+    };
     if found != schema.names() {
         return Err(Error::CsvHeader {
             path: path.to_path_buf(),

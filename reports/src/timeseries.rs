@@ -15,9 +15,9 @@ use plotters::prelude::{
 };
 use plotters::style::{Color, RGBColor, ShapeStyle, WHITE};
 
-use crate::atomic::write_bytes_atomic;
+use crate::atomic::{Durability, write_bytes_atomic};
 use crate::error::{Error, Result};
-use crate::render::{Drawing, FONT_FAMILY, format_number, render_png, render_svg, write_both};
+use crate::render::{Drawing, FONT_FAMILY, format_number, render_png, render_svg, write_rendered};
 use crate::table::Table;
 
 /// One named series with its unit.
@@ -189,7 +189,12 @@ impl TimeSeriesPlot {
     /// Writes `<stem>.png` and `<stem>.svg` (same drawing), each atomically;
     /// e.g. `stem = plots/bridge_limiting_hs`.
     pub fn write_png_and_svg(&self, stem: &Path) -> Result<()> {
-        write_both(self, stem)
+        write_rendered(
+            stem,
+            &self.render_svg()?,
+            &self.render_png()?,
+            Durability::Synced,
+        )
     }
 }
 

@@ -3,13 +3,13 @@
 //! plots and tables and the screenshot is not blank.
 //!
 //! Needs the Debian package `chromium` (or a `CHROMIUM` environment variable
-//! naming the browser). When the browser is missing the test fails if `CI` is
-//! set, and is skipped with a notice otherwise.
+//! naming the browser); found and run by `testkit::chromium`. When the
+//! browser is missing the test fails if `CI` is set, and is skipped with a
+//! notice otherwise.
 
-use std::io::Cursor;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+
+use testkit::chromium;
 
 use reports::{
     Colormap, Column, PolarPlot, PolarSpec, PolarValues, ReportPage, Series, SummaryItem, Table,
@@ -17,83 +17,6 @@ use reports::{
 };
 
 const WINDOW: (u32, u32) = (1280, 2200);
-
-/// The browser to use: `$CHROMIUM`, else the first of the usual names on
-/// `PATH`.
-fn find_chromium() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    let path = std::env::var_os("PATH")?;
-    for dir in std::env::split_paths(&path) {
-        for name in [
-            "chromium",
-            "chromium-browser",
-            "google-chrome",
-            "google-chrome-stable",
-        ] {
-            let p = dir.join(name);
-            if p.is_file() {
-                return Some(p);
-            }
-        }
-    }
-    None
-}
-
-/// Runs the browser headless on `page` with `extra` arguments, stdout to a
-/// file; kills it after two minutes.
-fn run_chromium(chromium: &Path, page: &Path, extra: &[String], work: &Path) -> String {
-    let profile = tempfile::tempdir_in(work).unwrap();
-    let stdout_path = work.join(format!("stdout-{}.txt", extra.len()));
-    let stderr_path = work.join(format!("stderr-{}.txt", extra.len()));
-    let mut child = Command::new(chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--disable-dev-shm-usage",
-            "--disable-extensions",
-            "--mute-audio",
-            "--hide-scrollbars",
-        ])
-        .arg(format!("--user-data-dir={}", profile.path().display()))
-        .arg(format!("--window-size={},{}", WINDOW.0, WINDOW.1))
-        .args(extra)
-        .arg(format!("file://{}", page.display()))
-        .current_dir(work)
-        .stdin(Stdio::null())
-        .stdout(std::fs::File::create(&stdout_path).unwrap())
-        .stderr(std::fs::File::create(&stderr_path).unwrap())
-        .spawn()
-        .unwrap_or_else(|e| panic!("cannot start {}: {e}", chromium.display()));
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > Duration::from_secs(120) {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!(
-                "chromium did not finish in 120 s; stderr:\n{}",
-                std::fs::read_to_string(&stderr_path).unwrap_or_default()
-            );
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    };
-    assert!(
-        status.success(),
-        "chromium failed ({status}); stderr:\n{}",
-        std::fs::read_to_string(&stderr_path).unwrap_or_default()
-    );
-    std::fs::read_to_string(&stdout_path).unwrap()
-}
 
 /// A small but complete study report.
 fn build_report(dir: &Path) -> PathBuf {
@@ -189,17 +112,7 @@ fn build_report(dir: &Path) -> PathBuf {
 
 #[test]
 fn report_renders_in_headless_chromium() {
-    let Some(chromium) = find_chromium() else {
-        if std::env::var_os("CI").is_some() {
-            panic!(
-                "CI is set but no Chromium was found: install the Debian package `chromium` \
-                 (apt-get install -y chromium) or set CHROMIUM to the browser"
-            );
-        }
-        eprintln!(
-            "NOTICE: report_renders_in_headless_chromium skipped: no chromium on PATH \
-             (apt-get install -y chromium); it fails instead when CI is set"
-        );
+    let Some(browser) = chromium::find_or_skip("report_renders_in_headless_chromium") else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -216,7 +129,7 @@ fn report_renders_in_headless_chromium() {
     assert!(!html.contains("<script") && !html.contains("<link"));
 
     // The DOM as rendered.
-    let dom = run_chromium(&chromium, &page, &["--dump-dom".to_string()], dir.path());
+    let dom = chromium::dump_dom(&browser, &page, WINDOW, dir.path());
     assert!(
         dom.contains("Operability study: default frigate"),
         "no title in DOM"
@@ -244,29 +157,13 @@ fn report_renders_in_headless_chromium() {
     assert!(dom.contains("87.25"));
 
     // The screenshot is the window's size and not blank.
-    let shot = dir.path().join("shot.png");
-    run_chromium(
-        &chromium,
-        &page,
-        &[format!("--screenshot={}", shot.display())],
-        dir.path(),
-    );
-    let bytes = std::fs::read(&shot).expect("no screenshot written");
-    let mut reader = png::Decoder::new(Cursor::new(bytes)).read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!((info.width, info.height), WINDOW);
-    let channels = match info.color_type {
-        png::ColorType::Rgb => 3,
-        png::ColorType::Rgba => 4,
-        other => panic!("unexpected colour type {other:?}"),
-    };
-    let n = (info.width * info.height) as usize;
+    let shot = chromium::screenshot(&browser, &page, WINDOW, dir.path());
+    assert_eq!((shot.width, shot.height), WINDOW);
+    let n = (shot.width * shot.height) as usize;
     let mut colours = std::collections::HashSet::new();
     let mut inked = 0usize;
-    for k in 0..n {
-        let p = &buf[k * channels..k * channels + 3];
-        colours.insert([p[0], p[1], p[2]]);
+    for p in shot.pixels() {
+        colours.insert(p);
         if p.iter().any(|&c| c < 240) {
             inked += 1;
         }
@@ -276,11 +173,9 @@ fn report_renders_in_headless_chromium() {
     assert!(colours.len() > 100, "only {} colours", colours.len());
     // The polar's colours made it to the screen: some strongly green pixels
     // (head seas cells of RedYellowGreen).
-    let green = (0..n)
-        .filter(|&k| {
-            let p = &buf[k * channels..k * channels + 3];
-            p[1] > 120 && p[0] < 90 && p[2] < 120
-        })
+    let green = shot
+        .pixels()
+        .filter(|p| p[1] > 120 && p[0] < 90 && p[2] < 120)
         .count();
     assert!(
         green > 1000,

@@ -145,6 +145,58 @@ fn appender_writes_the_same_bytes_as_polars() {
 }
 
 #[test]
+fn appender_quotes_text_as_polars_does() {
+    // Every character that forces quoting (comma, quote, CR, LF), alone and
+    // mixed, empty text next to nulls, and text that needs no quotes even
+    // though it looks special (spaces, a leading `#`, a lone apostrophe).
+    let texts = [
+        "",
+        ",",
+        "\"",
+        "\r",
+        "\n",
+        "\r\n",
+        "a\rb",
+        "x,\"y\"\nz",
+        " lead",
+        "trail ",
+        "#hash",
+        "it's",
+        "tab\there",
+        "\u{e9}t\u{e9}",
+    ];
+    let n = texts.len();
+    let table = Table::new(vec![
+        Column::str("text", texts.to_vec()),
+        Column::str_nullable(
+            "maybe",
+            texts
+                .iter()
+                .enumerate()
+                .map(|(k, t)| (k % 3 != 1).then_some(*t))
+                .collect(),
+        ),
+        Column::f64("x", (0..n).map(|k| k as f64 * 0.5).collect()),
+    ])
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let polars_csv = dir.path().join("polars.csv");
+    table.write_csv(&polars_csv).unwrap();
+    let streamed = dir.path().join("streamed.csv");
+    let mut app = CsvAppender::create(&streamed, table.schema()).unwrap();
+    for r in 0..table.n_rows() {
+        app.append_row(&table.row(r)).unwrap();
+    }
+    app.finish().unwrap();
+    assert_eq!(
+        std::fs::read(&streamed).unwrap(),
+        std::fs::read(&polars_csv).unwrap()
+    );
+    // And it reads back as the same table, empty texts apart from nulls.
+    assert_eq!(Table::read_csv(&streamed, &table.schema()).unwrap(), table);
+}
+
+#[test]
 fn appender_refuses_bad_rows_and_stays_usable() {
     let dir = tempfile::tempdir().unwrap();
     let schema = TableSchema::new(vec![
