@@ -202,25 +202,17 @@ fn sweep_report_renders_in_headless_chromium() {
     // polars' cells in their colours.
     let shot = chromium::screenshot(&browser, &page, WINDOW, dir.path());
     assert_eq!((shot.width, shot.height), WINDOW);
-    let n = (shot.width * shot.height) as usize;
-    let mut colours = HashSet::new();
-    let mut inked = 0usize;
-    let mut cell_pixels = 0usize;
-    for p in shot.pixels() {
-        colours.insert(p);
-        if p.iter().any(|&c| c < 240) {
-            inked += 1;
-        }
-        if fills
-            .iter()
-            .any(|f| f.iter().zip(&p).all(|(a, b)| a.abs_diff(*b) <= 2))
-        {
-            cell_pixels += 1;
-        }
-    }
-    let ink = inked as f64 / n as f64;
+    let (ink, colours) = shot.ink(240);
     assert!(ink > 0.05, "screenshot nearly blank: {ink:.3} inked");
-    assert!(colours.len() > 100, "only {} colours", colours.len());
+    assert!(colours > 100, "only {colours} colours");
+    let cell_pixels = shot
+        .pixels()
+        .filter(|p| {
+            fills
+                .iter()
+                .any(|f| f.iter().zip(p).all(|(a, b)| a.abs_diff(*b) <= 2))
+        })
+        .count();
     assert!(
         cell_pixels > 20_000,
         "polar cells on screen: {cell_pixels} pixels of the cells' colours"

@@ -40,7 +40,6 @@
 //! Encoded sizes are printed on stderr before the benchmarks run.
 
 use std::hint::black_box;
-use std::io::Cursor;
 use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
@@ -89,14 +88,9 @@ fn spec(station: usize, field: usize) -> PolarSpec {
 
 /// The decoded RGB pixels of a PNG.
 fn decode_rgb(bytes: &[u8]) -> (Vec<u8>, u32, u32) {
-    let mut reader = png::Decoder::new(Cursor::new(bytes))
-        .read_info()
-        .expect("PNG header");
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).expect("PNG frame");
-    buf.truncate(info.buffer_size());
-    assert_eq!(info.color_type, png::ColorType::Rgb, "an RGB PNG");
-    (buf, info.width, info.height)
+    let img = testkit::png::Image::decode(bytes);
+    assert_eq!(img.channels, 3, "an RGB PNG");
+    (img.rgb, img.width, img.height)
 }
 
 /// Encodes RGB pixels with the given compression and filters.

@@ -400,14 +400,9 @@ mod tests {
 
     /// Decoded RGB pixels of a PNG.
     fn pixels(png: &[u8]) -> (u32, u32, Vec<u8>) {
-        let mut reader = png::Decoder::new(std::io::Cursor::new(png))
-            .read_info()
-            .unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!(info.color_type, png::ColorType::Rgb);
-        buf.truncate(info.buffer_size());
-        (info.width, info.height, buf)
+        let img = testkit::png::Image::decode(png);
+        assert_eq!(img.channels, 3, "an RGB PNG");
+        (img.width, img.height, img.rgb)
     }
 
     /// Specs covering every phase: continuous with and without missing cells,

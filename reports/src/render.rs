@@ -269,11 +269,8 @@ mod tests {
     fn png_encoding_decodes_back() {
         let rgb: Vec<u8> = (0..4 * 3 * 3).map(|i| (i * 7) as u8).collect();
         let bytes = encode_png(&rgb, 4, 3).unwrap();
-        let dec = png::Decoder::new(std::io::Cursor::new(bytes));
-        let mut reader = dec.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!((info.width, info.height), (4, 3));
-        assert_eq!(&buf[..info.buffer_size()], rgb.as_slice());
+        let img = testkit::png::Image::decode(&bytes);
+        assert_eq!((img.width, img.height, img.channels), (4, 3, 3));
+        assert_eq!(img.rgb, rgb);
     }
 }

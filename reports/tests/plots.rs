@@ -2,58 +2,8 @@
 //! the expected size and shows a drawing, the SVG holds the texts, and head
 //! seas are drawn at the top.
 
-use std::io::Cursor;
-
 use reports::{Category, Colormap, PolarPlot, PolarSpec, PolarValues, Series, TimeSeriesPlot};
-
-/// Decoded RGB(A) pixels of a PNG, with its size and channel count.
-struct Image {
-    width: u32,
-    height: u32,
-    channels: usize,
-    data: Vec<u8>,
-}
-
-impl Image {
-    fn decode(bytes: &[u8]) -> Image {
-        let mut reader = png::Decoder::new(Cursor::new(bytes)).read_info().unwrap();
-        let mut data = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut data).unwrap();
-        data.truncate(info.buffer_size());
-        let channels = match info.color_type {
-            png::ColorType::Rgb => 3,
-            png::ColorType::Rgba => 4,
-            other => panic!("unexpected colour type {other:?}"),
-        };
-        Image {
-            width: info.width,
-            height: info.height,
-            channels,
-            data,
-        }
-    }
-
-    fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
-        let i = (y as usize * self.width as usize + x as usize) * self.channels;
-        [self.data[i], self.data[i + 1], self.data[i + 2]]
-    }
-
-    /// Fraction of pixels that are not (near) white, and number of distinct
-    /// colours.
-    fn ink(&self) -> (f64, usize) {
-        let mut colours = std::collections::HashSet::new();
-        let mut inked = 0usize;
-        let n = (self.width * self.height) as usize;
-        for k in 0..n {
-            let p = &self.data[k * self.channels..k * self.channels + 3];
-            colours.insert([p[0], p[1], p[2]]);
-            if p.iter().any(|&c| c < 245) {
-                inked += 1;
-            }
-        }
-        (inked as f64 / n as f64, colours.len())
-    }
-}
+use testkit::png::Image;
 
 fn all_round_spec() -> PolarSpec {
     let headings: Vec<f64> = (0..24).map(|k| f64::from(k) * 15.0).collect();
@@ -88,7 +38,7 @@ fn polar_png_has_the_size_and_shows_a_drawing() {
     let png = plot.render_png().unwrap();
     let img = Image::decode(&png);
     assert_eq!((img.width, img.height), (900, 800));
-    let (ink, colours) = img.ink();
+    let (ink, colours) = img.ink(245);
     assert!(ink > 0.25, "only {ink:.3} of the pixels are drawn");
     assert!(colours > 50, "only {colours} colours");
     // The pixel just inside the outer ring at head seas holds the cell colour
@@ -236,7 +186,7 @@ fn time_series_png_and_svg() {
     .unwrap();
     let img = Image::decode(&plot.render_png().unwrap());
     assert_eq!((img.width, img.height), plot.size_px());
-    let (ink, colours) = img.ink();
+    let (ink, colours) = img.ink(245);
     assert!(ink > 0.01 && colours > 10, "ink {ink}, colours {colours}");
     let svg = plot.render_svg().unwrap();
     for text in ["Coupled run: bridge", "Fy (N)", "slide", "t (s)"] {

@@ -159,18 +159,9 @@ fn report_renders_in_headless_chromium() {
     // The screenshot is the window's size and not blank.
     let shot = chromium::screenshot(&browser, &page, WINDOW, dir.path());
     assert_eq!((shot.width, shot.height), WINDOW);
-    let n = (shot.width * shot.height) as usize;
-    let mut colours = std::collections::HashSet::new();
-    let mut inked = 0usize;
-    for p in shot.pixels() {
-        colours.insert(p);
-        if p.iter().any(|&c| c < 240) {
-            inked += 1;
-        }
-    }
-    let ink = inked as f64 / n as f64;
+    let (ink, colours) = shot.ink(240);
     assert!(ink > 0.05, "screenshot nearly blank: {ink:.3} inked");
-    assert!(colours.len() > 100, "only {} colours", colours.len());
+    assert!(colours > 100, "only {colours} colours");
     // The polar's colours made it to the screen: some strongly green pixels
     // (head seas cells of RedYellowGreen).
     let green = shot

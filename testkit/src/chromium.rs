@@ -15,6 +15,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use crate::png::Image;
+
 /// How long one browser run may take before it is killed and the test fails.
 pub const TIMEOUT: Duration = Duration::from_secs(120);
 
@@ -148,7 +150,7 @@ pub fn dump_dom(chromium: &Path, page: &Path, window: (u32, u32), work: &Path) -
 ///
 /// Also when the browser writes no screenshot or one that is not an 8-bit
 /// RGB or RGBA PNG.
-pub fn screenshot(chromium: &Path, page: &Path, window: (u32, u32), work: &Path) -> Screenshot {
+pub fn screenshot(chromium: &Path, page: &Path, window: (u32, u32), work: &Path) -> Image {
     let shot_dir = tempfile::tempdir_in(work).expect("a folder for the screenshot");
     let shot = shot_dir.path().join("shot.png");
     run(
@@ -159,84 +161,12 @@ pub fn screenshot(chromium: &Path, page: &Path, window: (u32, u32), work: &Path)
         work,
     );
     let bytes = std::fs::read(&shot).expect("no screenshot written");
-    Screenshot::decode(&bytes)
-}
-
-/// A decoded screenshot: 8-bit RGB pixels, row by row from the top left.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Screenshot {
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
-    /// `3 * width * height` bytes, red, green, blue (any alpha dropped).
-    pub rgb: Vec<u8>,
-}
-
-impl Screenshot {
-    /// Decodes an 8-bit RGB or RGBA PNG.
-    ///
-    /// # Panics
-    ///
-    /// When `png` is not one.
-    pub fn decode(png: &[u8]) -> Self {
-        let mut reader = png::Decoder::new(std::io::Cursor::new(png))
-            .read_info()
-            .expect("a PNG");
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).expect("a PNG frame");
-        assert_eq!(info.bit_depth, png::BitDepth::Eight, "8-bit PNG");
-        let channels = match info.color_type {
-            png::ColorType::Rgb => 3,
-            png::ColorType::Rgba => 4,
-            other => panic!("unexpected colour type {other:?}"),
-        };
-        let n = info.width as usize * info.height as usize;
-        let rgb = buf[..n * channels]
-            .chunks_exact(channels)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect();
-        Self {
-            width: info.width,
-            height: info.height,
-            rgb,
-        }
-    }
-
-    /// The pixels, row by row.
-    pub fn pixels(&self) -> impl Iterator<Item = [u8; 3]> + '_ {
-        self.rgb.chunks_exact(3).map(|p| [p[0], p[1], p[2]])
-    }
+    Image::decode(&bytes)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn encode(width: u32, height: u32, colour: png::ColorType, data: &[u8]) -> Vec<u8> {
-        let mut out = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut out, width, height);
-            enc.set_color(colour);
-            enc.set_depth(png::BitDepth::Eight);
-            enc.write_header().unwrap().write_image_data(data).unwrap();
-        }
-        out
-    }
-
-    #[test]
-    fn screenshots_decode_to_rgb_with_alpha_dropped() {
-        let rgba = [10, 20, 30, 255, 40, 50, 60, 0, 70, 80, 90, 128];
-        let shot = Screenshot::decode(&encode(3, 1, png::ColorType::Rgba, &rgba));
-        assert_eq!((shot.width, shot.height), (3, 1));
-        assert_eq!(
-            shot.pixels().collect::<Vec<_>>(),
-            vec![[10, 20, 30], [40, 50, 60], [70, 80, 90]]
-        );
-        let rgb = [1, 2, 3, 4, 5, 6];
-        let shot = Screenshot::decode(&encode(1, 2, png::ColorType::Rgb, &rgb));
-        assert_eq!((shot.width, shot.height, shot.rgb), (1, 2, rgb.to_vec()));
-    }
 
     #[test]
     fn a_page_is_dumped_and_shot_when_a_browser_is_there() {
