@@ -99,6 +99,42 @@ pub enum Error {
         /// Which headings the set covers, described.
         covered: String,
     },
+    /// Hull offsets (strip theory, `crate::strip::hull`) are unusable: a
+    /// section out of order, crossing points, a waterline above the points...
+    #[error("{source_label}: hull section `{section}`{point}: {message}", point = point_label(.point))]
+    HullOffsets {
+        /// The file (or a label such as `<string>`).
+        source_label: String,
+        /// The section's label as given.
+        section: String,
+        /// The point's label as given, when one point is at fault.
+        point: Option<String>,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// A given ship mass is more than the accepted fraction away from the
+    /// displaced mass of the hull offsets.
+    #[error(
+        "given mass {given_kg:.0} kg differs from the displaced mass of the offsets {displaced_kg:.0} kg (rho x volume) by {percent:+.2}% (more than {limit_percent}% accepted): check the offsets, the draught or the mass"
+    )]
+    MassMismatch {
+        /// The given mass, kg.
+        given_kg: f64,
+        /// rho x displaced volume of the offsets, kg.
+        displaced_kg: f64,
+        /// `100 (given - displaced) / displaced`.
+        percent: f64,
+        /// The accepted deviation, percent.
+        limit_percent: f64,
+    },
+}
+
+/// `", point P"` or nothing, for [`Error::HullOffsets`].
+fn point_label(point: &Option<String>) -> String {
+    match point {
+        Some(p) => format!(", point {p}"),
+        None => String::new(),
+    }
 }
 
 /// Result alias of the crate.

@@ -19,6 +19,7 @@ pub mod response;
 pub mod seastate;
 pub mod spectrum;
 pub mod spreading;
+pub mod strip;
 pub mod synthesis;
 
 pub use error::{Error, Result};

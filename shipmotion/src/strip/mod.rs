@@ -1,0 +1,5 @@
+//! Strip theory: speed-dependent RAOs from hull offsets.
+//!
+//! - [`hull`]: half-section offsets, validation, hydrostatics, mass check.
+
+pub mod hull;
