@@ -2,4 +2,6 @@
 //!
 //! - [`hull`]: half-section offsets, validation, hydrostatics, mass check.
 
+pub mod expint;
+pub mod frank;
 pub mod hull;
