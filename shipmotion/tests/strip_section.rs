@@ -1,6 +1,7 @@
 //! 2-D section hydrodynamics (Frank close-fit): semicircle limits in closed
 //! form, energy balance (near-field damping = far-field radiated power),
-//! reciprocity of the coupled coefficients, convergence with panels.
+//! reciprocity of the coupled coefficients (before symmetrising), convergence
+//! with panels.
 
 use approx::assert_relative_eq;
 use shipmotion::strip::frank::{FreeSurface, SectionPanels, radiation, radiation_at};
@@ -69,8 +70,12 @@ fn energy_balance_and_reciprocity() {
             let far = RHO * w * s.far_field[k].norm_sqr();
             assert_relative_eq!(s.b[k][k], far, max_relative = 0.01);
         }
-        assert_relative_eq!(s.a[0][2], s.a[2][0], max_relative = 0.01);
-        assert_relative_eq!(s.b[0][2], s.b[2][0], max_relative = 0.01);
+        assert!(
+            s.coupling_asymmetry[0] < 0.01 && s.coupling_asymmetry[1] < 0.01,
+            "{:?}",
+            s.coupling_asymmetry
+        );
+        assert_relative_eq!(s.a[0][2], s.a[2][0]);
         assert!(s.a[1][1] > 0.0 && s.b[1][1] > 0.0 && s.b[0][0] > 0.0);
     }
 }

@@ -39,7 +39,8 @@
 //! `i` of the last term is the time-harmonic one; `Re{}` is in the
 //! space-complex plane). The logarithms are integrated over each panel in
 //! closed form; the remainder `-2 Re{e^Z(E1 + i pi) + ln Z} + 2 ln nu`, which
-//! is continuous, and the wave term by 4-point Gauss-Legendre quadrature.
+//! is continuous, and the wave term by 4-point Gauss-Legendre quadrature
+//! (2-point beyond two panel lengths from the panel's free-surface image).
 //!
 //! # Irregular frequencies
 //!
@@ -64,6 +65,12 @@ const GAUSS: [(f64, f64); 4] = [
     (0.330_009_478_207_571_87, 0.326_072_577_431_273_07),
     (0.669_990_521_792_428_1, 0.326_072_577_431_273_07),
     (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
+];
+
+/// 2-point Gauss-Legendre nodes on [0, 1] and weights.
+const GAUSS2: [(f64, f64); 2] = [
+    (0.211_324_865_405_187_1, 0.5),
+    (0.788_675_134_594_812_9, 0.5),
 ];
 
 /// The panels of a section's port half.
@@ -244,7 +251,12 @@ fn panel_influence(
             let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
             let mut v = c(v0 + v1);
             let mut g = [c(g0[0] + g1[0]), c(g0[1] + g1[1])];
-            for &(t, w) in &GAUSS {
+            // The remainder is smooth away from the free-surface image of
+            // the panel: 2 points suffice beyond two panel lengths.
+            let mid_img = [0.5 * (a[0] + b[0]), -0.5 * (a[1] + b[1])];
+            let dist = ((p[0] - mid_img[0]).powi(2) + (p[1] - mid_img[1]).powi(2)).sqrt();
+            let rule: &[(f64, f64)] = if dist > 2.0 * l { &GAUSS2 } else { &GAUSS };
+            for &(t, w) in rule {
                 let q = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
                 let (s, ds) = wave_part(p, q, nu);
                 v += s * (w * l);
@@ -271,9 +283,48 @@ pub struct Radiation2d {
     /// `phi_k ~ C_k e^{nu z} e^{-i nu y}` as `y -> +infinity` (zero for the
     /// limits). Energy balance: `b_kk = rho w |C_k|^2`.
     pub far_field: [Complex64; 3],
+    /// Relative mismatch of the sway-roll coupling before symmetrising,
+    /// `[|a24 - a42|, |b24 - b42|] / max`: a discretisation check (the
+    /// values in `a`, `b` are the means).
+    pub coupling_asymmetry: [f64; 2],
     /// Smallest over largest LU pivot modulus, `[symmetric (heave),
     /// antisymmetric (sway, roll)]`: dips near irregular frequencies.
     pub pivot_ratio: [f64; 2],
+}
+
+/// Influence of every half panel and of its mirror at every collocation
+/// point: `(potential, normal derivative)` of the panel and of the mirror.
+struct Influence {
+    n: usize,
+    pot: Vec<Complex64>,
+    pot_m: Vec<Complex64>,
+    dn: Vec<Complex64>,
+    dn_m: Vec<Complex64>,
+}
+
+fn influence(panels: &SectionPanels, fs: FreeSurface) -> Influence {
+    let n = panels.len();
+    let mut inf = Influence {
+        n,
+        pot: vec![Complex64::new(0.0, 0.0); n * n],
+        pot_m: vec![Complex64::new(0.0, 0.0); n * n],
+        dn: vec![Complex64::new(0.0, 0.0); n * n],
+        dn_m: vec![Complex64::new(0.0, 0.0); n * n],
+    };
+    for i in 0..n {
+        let p = panels.mid[i];
+        let nv = panels.normal[i];
+        for j in 0..n {
+            let (a, b) = (panels.nodes[j], panels.nodes[j + 1]);
+            let (v, g) = panel_influence(p, a, b, i == j, fs);
+            let (vm, gm) = panel_influence(p, [-a[0], a[1]], [-b[0], b[1]], false, fs);
+            inf.pot[i * n + j] = v;
+            inf.pot_m[i * n + j] = vm;
+            inf.dn[i * n + j] = g[0] * nv[0] + g[1] * nv[1];
+            inf.dn_m[i * n + j] = gm[0] * nv[0] + gm[1] * nv[1];
+        }
+    }
+    inf
 }
 
 /// Potentials at the midpoints and far-field amplitudes (y -> +infinity,
@@ -283,24 +334,17 @@ type ClassSolution = (Vec<Vec<Complex64>>, Vec<Complex64>, f64);
 
 fn solve_class(
     panels: &SectionPanels,
+    inf: &Influence,
     fs: FreeSurface,
     sign: f64,
     rhs: &[Vec<f64>],
 ) -> Result<ClassSolution> {
-    let n = panels.len();
-    let mut nm = DMatrix::<Complex64>::zeros(n, n);
-    let mut pm = DMatrix::<Complex64>::zeros(n, n);
-    for i in 0..n {
-        let p = panels.mid[i];
-        let nv = panels.normal[i];
-        for j in 0..n {
-            let (a, b) = (panels.nodes[j], panels.nodes[j + 1]);
-            let (v, g) = panel_influence(p, a, b, i == j, fs);
-            let (vm, gm) = panel_influence(p, [-a[0], a[1]], [-b[0], b[1]], false, fs);
-            pm[(i, j)] = v + vm * sign;
-            nm[(i, j)] = (g[0] + gm[0] * sign) * nv[0] + (g[1] + gm[1] * sign) * nv[1];
-        }
-    }
+    let n = inf.n;
+    let nm =
+        DMatrix::<Complex64>::from_fn(n, n, |i, j| inf.dn[i * n + j] + inf.dn_m[i * n + j] * sign);
+    let pm = DMatrix::<Complex64>::from_fn(n, n, |i, j| {
+        inf.pot[i * n + j] + inf.pot_m[i * n + j] * sign
+    });
     let lu = nm.lu();
     let u = lu.u();
     let piv: Vec<f64> = (0..n).map(|k| u[(k, k)].norm()).collect();
@@ -352,8 +396,9 @@ pub fn radiation(
     let n = panels.len();
     let modes: Vec<[f64; 3]> = (0..n).map(|i| panels.modes(i)).collect();
     let col = |k: usize| modes.iter().map(|m| m[k]).collect::<Vec<f64>>();
-    let (sym, far_s, r_sym) = solve_class(panels, fs, 1.0, &[col(1)])?;
-    let (anti, far_a, r_anti) = solve_class(panels, fs, -1.0, &[col(0), col(2)])?;
+    let inf = influence(panels, fs);
+    let (sym, far_s, r_sym) = solve_class(panels, &inf, fs, 1.0, &[col(1)])?;
+    let (anti, far_a, r_anti) = solve_class(panels, &inf, fs, -1.0, &[col(0), col(2)])?;
     let mut phi = vec![[Complex64::new(0.0, 0.0); 3]; n];
     for i in 0..n {
         phi[i] = [anti[0][i], sym[0][i], anti[1][i]];
@@ -374,9 +419,24 @@ pub fn radiation(
             b[j][k] = rho * omega * s.im;
         }
     }
+    // Reciprocity: a24 = a42, b24 = b42 exactly for the continuous problem;
+    // the collocation meets it to discretisation accuracy. Record the
+    // mismatch, then use the mean (so the strip sums keep the exact
+    // symmetries derived for them).
+    let rel = |x: f64, y: f64| {
+        let m = x.abs().max(y.abs());
+        if m > 0.0 { (x - y).abs() / m } else { 0.0 }
+    };
+    let coupling_asymmetry = [rel(a[0][2], a[2][0]), rel(b[0][2], b[2][0])];
+    let (am, bm) = (0.5 * (a[0][2] + a[2][0]), 0.5 * (b[0][2] + b[2][0]));
+    a[0][2] = am;
+    a[2][0] = am;
+    b[0][2] = bm;
+    b[2][0] = bm;
     Ok(Radiation2d {
         a,
         b,
+        coupling_asymmetry,
         phi,
         far_field: [far_a[0], far_s[0], far_a[1]],
         pivot_ratio: [r_sym, r_anti],

@@ -5,3 +5,5 @@
 pub mod expint;
 pub mod frank;
 pub mod hull;
+pub mod sections;
+pub mod stf;

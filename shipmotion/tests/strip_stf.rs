@@ -1,0 +1,200 @@
+//! Strip theory with forward speed: the STF relations between coupled
+//! coefficients as derived (module docs of `strip::stf`), Timman-Newman
+//! symmetry, the zero-speed limit, long-wave limits, and the RAO set.
+
+use approx::assert_relative_eq;
+use shipmotion::rao::{Dof, Fidelity};
+use shipmotion::strip::hull::Hull;
+use shipmotion::strip::sections::GridOptions;
+use shipmotion::strip::stf::{Conditions, RollDampingModel, StripInput, StripModel, strip_raos};
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// A Wigley-type hull, L 100 m, B 10 m, T 6 m: y = B/2 (1 - (2x/L)^2) (1 - (z/T)^2),
+/// 21 stations, 9 points per section.
+fn wigley_csv() -> String {
+    let (l, b, t) = (100.0, 10.0, 6.0);
+    let mut s = String::from("section,x_m,point,y_m,z_m\n");
+    for i in 0..=20 {
+        let x = -l / 2.0 + l * i as f64 / 20.0;
+        let fx = 1.0 - (2.0 * x / l).powi(2);
+        for j in 0..=8 {
+            let z = -t * (1.0 - j as f64 / 8.0);
+            let y = b / 2.0 * fx * (1.0 - (z / t).powi(2));
+            s.push_str(&format!("{i},{x},{j},{y},{z}\n"));
+        }
+    }
+    s
+}
+
+fn input() -> StripInput {
+    let hull = Hull::parse_csv(&wigley_csv(), "<wigley>").unwrap();
+    let hs = hull.hydrostatics(1025.0, 9.81, 1.0, [0.0; 3]);
+    let zg = hs.z_g_for_gm_t(1.0);
+    StripInput {
+        hull,
+        mass_kg: None,
+        cog: [0.0, 0.0, zg],
+        radii_of_gyration: [4.0, 25.0, 25.0],
+        roll_damping: RollDampingModel::FractionOfCritical(0.05),
+        reference_point: [0.0; 3],
+        rho: 1025.0,
+        g: 9.81,
+        grid: GridOptions {
+            panels: 12,
+            ..GridOptions::default()
+        },
+    }
+}
+
+fn model() -> &'static StripModel {
+    static M: OnceLock<StripModel> = OnceLock::new();
+    M.get_or_init(|| StripModel::new(&input(), 4.0).unwrap())
+}
+
+#[test]
+fn stf_speed_terms_as_derived_and_timman_newman() {
+    let m = model();
+    let u = 8.0;
+    for we in [0.4, 0.9, 1.7, -0.6] {
+        let (a0, b0) = m.radiation(we, 0.0);
+        let (a, b) = m.radiation(we, u);
+        let (am, bm) = m.radiation(we, -u);
+        let (a33, b33, a22, b22) = (a0[(2, 2)], b0[(2, 2)], a0[(1, 1)], b0[(1, 1)]);
+        let w2 = we * we;
+        let s = a33.abs() * 100.0;
+        let tol = 1e-12 * s;
+        // Heave-pitch.
+        assert_relative_eq!(a[(2, 4)] - a[(4, 2)], -2.0 * u / w2 * b33, epsilon = tol);
+        assert_relative_eq!(b[(2, 4)] - b[(4, 2)], 2.0 * u * a33, epsilon = tol);
+        assert_relative_eq!(
+            a[(2, 4)] + a[(4, 2)],
+            a0[(2, 4)] + a0[(4, 2)],
+            epsilon = tol
+        );
+        assert_relative_eq!(
+            a[(4, 4)] - a0[(4, 4)],
+            u * u / w2 * a33,
+            epsilon = tol * 100.0
+        );
+        assert_relative_eq!(
+            b[(4, 4)] - b0[(4, 4)],
+            u * u / w2 * b33,
+            epsilon = tol * 100.0
+        );
+        // Sway-yaw, roll-yaw.
+        assert_relative_eq!(a[(1, 5)] - a[(5, 1)], 2.0 * u / w2 * b22, epsilon = tol);
+        assert_relative_eq!(b[(1, 5)] - b[(5, 1)], -2.0 * u * a22, epsilon = tol);
+        assert_relative_eq!(
+            a[(5, 5)] - a0[(5, 5)],
+            u * u / w2 * a22,
+            epsilon = tol * 100.0
+        );
+        // No speed terms in heave, sway, roll.
+        for (j, k) in [(1, 1), (2, 2), (3, 3), (1, 3), (3, 1)] {
+            assert_relative_eq!(a[(j, k)], a0[(j, k)], epsilon = tol);
+            assert_relative_eq!(b[(j, k)], b0[(j, k)], epsilon = tol);
+        }
+        // Timman-Newman: A_jk(U) = A_kj(-U), B_jk(U) = B_kj(-U).
+        for j in 0..6 {
+            for k in 0..6 {
+                assert_relative_eq!(a[(j, k)], am[(k, j)], epsilon = tol * 100.0);
+                assert_relative_eq!(b[(j, k)], bm[(k, j)], epsilon = tol * 100.0);
+            }
+        }
+        // Zero speed: symmetric matrices (reciprocity of the strips).
+        assert_relative_eq!(a0[(2, 4)], a0[(4, 2)], epsilon = tol);
+        assert_relative_eq!(a0[(1, 5)], a0[(5, 1)], epsilon = tol);
+        assert!(a33 > 0.0 && b33 > 0.0 && a22 > 0.0 && b22 > 0.0);
+    }
+}
+
+#[test]
+fn zero_speed_limit_to_round_off() {
+    let m = model();
+    for (w, mu) in [
+        (0.5, PI),
+        (0.8, 3.0 * PI / 4.0),
+        (0.6, PI / 2.0),
+        (1.1, PI / 4.0),
+    ] {
+        let r0 = m.rao(w, mu, 0.0).unwrap();
+        let r1 = m.rao(w, mu, 1e-9).unwrap();
+        let scale = r0.iter().map(|c| c.norm()).fold(0.0, f64::max);
+        for j in 0..6 {
+            assert!(
+                (r0[j] - r1[j]).norm() < 1e-7 * scale,
+                "dof {j} at w {w} mu {mu}: {} vs {}",
+                r0[j],
+                r1[j]
+            );
+        }
+    }
+}
+
+#[test]
+fn long_wave_limits_at_zero_speed() {
+    let m = model();
+    let w = 0.08;
+    let k = w * w / 9.81;
+    let head = m.rao(w, PI, 0.0).unwrap();
+    assert_relative_eq!(head[Dof::Z.index()].re, 1.0, epsilon = 0.01);
+    assert!(head[Dof::Z.index()].im.abs() < 0.01);
+    // Pitch (bow down positive) follows the slope: surface z = e^{ikx} in head
+    // seas, so pitch = -d zeta/dx = -i k.
+    let p = head[Dof::Pitch.index()];
+    assert_relative_eq!(p.im, -k, max_relative = 0.03);
+    assert!(p.re.abs() < 0.03 * k);
+    // Beam seas: roll follows the slope of zeta = e^{-iky}: port rises by
+    // y roll, so roll = -i k.
+    let beam = m.rao(w, PI / 2.0, 0.0).unwrap();
+    let r = beam[Dof::Roll.index()];
+    assert_relative_eq!(r.im, -k, max_relative = 0.05);
+    assert_relative_eq!(beam[Dof::Z.index()].re, 1.0, epsilon = 0.01);
+    // Sway follows the orbital displacement -i (direction of travel +y).
+    assert_relative_eq!(beam[Dof::Y.index()].im, -1.0, epsilon = 0.03);
+}
+
+#[test]
+fn rao_sets_per_speed_with_provenance() {
+    let cond = Conditions {
+        omegas: vec![0.3, 0.5, 0.7, 0.9],
+        headings: vec![PI, PI / 2.0, 0.0],
+        speeds: vec![0.0, 5.0],
+    };
+    let mut inp = input();
+    inp.grid.ratio = 1.05;
+    let (model, sets) = strip_raos(&inp, &cond, "<wigley>").unwrap();
+    assert_eq!(sets.len(), 2);
+    assert_relative_eq!(sets[1].speed, 5.0);
+    let s = &sets[1].raos;
+    assert_eq!(s.fidelity(), Fidelity::StripTheory);
+    assert!(
+        s.provenance().source.contains("5.000 m/s"),
+        "{}",
+        s.provenance().source
+    );
+    assert!(s.provenance().source.contains("5.0% of critical"));
+    // Same as the model's single-condition solve.
+    let v = s.transfer(0.5, PI).unwrap();
+    let e = model.rao(0.5, PI, 5.0).unwrap();
+    for j in 0..6 {
+        assert_relative_eq!(v[j].re, e[j].re, epsilon = 1e-12);
+    }
+    // Head seas: the antisymmetric DOFs vanish; speed changes heave.
+    assert!(v[Dof::Roll.index()].norm() < 1e-9);
+    let v0 = sets[0].raos.transfer(0.7, PI).unwrap();
+    let v5 = s.transfer(0.7, PI).unwrap();
+    assert!((v0[2] - v5[2]).norm() > 0.01);
+    assert!(
+        strip_raos(
+            &inp,
+            &Conditions {
+                speeds: vec![-1.0],
+                ..cond
+            },
+            "x"
+        )
+        .is_err()
+    );
+}
