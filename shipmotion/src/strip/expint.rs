@@ -32,11 +32,13 @@ pub fn exp_e1(z: Complex64) -> Complex64 {
         };
         let mut sum = Complex64::new(0.0, 0.0);
         let mut term = Complex64::new(1.0, 0.0);
+        let mz = -z;
         for n in 1..400 {
-            term *= -z / n as f64;
-            let add = term / n as f64;
+            let nf = n as f64;
+            term = term * mz * (1.0 / nf);
+            let add = term * (1.0 / nf);
             sum += add;
-            if add.norm() <= 1e-17 * sum.norm().max(1e-300) && n as f64 > r {
+            if nf > r && add.norm_sqr() <= 1e-34 * sum.norm_sqr() {
                 break;
             }
         }
@@ -70,6 +72,40 @@ pub fn exp_e1(z: Complex64) -> Complex64 {
         }
     }
     f.inv()
+}
+
+/// Modulus beyond which [`wave_h`] uses the asymptotic series.
+pub const ASYMPTOTIC_FROM: f64 = 20.0;
+
+/// `h(z) = e^z (E1(z) + i pi)` for `Im z >= 0` (the wave term of the 2-D
+/// free-surface Green function, [`super::frank`]).
+///
+/// For `|z| >= 20` the asymptotic series `e^z E1(z) ~ sum (-1)^n n!/z^{n+1}`
+/// truncated at its smallest term (error about `sqrt(2 pi/|z|) e^{-|z|}`,
+/// below 1e-8), plus `i pi e^z`; the Stokes switching of the exponentially
+/// small `e^z` term near the negative real axis, where `|e^z| < 1e-8`, is
+/// below that error. Otherwise [`exp_e1`]`(z) + i pi e^z`.
+pub fn wave_h(z: Complex64) -> Complex64 {
+    let r = z.norm();
+    let ipi_ez = Complex64::new(0.0, std::f64::consts::PI) * z.exp();
+    if r < ASYMPTOTIC_FROM {
+        return exp_e1(z) + ipi_ez;
+    }
+    let inv = z.inv();
+    let mut term = inv;
+    let mut sum = inv;
+    let mut prev = term.norm_sqr();
+    let floor = 1e-34 * sum.norm_sqr();
+    for n in 1..(r as usize) {
+        term *= -(n as f64) * inv;
+        let t = term.norm_sqr();
+        if t > prev || t < floor {
+            break;
+        }
+        sum += term;
+        prev = t;
+    }
+    sum + ipi_ez
 }
 
 #[cfg(test)]
@@ -107,6 +143,23 @@ mod tests {
         let v = e1(Complex64::new(-1.0, 0.0));
         assert_relative_eq!(v.re, -1.895_117_816_355_936_8, max_relative = 1e-13);
         assert_relative_eq!(v.im, -PI, max_relative = 1e-13);
+    }
+
+    #[test]
+    fn wave_h_asymptotic_matches_direct() {
+        // From |z| = 20 on, in the upper half plane.
+        for deg in [0.0_f64, 30.0, 60.0, 90.0, 120.0, 150.0, 170.0, 179.0] {
+            let th = deg.to_radians();
+            for r in [20.0, 25.0, 35.0] {
+                let z = Complex64::from_polar(r, th);
+                let a = wave_h(z);
+                let b = exp_e1(z) + Complex64::new(0.0, PI) * z.exp();
+                assert!(
+                    (a - b).norm() < 2e-7 * b.norm().max(1.0 / r),
+                    "z = {z}: {a} vs {b}"
+                );
+            }
+        }
     }
 
     #[test]

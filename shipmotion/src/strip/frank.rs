@@ -22,8 +22,8 @@
 //! # Method
 //!
 //! The contour (port half, keel to waterline) is cut into straight panels
-//! (every given segment into pieces no longer than the perimeter over the
-//! target count, corners kept); each carries a constant source density,
+//! of equal length between its corners ([`SectionPanels::from_points`]);
+//! each carries a constant source density,
 //! mirrored on the starboard half with the same sign for heave and the
 //! opposite sign for sway/roll. The normal velocity condition is met at the
 //! panel midpoints (Frank's collocation). Green function of a pulsating
@@ -52,7 +52,7 @@
 //! each symmetry class, and [`super::sections`] flags the frequencies where
 //! it dips (see there for what is done then).
 
-use super::expint::exp_e1;
+use super::expint::wave_h;
 use super::hull::HullSection;
 use crate::error::{Error, Result};
 use crate::rao::Complex64;
@@ -66,6 +66,10 @@ const GAUSS: [(f64, f64); 4] = [
     (0.669_990_521_792_428_1, 0.326_072_577_431_273_07),
     (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
 ];
+
+/// Turn of the contour (deg) above which a point is a corner kept as a
+/// panel node.
+pub const CORNER_DEG: f64 = 20.0;
 
 /// 2-point Gauss-Legendre nodes on [0, 1] and weights.
 const GAUSS2: [(f64, f64); 2] = [
@@ -88,8 +92,10 @@ pub struct SectionPanels {
 
 impl SectionPanels {
     /// Panels on a contour `(y, z)` from the keel to the waterline (port
-    /// half, `y >= 0`): every segment cut into pieces no longer than the
-    /// perimeter over `target` (corners kept), zero-length pieces dropped.
+    /// half, `y >= 0`): `target` panels of equal length along the polyline
+    /// between its corners (points where it turns by more than
+    /// [`CORNER_DEG`]), shared out between the stretches in proportion to
+    /// their lengths (at least one each); corners are kept as nodes.
     /// `None` when the contour has no length off the centreline (zero-area
     /// section).
     pub fn from_points(points: &[[f64; 2]], target: usize) -> Option<Self> {
@@ -100,21 +106,75 @@ impl SectionPanels {
         if perimeter <= 1e-9 || breadth <= 1e-9 {
             return None;
         }
-        let dl = perimeter / target.max(2) as f64;
-        let mut nodes = vec![points[0]];
-        for w in points.windows(2) {
-            let l = seg_len(w[0], w[1]);
-            if l <= 1e-9 * perimeter {
-                continue;
+        // Drop zero-length segments.
+        let mut pts: Vec<[f64; 2]> = vec![points[0]];
+        for &p in &points[1..] {
+            if seg_len(*pts.last().expect("non-empty"), p) > 1e-9 * perimeter {
+                pts.push(p);
             }
-            let m = (l / dl - 1e-9).ceil().max(1.0) as usize;
-            for k in 1..=m {
-                let t = k as f64 / m as f64;
-                nodes.push([
-                    w[0][0] + t * (w[1][0] - w[0][0]),
-                    w[0][1] + t * (w[1][1] - w[0][1]),
-                ]);
+        }
+        // Corners split the contour into stretches.
+        let mut breaks = vec![0usize];
+        for k in 1..pts.len() - 1 {
+            let (a, b, c) = (pts[k - 1], pts[k], pts[k + 1]);
+            let t1 = (b[1] - a[1]).atan2(b[0] - a[0]);
+            let t2 = (c[1] - b[1]).atan2(c[0] - b[0]);
+            let mut d = (t2 - t1).abs();
+            if d > PI {
+                d = 2.0 * PI - d;
             }
+            if d > CORNER_DEG.to_radians() {
+                breaks.push(k);
+            }
+        }
+        breaks.push(pts.len() - 1);
+        let lens: Vec<f64> = breaks
+            .windows(2)
+            .map(|w| {
+                pts[w[0]..=w[1]]
+                    .windows(2)
+                    .map(|s| seg_len(s[0], s[1]))
+                    .sum()
+            })
+            .collect();
+        let target = target.max(lens.len()).max(2);
+        let mut counts: Vec<usize> = lens
+            .iter()
+            .map(|l| ((l / perimeter * target as f64).round() as usize).max(1))
+            .collect();
+        while counts.iter().sum::<usize>() > target && counts.iter().any(|&c| c > 1) {
+            let k = (0..counts.len())
+                .filter(|&k| counts[k] > 1)
+                .max_by(|&a, &b| {
+                    (lens[a] / counts[a] as f64)
+                        .total_cmp(&(lens[b] / counts[b] as f64))
+                        .reverse()
+                })
+                .expect("some stretch has more than one panel");
+            counts[k] -= 1;
+        }
+        let mut nodes = vec![pts[0]];
+        for (si, w) in breaks.windows(2).enumerate() {
+            let stretch = &pts[w[0]..=w[1]];
+            let m = counts[si];
+            let dl = lens[si] / m as f64;
+            // Walk along the stretch placing nodes every dl.
+            let mut seg = 0;
+            let mut acc = 0.0; // arc length at the start of segment `seg`
+            for q in 1..m {
+                let s_target = dl * q as f64;
+                while seg + 1 < stretch.len() - 1
+                    && acc + seg_len(stretch[seg], stretch[seg + 1]) < s_target
+                {
+                    acc += seg_len(stretch[seg], stretch[seg + 1]);
+                    seg += 1;
+                }
+                let l = seg_len(stretch[seg], stretch[seg + 1]);
+                let t = ((s_target - acc) / l).clamp(0.0, 1.0);
+                let (a, b) = (stretch[seg], stretch[seg + 1]);
+                nodes.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+            }
+            nodes.push(stretch[stretch.len() - 1]);
         }
         let mut mid = Vec::new();
         let mut normal = Vec::new();
@@ -215,8 +275,9 @@ fn wave_part(p: [f64; 2], q: [f64; 2], nu: f64) -> (Complex64, [Complex64; 2]) {
     let x = p[0] - q[0];
     let y = p[1] + q[1];
     let z = Complex64::new(nu * y, nu * x.abs());
-    let h = exp_e1(z) + Complex64::new(0.0, PI) * z.exp();
-    let s = -2.0 * (h + z.ln()).re + 2.0 * nu.ln();
+    let h = wave_h(z);
+    // Re ln Z = ln |Z|.
+    let s = -2.0 * (h.re + 0.5 * z.norm_sqr().ln()) + 2.0 * nu.ln();
     let ds_dz = -2.0 * nu * h.re;
     let ds_dy = x.signum() * 2.0 * nu * h.im;
     let e = (nu * y).exp();

@@ -45,8 +45,8 @@ pub struct GridOptions {
 impl Default for GridOptions {
     fn default() -> Self {
         Self {
-            panels: 20,
-            ratio: 1.02,
+            panels: 12,
+            ratio: 1.03,
             omega_floor: 0.05,
             irregular_threshold: 0.85,
         }
