@@ -5,5 +5,6 @@
 pub mod expint;
 pub mod frank;
 pub mod hull;
+pub mod ikeda;
 pub mod sections;
 pub mod stf;

@@ -84,6 +84,7 @@
 //! (high encounter frequency) fail there and the values are indicative.
 
 use super::hull::{Hull, Hydrostatics, MassCheck, check_mass};
+use super::ikeda::IkedaHull;
 use super::sections::{GridOptions, HullTables, SectionAt};
 use crate::error::{Error, Result};
 use crate::rao::equations::{MassProperties, ReferenceGeometry, to_motions_at_g};
@@ -100,9 +101,19 @@ pub enum RollDampingModel {
     /// A44(wn)))` at the zero-speed roll natural frequency, the same at every
     /// speed.
     FractionOfCritical(f64),
-    /// A linear coefficient, N m s/rad (e.g. from [`super::ikeda`] at a roll
-    /// amplitude and speed).
+    /// A linear coefficient, N m s/rad, the same at every frequency and
+    /// speed.
     Linear(f64),
+    /// Ikeda's components ([`super::ikeda`]) linearised at the roll
+    /// amplitude `roll_amplitude` (rad), evaluated at each encounter
+    /// frequency and speed (the caller iterates the amplitude per sea
+    /// state).
+    Ikeda {
+        /// Hull data of the formulas.
+        hull: IkedaHull,
+        /// Roll amplitude of the linearisation, rad.
+        roll_amplitude: f64,
+    },
 }
 
 impl RollDampingModel {
@@ -112,6 +123,10 @@ impl RollDampingModel {
             Self::None => "no viscous roll damping".into(),
             Self::FractionOfCritical(z) => format!("roll damping {:.1}% of critical", 100.0 * z),
             Self::Linear(b) => format!("linear roll damping {b:.4e} N m s/rad"),
+            Self::Ikeda { roll_amplitude, .. } => format!(
+                "Ikeda roll damping (friction, lift, bilge keels; eddy not included) linearised at roll amplitude {:.2} deg",
+                roll_amplitude.to_degrees()
+            ),
         }
     }
 }
@@ -252,6 +267,14 @@ impl StripModel {
         model.b44v = match input.roll_damping {
             RollDampingModel::None => 0.0,
             RollDampingModel::Linear(b) => b,
+            RollDampingModel::Ikeda {
+                hull,
+                roll_amplitude,
+            } => {
+                // Checked here so that the per-condition values cannot fail.
+                hull.components(1.0, roll_amplitude, 0.0)?;
+                0.0
+            }
             RollDampingModel::FractionOfCritical(z) => {
                 let wn = model.roll_natural_frequency.ok_or_else(|| {
                     Error::Invalid(format!(
@@ -295,9 +318,18 @@ impl StripModel {
         self.roll_natural_frequency
     }
 
-    /// The linear viscous roll damping added, N m s/rad.
-    pub fn roll_damping_added(&self) -> f64 {
-        self.b44v
+    /// The linear viscous roll damping added at encounter frequency `we`
+    /// (rad/s) and speed `u` (m/s), N m s/rad.
+    pub fn roll_damping_added(&self, we: f64, u: f64) -> f64 {
+        match self.roll_damping {
+            RollDampingModel::Ikeda {
+                hull,
+                roll_amplitude,
+            } => hull
+                .components(we.abs().max(1e-3), roll_amplitude, u.max(0.0))
+                .map_or(0.0, |c| c.total()),
+            _ => self.b44v,
+        }
     }
 
     /// Surge added-mass coefficient `k1` used.
@@ -470,7 +502,7 @@ impl StripModel {
         let (a, b) = self.radiation(we, u);
         let m = self.mass.mass_matrix_about([0.0; 3]);
         let mut bv = Matrix6::zeros();
-        bv[(3, 3)] = self.b44v;
+        bv[(3, 3)] = self.roll_damping_added(we, u);
         let c = self.restoring();
         let z = (m + a).map(|v| Complex64::new(-we * we * v, 0.0))
             + (b + bv).map(|v| Complex64::new(0.0, we * v))
