@@ -79,3 +79,102 @@ fn energy_balance_and_reciprocity() {
         assert!(s.a[1][1] > 0.0 && s.b[1][1] > 0.0 && s.b[0][0] > 0.0);
     }
 }
+
+/// Ursell's (1949) multipole solution for the heaving semicircle, an
+/// independent formulation: a wave source at the centre plus the multipoles
+/// `cos(2m t)/r^2m + nu/(2m-1) cos((2m-1) t)/r^(2m-1)` (t from the downward
+/// vertical, each satisfying `phi_z = nu phi` on the free surface), fitted to
+/// `dphi/dr = n_z = -cos t` on `r = a` by least squares with `m_max`
+/// multipoles. Returns `(a33, b33)` per unit length.
+fn ursell_heave(a: f64, nu: f64, omega: f64, m_max: usize) -> (f64, f64) {
+    use nalgebra::{DMatrix, DVector};
+    use shipmotion::rao::Complex64;
+    use shipmotion::strip::expint::wave_h;
+    let npts = 240;
+    let cols = m_max + 1;
+    let theta = |k: usize| (k as f64 + 0.5) / npts as f64 * (PI / 2.0);
+    // Source at the origin on the free surface (our Green function with
+    // c -> 0: the Rankine parts cancel): value and gradient at (y, z).
+    let source = |y: f64, z: f64| -> (Complex64, Complex64, Complex64) {
+        let zz = Complex64::new(nu * z, nu * y.abs());
+        let h = wave_h(zz);
+        let hp = h - zz.inv();
+        let e = (nu * z).exp();
+        let (sn, cs) = (nu * y).sin_cos();
+        let v = Complex64::new(-2.0 * h.re, 2.0 * PI * e * cs);
+        let dz = Complex64::new(-2.0 * nu * hp.re, 2.0 * PI * nu * e * cs);
+        let dy = Complex64::new(y.signum() * 2.0 * nu * hp.im, -2.0 * PI * nu * e * sn);
+        (v, dy, dz)
+    };
+    let mut am = DMatrix::<Complex64>::zeros(npts, cols);
+    let mut rhs = DVector::<Complex64>::zeros(npts);
+    for k in 0..npts {
+        let t = theta(k);
+        let (y, z) = (a * t.sin(), -a * t.cos());
+        let (_, dy, dz) = source(y, z);
+        am[(k, 0)] = dy * t.sin() + dz * (-t.cos());
+        for m in 1..=m_max {
+            let n2 = (2 * m) as f64;
+            let d =
+                -n2 * (n2 * t).cos() / a.powf(n2 + 1.0) - nu * ((n2 - 1.0) * t).cos() / a.powf(n2);
+            am[(k, m)] = Complex64::new(d, 0.0);
+        }
+        rhs[k] = Complex64::new(-t.cos(), 0.0);
+    }
+    let ah = am.adjoint();
+    let x = (&ah * &am).lu().solve(&(&ah * &rhs)).unwrap();
+    // Residual of the boundary condition: it falls only like 1/m_max (the
+    // waterline corner), while the force converges fast (checked by the
+    // caller with two truncations).
+    let res = (&am * &x - &rhs).norm() / rhs.norm();
+    assert!(res < 0.02, "Ursell fit residual {res}");
+    // a33 = -rho Re int phi n_z ds, b33 = rho w Im ..., both halves.
+    let mut s = Complex64::new(0.0, 0.0);
+    let nq = 2000;
+    for k in 0..nq {
+        let t = (k as f64 + 0.5) / nq as f64 * (PI / 2.0);
+        let (y, z) = (a * t.sin(), -a * t.cos());
+        let (v, _, _) = source(y, z);
+        let mut phi = v * x[0];
+        for m in 1..=m_max {
+            let n2 = (2 * m) as f64;
+            let mp = (n2 * t).cos() / a.powf(n2)
+                + nu / (n2 - 1.0) * ((n2 - 1.0) * t).cos() / a.powf(n2 - 1.0);
+            phi += x[m] * mp;
+        }
+        s += phi * (-t.cos()) * (a * PI / 2.0 / nq as f64);
+    }
+    s *= 2.0;
+    (-RHO * s.re, RHO * omega * s.im)
+}
+
+/// Frank close-fit (64 panels) against Ursell's multipole solution on the
+/// heaving semicircle: added mass and damping within 2% over
+/// `w^2 r / g` = 0.1 .. 1.5 (below the first irregular frequency).
+#[test]
+fn semicircle_heave_against_ursell_multipoles() {
+    let r = 2.0;
+    let p = semicircle(r, 64);
+    let m0 = RHO * PI * r * r / 2.0;
+    for xi in [0.1, 0.25, 0.5, 0.75, 1.0, 1.5] {
+        let w = (xi * G / r).sqrt();
+        let nu = w * w / G;
+        // Non-dimensional on the unit circle (well-scaled multipoles).
+        let (ua1, ub1) = ursell_heave(1.0, nu * r, 1.0, 20);
+        let (ua2, ub2) = ursell_heave(1.0, nu * r, 1.0, 12);
+        assert_relative_eq!(ua1, ua2, max_relative = 1e-3);
+        assert_relative_eq!(ub1, ub2, max_relative = 1e-3);
+        let m1 = RHO * PI / 2.0;
+        let (ua, ub) = (ua1 / m1 * m0, ub1 / m1 * m0 * w);
+        let f = radiation_at(&p, w, G, RHO).unwrap();
+        println!(
+            "xi {xi}: a33/m0 Frank {:.4} Ursell {:.4}; b33/(m0 w) Frank {:.4} Ursell {:.4}",
+            f.a[1][1] / m0,
+            ua / m0,
+            f.b[1][1] / (m0 * w),
+            ub / (m0 * w)
+        );
+        assert_relative_eq!(f.a[1][1], ua, max_relative = 0.02);
+        assert_relative_eq!(f.b[1][1], ub, max_relative = 0.02);
+    }
+}
