@@ -178,3 +178,44 @@ fn semicircle_heave_against_ursell_multipoles() {
         assert_relative_eq!(f.b[1][1], ub, max_relative = 0.02);
     }
 }
+
+/// Lewis forms: the fitted map reproduces beam, draught and area, and the
+/// Lewis multipole heave coefficients match Frank close-fit on the Lewis
+/// contour within 2%.
+#[test]
+fn lewis_forms_match_close_fit_on_lewis_sections() {
+    use shipmotion::strip::lewis::LewisForm;
+    for (b, t, sigma) in [
+        (6.0, 4.8, 0.95),
+        (7.4, 4.98, 0.80),
+        (4.0, 5.0, 0.65),
+        (3.0, 3.0, PI / 4.0),
+    ] {
+        let f = LewisForm::fit(b, t, sigma).unwrap();
+        let pts = f.contour(400);
+        let area: f64 = 2.0
+            * pts
+                .windows(2)
+                .map(|w| 0.5 * (w[0][0] + w[1][0]) * (w[1][1] - w[0][1]))
+                .sum::<f64>();
+        assert_relative_eq!(pts[0][1], -t, max_relative = 1e-9);
+        assert_relative_eq!(pts[400][0], b, max_relative = 1e-9);
+        assert_relative_eq!(area, sigma * 2.0 * b * t, max_relative = 1e-4);
+        let panels = SectionPanels::from_points(&f.contour(96), 64).unwrap();
+        for xi in [0.1, 0.3, 0.6] {
+            // xi = w^2 b / g.
+            let w = (xi * G / b).sqrt();
+            let (la, lb) = f.heave(w, G, RHO, 20).unwrap();
+            let fr = radiation_at(&panels, w, G, RHO).unwrap();
+            println!(
+                "b/T {:.2} sigma {sigma:.2} xi {xi}: a33 Frank {:.0} Lewis {la:.0}; b33 Frank {:.0} Lewis {lb:.0}",
+                b / t,
+                fr.a[1][1],
+                fr.b[1][1]
+            );
+            assert_relative_eq!(fr.a[1][1], la, max_relative = 0.02);
+            assert_relative_eq!(fr.b[1][1], lb, max_relative = 0.02);
+        }
+    }
+    assert!(LewisForm::fit(5.0, 5.0, 1.2).is_err());
+}
