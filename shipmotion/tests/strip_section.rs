@@ -219,3 +219,55 @@ fn lewis_forms_match_close_fit_on_lewis_sections() {
     }
     assert!(LewisForm::fit(5.0, 5.0, 1.2).is_err());
 }
+
+/// Irregular frequencies of a box section (B 14.8 m, T 5 m) are detected
+/// where the interior Dirichlet problem predicts them, `nu = k coth(k T)`
+/// with `k = pi/B` (heave, 1.63 rad/s) and `2 pi/B` (sway/roll,
+/// 2.07 rad/s), and the replaced heave added mass is smooth across.
+#[test]
+fn irregular_frequencies_of_a_box_detected_and_replaced() {
+    use shipmotion::strip::hull::Hull;
+    use shipmotion::strip::sections::{GridOptions, HullTables};
+    let mut text = String::from("section,x_m,point,y_m,z_m\n");
+    for i in 0..3 {
+        for (k, (y, z)) in [(7.4, -5.0), (7.4, 0.0)].iter().enumerate() {
+            text.push_str(&format!("{i},{},{k},{y},{z}\n", 10.0 * i as f64));
+        }
+    }
+    let hull = Hull::parse_csv(&text, "<box>").unwrap();
+    let opts = GridOptions {
+        panels: 24,
+        ratio: 1.01,
+        ..GridOptions::default()
+    };
+    let t = HullTables::build(&hull, 2.3, RHO, G, &opts).unwrap();
+    let s = &t.sections[1];
+    let predicted = |m: f64| {
+        let k = m * PI / 14.8;
+        (G * k / (k * 5.0).tanh()).sqrt()
+    };
+    for (class, m) in [(0usize, 1.0), (1, 2.0)] {
+        let flagged: Vec<f64> = (0..t.omegas.len())
+            .filter(|&k| s.irregular[k][class])
+            .map(|k| t.omegas[k])
+            .collect();
+        let wi = predicted(m);
+        assert!(
+            !flagged.is_empty(),
+            "class {class}: nothing flagged near {wi}"
+        );
+        assert!(
+            flagged.iter().all(|w| (w - wi).abs() < 0.08),
+            "class {class}: {flagged:?} vs {wi}"
+        );
+    }
+    // Smooth heave added mass across the replaced band (second differences
+    // small against the value).
+    let a: Vec<f64> = s.values.iter().map(|v| v.a[1][1]).collect();
+    for k in 1..a.len() - 1 {
+        if (t.omegas[k] - predicted(1.0)).abs() < 0.1 {
+            let d2 = (a[k + 1] - 2.0 * a[k] + a[k - 1]).abs();
+            assert!(d2 < 0.01 * a[k], "omega {}: {d2}", t.omegas[k]);
+        }
+    }
+}

@@ -198,3 +198,38 @@ fn rao_sets_per_speed_with_provenance() {
         .is_err()
     );
 }
+
+/// Following seas where the waves keep pace with the ship: `we = 0` exactly
+/// is refused with an explanation; just either side the RAOs are finite and
+/// heave, roll and pitch (which have restoring) continuous through it.
+#[test]
+fn following_seas_through_zero_encounter_frequency() {
+    let m = model();
+    let u = 5.0;
+    let w0 = 9.81 / u; // we = w - w^2 U / g = 0 at mu = 0
+    let e = m.rao(w0, 0.0, u).unwrap_err().to_string();
+    assert!(
+        e.contains("encounter frequency 0") && e.contains("keep pace"),
+        "{e}"
+    );
+    for dw in [-1e-3, 1e-3] {
+        let w = w0 + dw;
+        for mu in [0.0, 0.3] {
+            let r = m.rao(w, mu, u).unwrap();
+            assert!(
+                r.iter().all(|c| c.re.is_finite() && c.im.is_finite()),
+                "w {w} mu {mu}: {r:?}"
+            );
+        }
+    }
+    let a = m.rao(w0 - 1e-4, 0.0, u).unwrap();
+    let b = m.rao(w0 + 1e-4, 0.0, u).unwrap();
+    for j in [2, 3, 4] {
+        assert!(
+            (a[j] - b[j]).norm() < 0.05 * a[j].norm().max(1e-3),
+            "dof {j}: {} vs {}",
+            a[j],
+            b[j]
+        );
+    }
+}

@@ -12,8 +12,8 @@
 //!
 //! At a grid frequency where a symmetry class's LU pivot ratio falls below
 //! [`GridOptions::irregular_threshold`] times that class's median over the
-//! grid (the collocation matrix nearly singular: an irregular frequency of
-//! the source method), that class's values at the point and at its two
+//! neighbouring grid points ([`IRREGULAR_WINDOW`] each side; the collocation
+//! matrix nearly singular: an irregular frequency of the source method), that class's values at the point and at its two
 //! neighbours are discarded and replaced by linear interpolation between
 //! the nearest retained grid points (the coefficients are smooth there; the
 //! failure is of the method, not of the physics). The replaced points are
@@ -25,6 +25,10 @@ use super::hull::Hull;
 use crate::error::{Error, Result};
 use crate::rao::Complex64;
 use rayon::prelude::*;
+
+/// Half-width (grid points) of the window whose median pivot ratio a grid
+/// point is compared with.
+pub const IRREGULAR_WINDOW: usize = 8;
 
 /// How the frequency grid and the panels are chosen.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,7 +42,7 @@ pub struct GridOptions {
     /// frequency goes to zero).
     pub omega_floor: f64,
     /// Pivot-ratio dip that flags an irregular frequency (fraction of the
-    /// class's median over the grid).
+    /// class's median over the neighbouring grid points).
     pub irregular_threshold: f64,
 }
 
@@ -167,12 +171,16 @@ impl HullTables {
             let mut irregular = vec![[false; 2]; n];
             if n > 0 {
                 for class in 0..2 {
-                    let mut r: Vec<f64> = values.iter().map(|v| v.pivot_ratio[class]).collect();
-                    let ratios = r.clone();
-                    r.sort_by(f64::total_cmp);
-                    let median = r[n / 2];
+                    let ratios: Vec<f64> = values.iter().map(|v| v.pivot_ratio[class]).collect();
                     let mut bad = vec![false; n];
                     for k in 0..n {
+                        // Median over a window of neighbouring grid points: a
+                        // dip is local, the ratio's slow trend is not.
+                        let lo = k.saturating_sub(IRREGULAR_WINDOW);
+                        let hi = (k + IRREGULAR_WINDOW + 1).min(n);
+                        let mut w: Vec<f64> = ratios[lo..hi].to_vec();
+                        w.sort_by(f64::total_cmp);
+                        let median = w[w.len() / 2];
                         if ratios[k] < options.irregular_threshold * median {
                             for m in k.saturating_sub(1)..=(k + 1).min(n - 1) {
                                 bad[m] = true;

@@ -80,8 +80,11 @@
 //! held at the grid floor below it ([`super::sections::GridOptions`]). As
 //! `we -> 0` (following seas where the waves keep pace with the ship) the
 //! response tends to the quasi-static `C xi = F` plus the finite speed
-//! terms `U B0`, `U A0 we`: no singularity, but strip theory's premises
-//! (high encounter frequency) fail there and the values are indicative.
+//! terms `U B0`, `U A0 we` for heave, pitch and roll; surge, sway and yaw,
+//! which have no restoring, grow like `1/we^2` (their accelerations stay
+//! finite), and `we = 0` exactly is refused with an error. Strip theory's
+//! premise (high encounter frequency) fails there and the values are
+//! indicative.
 
 use super::hull::{Hull, Hydrostatics, MassCheck, check_mass};
 use super::ikeda::IkedaHull;
@@ -499,6 +502,12 @@ impl StripModel {
     pub fn motions_at_o(&self, omega: f64, mu: f64, u: f64) -> Result<[Complex64; 6]> {
         let k = omega * omega / self.g;
         let we = omega - k * u * mu.cos();
+        if we.abs() < 1e-9 * omega {
+            return Err(Error::Invalid(format!(
+                "strip theory: encounter frequency 0 at w = {omega} rad/s, heading {:.1} deg, U = {u} m/s (following waves keep pace with the ship; surge, sway and yaw have no restoring and are unbounded there): leave this frequency out",
+                mu.to_degrees()
+            )));
+        }
         let (a, b) = self.radiation(we, u);
         let m = self.mass.mass_matrix_about([0.0; 3]);
         let mut bv = Matrix6::zeros();
