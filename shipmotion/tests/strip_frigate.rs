@@ -109,6 +109,10 @@ fn frigate_sections_csv_matches_generator() {
 }
 
 fn frigate_model() -> StripModel {
+    frigate_model_to(2.05)
+}
+
+fn frigate_model_to(omega_e_max: f64) -> StripModel {
     let hull = Hull::read_csv(csv_path()).unwrap();
     let fd = frigate_data();
     let cog = [-fd.lcg_aft_of_midship, 0.0, fd.kg - T];
@@ -123,7 +127,7 @@ fn frigate_model() -> StripModel {
         g: 9.81,
         grid: GridOptions::default(),
     };
-    StripModel::new(&input, 2.05).unwrap()
+    StripModel::new(&input, omega_e_max).unwrap()
 }
 
 /// One compared curve: (name, heading index, DOF, scale for printing).
@@ -213,5 +217,44 @@ fn frigate_zero_speed_against_capytaine() {
         );
         assert!(peak_err.abs() < 0.10, "{} peak", CURVES[ci].0);
         assert!(below < 0.05, "{} below the peak", CURVES[ci].0);
+    }
+}
+
+/// Speed effect on the frigate in head seas (printed for
+/// docs/strip-theory.md): the pitch peak grows with speed (the encounter
+/// frequency of the waves that excite pitch most approaches the pitch
+/// natural frequency), and so does heave near the peak.
+#[test]
+fn frigate_head_seas_speed_effect() {
+    let model = frigate_model_to(6.0);
+    let omegas: Vec<f64> = (0..=80).map(|i| 0.2 + 0.01 * i as f64).collect();
+    let kn = 0.514_444;
+    let mut peaks = Vec::new();
+    for v in [0.0, 12.0, 18.0, 24.0] {
+        let u = v * kn;
+        let mut pp = (0.0, 0.0);
+        for &w in &omegas {
+            let r = model.rao(w, PI, u).unwrap();
+            let p = r[Dof::Pitch.index()].norm().to_degrees();
+            if p > pp.1 {
+                pp = (w, p);
+            }
+        }
+        let h: Vec<f64> = [0.5, 0.6, 0.7]
+            .iter()
+            .map(|&w| model.rao(w, PI, u).unwrap()[Dof::Z.index()].norm())
+            .collect();
+        println!(
+            "| {v:.0} | {:.3} | {:.2} | {:.3} | {:.3} | {:.3} |",
+            pp.1, pp.0, h[0], h[1], h[2]
+        );
+        peaks.push((pp.1, h[1]));
+    }
+    for k in 1..peaks.len() {
+        assert!(peaks[k].0 > peaks[k - 1].0, "pitch peak grows with speed");
+        assert!(
+            peaks[k].1 > peaks[k - 1].1,
+            "heave at 0.6 rad/s grows with speed"
+        );
     }
 }
