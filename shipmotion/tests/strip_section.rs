@@ -261,6 +261,12 @@ fn irregular_frequencies_of_a_box_detected_and_replaced() {
             "class {class}: {flagged:?} vs {wi}"
         );
     }
+    // The inspection CSV: one row per section and grid frequency.
+    let labels: Vec<String> = hull.sections().iter().map(|s| s.label.clone()).collect();
+    let csv = t.format_csv(&labels);
+    assert_eq!(csv.lines().count(), 1 + 3 * t.omegas.len());
+    assert!(csv.lines().nth(1).unwrap().starts_with("0,0,"));
+    assert!(csv.lines().any(|l| l.ends_with(",1,0")));
     // Smooth heave added mass across the replaced band (second differences
     // small against the value).
     let a: Vec<f64> = s.values.iter().map(|v| v.a[1][1]).collect();

@@ -263,6 +263,40 @@ impl HullTables {
         })
     }
 
+    /// The 2-D coefficients of every section at every grid frequency as CSV
+    /// (for inspection): `section,x_m,omega_rad_s,a22,a24,a44,a33,b22,b24,
+    /// b44,b33,irregular_heave,irregular_sway_roll`, SI per unit length
+    /// (kg/m, kg m/m, kg m^2/m; N s/m^2, N s/m, N m s/m), section labels
+    /// from `labels` (one per section; zero-area sections omitted).
+    pub fn format_csv(&self, labels: &[String]) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::from(
+            "section,x_m,omega_rad_s,a22,a24,a44,a33,b22,b24,b44,b33,irregular_heave,irregular_sway_roll\n",
+        );
+        for (i, sec) in self.sections.iter().enumerate() {
+            let label = labels.get(i).map_or("", String::as_str);
+            for (k, v) in sec.values.iter().enumerate() {
+                let _ = writeln!(
+                    s,
+                    "{label},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{}",
+                    sec.x,
+                    self.omegas[k],
+                    v.a[0][0],
+                    v.a[0][2],
+                    v.a[2][2],
+                    v.a[1][1],
+                    v.b[0][0],
+                    v.b[0][2],
+                    v.b[2][2],
+                    v.b[1][1],
+                    u8::from(sec.irregular[k][0]),
+                    u8::from(sec.irregular[k][1])
+                );
+            }
+        }
+        s
+    }
+
     /// Number of (section, grid frequency) points replaced as irregular,
     /// `[symmetric, antisymmetric]`.
     pub fn irregular_count(&self) -> [usize; 2] {
