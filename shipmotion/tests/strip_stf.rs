@@ -233,3 +233,68 @@ fn following_seas_through_zero_encounter_frequency() {
         );
     }
 }
+
+/// Haskind check of the exciting forces (Froude-Krylov + STF diffraction):
+/// on a prismatic hull in beam seas at zero speed every strip is a 2-D
+/// body in a regular wave, and by Green's theorem carried to the far field
+/// the force per unit length and unit wave amplitude has modulus
+/// `rho g |C_j|`, with `C_j` the far-field amplitude of the mode's radiation
+/// potential per unit velocity (independent of the diffraction formula).
+/// 48 panels per half-section.
+#[test]
+fn beam_sea_exciting_forces_satisfy_haskind() {
+    const NP: usize = 48;
+    use shipmotion::strip::frank::{SectionPanels, radiation_at};
+    let (l, b, t) = (60.0, 10.0, 4.0);
+    let mut text = String::from("section,x_m,point,y_m,z_m\n");
+    let half: Vec<(f64, f64)> = vec![(0.0, -t), (3.5, -t), (4.6, -3.4), (5.0, -2.0), (5.0, 0.0)];
+    for i in 0..=6 {
+        let x = -l / 2.0 + l * i as f64 / 6.0;
+        for (k, (y, z)) in half.iter().enumerate() {
+            text.push_str(&format!("{i},{x},{k},{y},{z}\n"));
+        }
+    }
+    let hull = Hull::parse_csv(&text, "<prism>").unwrap();
+    let hs = hull.hydrostatics(1025.0, 9.81, 1.0, [0.0; 3]);
+    let input = StripInput {
+        hull: hull.clone(),
+        mass_kg: None,
+        cog: [0.0, 0.0, hs.z_g_for_gm_t(1.0)],
+        radii_of_gyration: [3.5, 15.0, 15.0],
+        roll_damping: RollDampingModel::None,
+        reference_point: [0.0; 3],
+        rho: 1025.0,
+        g: 9.81,
+        grid: GridOptions {
+            panels: NP,
+            ratio: 1.01,
+            ..GridOptions::default()
+        },
+    };
+    let m = StripModel::new(&input, 2.0).unwrap();
+    let panels = SectionPanels::from_section(&hull.sections()[3], NP).unwrap();
+    let _ = b;
+    // At grid frequencies (no interpolation error in the tables).
+    for &w in m
+        .tables()
+        .omegas
+        .iter()
+        .filter(|&&w| (0.4..1.3).contains(&w))
+        .step_by(15)
+    {
+        let f = m.exciting(w, PI / 2.0, 0.0);
+        let r = radiation_at(&panels, w, 9.81, 1025.0).unwrap();
+        for (dof, mode) in [(1usize, 0usize), (2, 1), (3, 2)] {
+            let per_length = f[dof].norm() / l;
+            let haskind = 1025.0 * 9.81 * r.far_field[mode].norm();
+            // Both sides converge together with the panels (16 panels:
+            // 1%, 48: 0.3%); the roll moment about the waterline is small in
+            // long waves, a difference of large terms: 5%.
+            let tol = if dof == 3 { 0.05 } else { 0.005 };
+            assert_relative_eq!(per_length, haskind, max_relative = tol);
+        }
+        // Head and following seas: no sway or roll force.
+        let fh = m.exciting(w, PI, 0.0);
+        assert!(fh[1].norm() < 1e-9 * fh[2].norm() && fh[3].norm() < 1e-9 * fh[2].norm());
+    }
+}
