@@ -26,6 +26,7 @@ fn input() -> StripInput {
         rho: 1025.0,
         g: 9.81,
         grid: GridOptions::default(),
+        transom_terms: false,
     }
 }
 

@@ -126,6 +126,7 @@ fn frigate_model_to(omega_e_max: f64) -> StripModel {
         rho: 1025.0,
         g: 9.81,
         grid: GridOptions::default(),
+        transom_terms: false,
     };
     StripModel::new(&input, omega_e_max).unwrap()
 }

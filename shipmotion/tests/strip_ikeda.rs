@@ -133,6 +133,7 @@ fn ikeda_in_the_equations_damps_roll_more_with_speed() {
             ratio: 1.05,
             ..GridOptions::default()
         },
+        transom_terms: false,
     };
     let m = StripModel::new(&input, 2.5).unwrap();
     let wn = m.roll_natural_frequency().unwrap();

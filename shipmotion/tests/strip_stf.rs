@@ -44,6 +44,7 @@ fn input() -> StripInput {
             panels: 12,
             ..GridOptions::default()
         },
+        transom_terms: false,
     }
 }
 
@@ -270,6 +271,7 @@ fn beam_sea_exciting_forces_satisfy_haskind() {
             ratio: 1.01,
             ..GridOptions::default()
         },
+        transom_terms: false,
     };
     let m = StripModel::new(&input, 2.0).unwrap();
     let panels = SectionPanels::from_section(&hull.sections()[3], NP).unwrap();
@@ -297,4 +299,78 @@ fn beam_sea_exciting_forces_satisfy_haskind() {
         let fh = m.exciting(w, PI, 0.0);
         assert!(fh[1].norm() < 1e-9 * fh[2].norm() && fh[3].norm() < 1e-9 * fh[2].norm());
     }
+}
+
+/// STF transom terms as derived: with a stern section of nonzero area,
+/// `dA33 = -U/we^2 b33_a`, `dB33 = U a33_a`,
+/// `dA35 = U/we^2 x_a b33_a - U^2/we^2 a33_a`, `dB35 = -U x_a a33_a - U^2/we^2 b33_a`
+/// (sectional values at the stern station `x_a`); nothing at zero speed.
+#[test]
+fn transom_terms_as_derived() {
+    let mut text = String::from("section,x_m,point,y_m,z_m\n");
+    for i in 0..=10 {
+        let x = -40.0 + 8.0 * i as f64;
+        let f = 1.0 - ((x + 40.0) / 80.0).powi(2) * 0.9; // full transom aft, fine bow
+        for (k, (y, z)) in [
+            (0.0, -4.0),
+            (4.0 * f, -4.0),
+            (5.0 * f, -2.0),
+            (5.0 * f, 0.0),
+        ]
+        .iter()
+        .enumerate()
+        {
+            text.push_str(&format!("{i},{x},{k},{y},{z}\n"));
+        }
+    }
+    let hull = Hull::parse_csv(&text, "<transom>").unwrap();
+    let hs = hull.hydrostatics(1025.0, 9.81, 1.0, [0.0; 3]);
+    let mut inp = StripInput {
+        hull,
+        mass_kg: None,
+        cog: [0.0, 0.0, hs.z_g_for_gm_t(1.0)],
+        radii_of_gyration: [3.5, 20.0, 20.0],
+        roll_damping: RollDampingModel::None,
+        reference_point: [0.0; 3],
+        rho: 1025.0,
+        g: 9.81,
+        grid: GridOptions {
+            panels: 10,
+            ratio: 1.05,
+            ..GridOptions::default()
+        },
+        transom_terms: false,
+    };
+    let off = StripModel::new(&inp, 3.0).unwrap();
+    inp.transom_terms = true;
+    let on = StripModel::new(&inp, 3.0).unwrap();
+    let sa = off.tables().at(0, 1.1).unwrap();
+    let (a33, b33, xa) = (sa.a[1][1], sa.b[1][1], -40.0);
+    let (u, we) = (6.0, 1.1);
+    let (a0, b0) = off.radiation(we, u);
+    let (a1, b1) = on.radiation(we, u);
+    let w2 = we * we;
+    let tol = 1e-9 * a0[(2, 2)].abs();
+    assert_relative_eq!(a1[(2, 2)] - a0[(2, 2)], -u / w2 * b33, epsilon = tol);
+    assert_relative_eq!(b1[(2, 2)] - b0[(2, 2)], u * a33, epsilon = tol);
+    assert_relative_eq!(
+        a1[(2, 4)] - a0[(2, 4)],
+        u / w2 * xa * b33 - u * u / w2 * a33,
+        epsilon = tol * 100.0
+    );
+    assert_relative_eq!(
+        b1[(2, 4)] - b0[(2, 4)],
+        -u * xa * a33 - u * u / w2 * b33,
+        epsilon = tol * 100.0
+    );
+    let (z0, _) = off.radiation(we, 0.0);
+    let (z1, _) = on.radiation(we, 0.0);
+    assert_relative_eq!(z0[(2, 4)], z1[(2, 4)], epsilon = tol);
+    let e0 = off.exciting(0.7, PI, 0.0);
+    let e1 = on.exciting(0.7, PI, 0.0);
+    assert!((e0[2] - e1[2]).norm() < 1e-9 * e0[2].norm());
+    let e1u = on.exciting(0.7, PI, u);
+    let e0u = off.exciting(0.7, PI, u);
+    assert!((e1u[2] - e0u[2]).norm() > 1e-6 * e0u[2].norm());
+    assert!(on.rao(0.7, PI, u).unwrap().iter().all(|c| c.re.is_finite()));
 }

@@ -27,6 +27,7 @@
 //!     rho: 1025.0,
 //!     g: 9.81,
 //!     grid: GridOptions::default(),
+//!     transom_terms: false,
 //! };
 //! let conditions = Conditions {
 //!     omegas: (0..73).map(|i| 0.2 + 0.025 * i as f64).collect(),

@@ -20,8 +20,8 @@
 //! displacement at `we` ([`super::frank`]), body boundary conditions
 //! `phi_5 = (-x - i U/we) phi_3`, `phi_6 = (x + i U/we) phi_2` (the
 //! `(i we - U d/dx)` of the displacements `-x xi5` and `x xi6`), and the
-//! `U d/dx` part of the pressure integrated by parts (end terms dropped: no
-//! transom terms), the global coefficients are (`A0`, `B0` = integrals of
+//! `U d/dx` part of the pressure integrated by parts (end terms dropped
+//! unless [`StripInput::transom_terms`]; below), the global coefficients are (`A0`, `B0` = integrals of
 //! `a`, `b` over the length):
 //!
 //! ```text
@@ -39,6 +39,14 @@
 //!
 //! which are STF's table (pitch bow down, `exp(+i w t)`), and satisfy the
 //! Timman-Newman relations `A_jk(U) = A_kj(-U)`, `B_jk(U) = B_kj(-U)`.
+//!
+//! Transom terms (optional): the end term at the stern station `x_a` is
+//! `E_jk = U w_j(x_a) v_k(x_a) t_jk(x_a) / (i we)`, with `w_j` the normal
+//! weight (1 for sway, heave, roll; `-x` pitch; `x` yaw) and `v_k` the
+//! body-condition factor (1; `-x - iU/we` pitch; `x + iU/we` yaw); e.g.
+//! `A33 += -U/we^2 b33_a`, `B33 += U a33_a`,
+//! `A35 += U/we^2 x_a b33_a - U^2/we^2 a33_a`. The diffraction force gets
+//! `U w_j h_j(x_a) / (i we)`.
 //!
 //! # Exciting forces
 //!
@@ -156,6 +164,10 @@ pub struct StripInput {
     pub g: f64,
     /// Grid and panels of the 2-D problems.
     pub grid: GridOptions,
+    /// Add STF's transom terms (the end terms of the integration by parts
+    /// at a stern section of nonzero area; module docs). Off: the stern is
+    /// treated as pointed.
+    pub transom_terms: bool,
 }
 
 /// The conditions to solve for.
@@ -193,6 +205,7 @@ pub struct StripModel {
     roll_natural_frequency: Option<f64>,
     roll_damping: RollDampingModel,
     reference_point: [f64; 3],
+    transom_terms: bool,
 }
 
 /// Longitudinal added-mass coefficient of a prolate spheroid of length
@@ -207,6 +220,49 @@ pub fn spheroid_k1(length: f64, volume: f64) -> f64 {
     let e = (1.0 - (b / a).powi(2)).sqrt();
     let a0 = 2.0 * (1.0 - e * e) / e.powi(3) * (e.atanh() - e);
     a0 / (2.0 - a0)
+}
+
+/// Mode `j` of the 6 in the slender-body split: (sectional class index,
+/// normal weight `w_j(x)`, body-condition factor `v_j(x)`): heave `(1, 1,
+/// 1)`, pitch `(1, -x, -x - iU/we)`, sway `(0, 1, 1)`, roll `(2, 1, 1)`,
+/// yaw `(0, x, x + iU/we)`; `None` for surge.
+fn slender_mode(j: usize, x: f64, we: f64, u: f64) -> Option<(usize, f64, Complex64)> {
+    let one = Complex64::new(1.0, 0.0);
+    match j {
+        1 => Some((0, 1.0, one)),
+        2 => Some((1, 1.0, one)),
+        3 => Some((2, 1.0, one)),
+        4 => Some((1, -x, Complex64::new(-x, -u / we))),
+        5 => Some((0, x, Complex64::new(x, u / we))),
+        _ => None,
+    }
+}
+
+/// STF's transom terms of the radiation coefficients: the end term at the
+/// stern station `x_a` of the `U d/dx` integration by parts,
+/// `E_jk = U w_j(x_a) v_k(x_a) t_jk(x_a) / (i we)` with `t = we^2 a - i we b`
+/// the sectional impedance there, as `(dA, dB)` with `E = we^2 dA - i we dB`.
+/// For heave this is `dA33 = -U/we^2 b33_a`, `dB33 = U a33_a`.
+fn transom_radiation(s: &SectionAt, x_a: f64, we: f64, u: f64) -> (Matrix6<f64>, Matrix6<f64>) {
+    let mut da = Matrix6::zeros();
+    let mut db = Matrix6::zeros();
+    for j in 1..6 {
+        for k in 1..6 {
+            let (Some((sj, wj, _)), Some((sk, _, vk))) =
+                (slender_mode(j, x_a, we, u), slender_mode(k, x_a, we, u))
+            else {
+                continue;
+            };
+            if (sj == 1) != (sk == 1) {
+                continue;
+            }
+            let t = Complex64::new(we * we * s.a[sj][sk], -we * s.b[sj][sk]);
+            let e = vk * t * (u * wj) / Complex64::new(0.0, we);
+            da[(j, k)] = e.re / (we * we);
+            db[(j, k)] = -e.im / we;
+        }
+    }
+    (da, db)
 }
 
 /// Trapezoidal weights of the stations.
@@ -256,6 +312,7 @@ impl StripModel {
             roll_natural_frequency: None,
             roll_damping: input.roll_damping,
             reference_point: input.reference_point,
+            transom_terms: input.transom_terms,
         };
         let m44 = model.mass.mass_matrix_about([0.0; 3])[(3, 3)];
         let c44 = hydrostatics.c44;
@@ -414,6 +471,14 @@ impl StripModel {
         b[(3, 5)] = ib[1][rl][sw] - u * ia[0][rl][sw];
         a[(5, 3)] = ia[1][sw][rl] - u / w2 * ib[0][sw][rl];
         b[(5, 3)] = ib[1][sw][rl] + u * ia[0][sw][rl];
+        if self.transom_terms
+            && u != 0.0
+            && let Some(s) = self.tables.at(0, we)
+        {
+            let (da, db) = transom_radiation(&s, xs[0], we, u);
+            a += da;
+            b += db;
+        }
         (a, b)
     }
 
@@ -485,6 +550,15 @@ impl StripModel {
                 .iter()
                 .map(|v| rho * g * k * ph * v * (Complex64::new(x * we, -u) / omega))
                 .collect();
+            if self.transom_terms && is == 0 && u != 0.0 {
+                // End term of the diffraction pressure's U d/dx at the
+                // stern: U w_j h_s(x_a) / (i we) = U w_j rho g k e J_s / (i w).
+                for j in 1..6 {
+                    if let Some((sj, wj, _)) = slender_mode(j, x, we, u) {
+                        f[j] += rho * g * k * ph * dj[sj] * (u * wj) / Complex64::new(0.0, omega);
+                    }
+                }
+            }
             let w = wt[is];
             f[1] += (fkf[0] + hd[0]) * w;
             f[2] += (fkf[1] + hd[1]) * w;
