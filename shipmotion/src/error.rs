@@ -193,6 +193,7 @@ fn human_size(bytes: u64) -> String {
         unit += 1;
     }
     format!("{v:.2} {}", UNITS[unit])
+}
 
 /// `", point P"` or nothing, for [`Error::HullOffsets`].
 fn point_label(point: &Option<String>) -> String {
