@@ -181,10 +181,7 @@ fn bench_spectral_parts(c: &mut Criterion) {
     let conds = conditions(&study, None);
     let p2 = pool(2);
     let g_batch = {
-        let items = vec![(
-            study.persons[0].spec.model.block().clone(),
-            study.stations[0].frame,
-        )];
+        let items = vec![(study.persons[0].spec.model.block(), study.stations[0].frame)];
         GrahamBatch::new(&items).expect("batch").gravity()
     };
     let mut g = c.benchmark_group("sweep_spectral_parts");
@@ -233,7 +230,7 @@ fn all_reaction_moments(study: &Study) -> Vec<criteria::rate::ReactionMoments> {
     let items: Vec<_> = study
         .stations
         .iter()
-        .map(|s| (study.persons[0].spec.model.block().clone(), s.frame))
+        .map(|s| (study.persons[0].spec.model.block(), s.frame))
         .collect();
     let batch = GrahamBatch::new(&items).expect("batch");
     let lin: Vec<_> = (0..batch.len())
@@ -351,7 +348,7 @@ fn bench_time_parts(c: &mut Criterion) {
     let items: Vec<_> = study
         .stations
         .iter()
-        .map(|s| (study.persons[0].spec.model.block().clone(), s.frame))
+        .map(|s| (study.persons[0].spec.model.block(), s.frame))
         .collect();
     let batch = GrahamBatch::new(&items).expect("batch");
     let tcases: Vec<_> = cases
@@ -360,6 +357,7 @@ fn bench_time_parts(c: &mut Criterion) {
             batch_index: k.station,
             footprint: study.footprints[k.footprint].polygon.as_ref(),
             thresholds: study.persons[k.person].spec.thresholds,
+            external: None,
         })
         .collect();
     let synth = Synthesizer::new(study.record_s, study.dt).expect("synth");

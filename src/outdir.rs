@@ -23,8 +23,7 @@
 //!   (it holds only this toolkit's files) and reported as a notice.
 
 use crate::error::{Error, Result};
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The manifest of an output folder: the files (relative paths) the
@@ -45,7 +44,8 @@ fn io(path: &Path, source: std::io::Error) -> Error {
 pub struct OutputDir {
     target: PathBuf,
     staging: PathBuf,
-    created_target: bool,
+    /// The folders this run created (the target and missing parents), deepest first.
+    created: Vec<PathBuf>,
     committed: bool,
     /// What the user should be told (stale folders of killed runs removed).
     pub notices: Vec<String>,
@@ -115,7 +115,14 @@ impl OutputDir {
                 "output path exists and is not a folder: expected a folder (or a new name)",
             ));
         }
-        let created_target = !target.exists();
+        let mut created = Vec::new();
+        let mut p = target.to_path_buf();
+        while !p.as_os_str().is_empty() && !p.exists() {
+            created.push(p.clone());
+            if !p.pop() {
+                break;
+            }
+        }
         std::fs::create_dir_all(target).map_err(|e| io(target, e))?;
         let mut notices = Vec::new();
         let lock = target.join(LOCK);
@@ -123,7 +130,7 @@ impl OutputDir {
         let mut dir = Self {
             target: target.to_owned(),
             staging: target.join(format!("{STAGING_PREFIX}{}", std::process::id())),
-            created_target,
+            created,
             committed: false,
             notices,
         };
@@ -187,7 +194,8 @@ impl OutputDir {
     pub fn commit(mut self, writer: &str) -> Result<PathBuf> {
         let new = list_files(&self.staging)?;
         let old = read_manifest(&self.target)?.unwrap_or_default();
-        let old_set: std::collections::BTreeSet<&str> = old.files.iter().map(String::as_str).collect();
+        let old_set: std::collections::BTreeSet<&str> =
+            old.files.iter().map(String::as_str).collect();
         // Refuse to overwrite what the earlier run did not write.
         for f in &new {
             let p = self.target.join(f);
@@ -252,9 +260,12 @@ impl Drop for OutputDir {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.staging);
             let _ = std::fs::remove_file(self.target.join(LOCK));
-            if self.created_target {
-                // Only when empty again: never a folder holding anything.
-                let _ = std::fs::remove_dir(&self.target);
+            // The folders this run made, only when empty again (never a
+            // folder holding anything).
+            for p in &self.created {
+                if std::fs::remove_dir(p).is_err() {
+                    break;
+                }
             }
         }
     }
@@ -305,75 +316,22 @@ fn take_lock(lock: &Path, notices: &mut Vec<String>) -> Result<()> {
     ))
 }
 
-/// A CSV file written row by row with a fixed header; every value must be
-/// finite (a NaN or infinity is an error naming the column and time).
-pub struct CsvStream {
-    path: PathBuf,
-    out: BufWriter<File>,
-    columns: Vec<String>,
-    line: String,
-}
-
-impl CsvStream {
-    /// Create the file and write its header.
-    pub fn create(path: &Path, columns: Vec<String>) -> Result<Self> {
-        let f = File::create(path).map_err(|e| io(path, e))?;
-        let mut out = BufWriter::with_capacity(1 << 16, f);
-        writeln!(out, "{}", columns.join(",")).map_err(|e| io(path, e))?;
-        Ok(Self {
-            path: path.to_owned(),
-            out,
-            columns,
-            line: String::with_capacity(256),
-        })
-    }
-
-    /// The header.
-    pub fn columns(&self) -> &[String] {
-        &self.columns
-    }
-
-    /// Append one row of numbers (as many as columns).
-    pub fn row(&mut self, values: &[f64]) -> Result<()> {
-        use std::fmt::Write as _;
-        debug_assert_eq!(values.len(), self.columns.len());
-        self.line.clear();
-        for (i, v) in values.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(Error::NonFinite {
-                    quantity: format!("{} in {}", self.columns[i], self.path.display()),
-                    t: values[0],
-                });
-            }
-            if i > 0 {
-                self.line.push(',');
-            }
-            let _ = write!(self.line, "{v}");
-        }
-        self.line.push('\n');
-        self.out
-            .write_all(self.line.as_bytes())
-            .map_err(|e| io(&self.path, e))
-    }
-
-    /// Append one row of already formatted fields.
-    pub fn text_row(&mut self, fields: &[String]) -> Result<()> {
-        writeln!(self.out, "{}", fields.join(",")).map_err(|e| io(&self.path, e))
-    }
-
-    /// Flush and close.
-    pub fn finish(mut self) -> Result<()> {
-        self.out.flush().map_err(|e| io(&self.path, e))
-    }
+/// A streamed CSV file of a run inside its staging folder (no fsync: the
+/// folder's commit publishes it): [`reports::CsvStream`], the project's one
+/// CSV writer (finite values only; a NaN names its column and time).
+pub fn csv_stream(path: &Path, columns: Vec<String>) -> Result<reports::CsvStream> {
+    Ok(reports::CsvStream::create(path, columns)?.durability(reports::Durability::Staged))
 }
 
 /// Write `value` as pretty JSON to `path`.
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
-    let text = serde_json::to_string_pretty(value).map_err(|e| Error::Config {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })?;
-    std::fs::write(path, text + "\n").map_err(|e| io(path, e))
+    let text = serde_json::to_string_pretty(value)
+        .map_err(|e| Error::Internal(format!("{}: {e}", path.display())))?;
+    Ok(reports::write_bytes_atomic_with(
+        path,
+        (text + "\n").as_bytes(),
+        reports::Durability::Staged,
+    )?)
 }
 
 /// Write `bytes` to `path` atomically (temporary name in the same folder,

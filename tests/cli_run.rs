@@ -370,13 +370,24 @@ fn run_out_overrides_the_folder_and_quiet_is_silent() {
         "--out replaces the case's folder, nothing is written there"
     );
 
-    // Without --quiet the run says where it wrote; running again replaces
+    // Running again into the same folder is refused without --force.
+    let r = run(mii()
+        .arg("run")
+        .arg(example("roll-validation.toml"))
+        .arg("--out")
+        .arg(&out)
+        .current_dir(cwd.path()));
+    assert!(!r.success);
+    assert!(r.stderr.contains("--force"), "stderr: {}", r.stderr);
+    check_run_outputs(&out, false);
+    // Without --quiet the run says where it wrote; with --force it replaces
     // the earlier output.
     let r = run(mii()
         .arg("run")
         .arg(example("roll-validation.toml"))
         .arg("--out")
         .arg(&out)
+        .arg("--force")
         .current_dir(cwd.path()));
     assert!(r.success, "{}", r.stderr);
     assert!(r.stderr.contains("wrote"), "stderr: {}", r.stderr);
@@ -403,7 +414,7 @@ fn run_refuses_to_replace_a_folder_that_is_not_an_mii_output() {
     assert!(!r.success);
     assert!(r.stderr.contains("precious"), "stderr: {}", r.stderr);
     assert!(
-        r.stderr.contains("refusing to replace"),
+        r.stderr.contains("not empty") && r.stderr.contains("--force"),
         "stderr: {}",
         r.stderr
     );
@@ -413,6 +424,34 @@ fn run_refuses_to_replace_a_folder_that_is_not_an_mii_output() {
         "keep me"
     );
     assert!(!out.join("timeseries.csv").exists());
+    // With --force the run writes beside the user's file, twice, and never
+    // touches it (issue 9: a folder holding summary.json was deleted whole).
+    std::fs::write(out.join("summary.json"), "{}").unwrap();
+    let forced = || {
+        run(mii()
+            .arg("run")
+            .arg(example("roll-validation.toml"))
+            .arg("--out")
+            .arg(&out)
+            .arg("--quiet")
+            .arg("--force"))
+    };
+    let r = forced();
+    assert!(
+        !r.success,
+        "summary.json was not written by mii: never overwritten"
+    );
+    assert!(r.stderr.contains("summary.json"), "stderr: {}", r.stderr);
+    std::fs::remove_file(out.join("summary.json")).unwrap();
+    for _ in 0..2 {
+        let r = forced();
+        assert!(r.success, "{}", r.stderr);
+        assert_eq!(
+            std::fs::read_to_string(out.join("thesis.tex")).unwrap(),
+            "keep me"
+        );
+        assert!(out.join("timeseries.csv").exists());
+    }
 }
 
 /// Roll `phi = 0.1 sin(0.5 t)` at the motion reference point, block CG
@@ -645,7 +684,7 @@ fn run_with_a_motion_file_works_and_says_derivatives_are_splined() {
         "the notice is kept in summary.json"
     );
     // --quiet also silences the notice.
-    let r = run(mii().arg("run").arg(s.case()).arg("--quiet"));
+    let r = run(mii().arg("run").arg(s.case()).arg("--quiet").arg("--force"));
     assert!(r.success, "{}", r.stderr);
     assert_eq!(r.stderr, "");
 }

@@ -14,13 +14,13 @@ mod dynamics_support;
 use approx::assert_relative_eq;
 use dynamics_support::{Sine, SineMotion, station_at};
 use mii::Error;
+use mii::import::psm3d::read_psm3d;
 use mii::models::cart::{CartConfig, SpringDamper};
 use mii::models::coupled::{
     CoupledConfig, CoupledRun, CouplingScheme, FallAction, GrahamPersonConfig, Integrator,
     LoadConfig, PersonConfig, Row, RowFn,
 };
 use mii::models::graham::GrahamBlock;
-use mii::import::psm3d::read_psm3d;
 use mii::models::link::{LinkConfig, LinkMode};
 use mii::models::pendulum::{AnkleController, PendulumConfig};
 use mii::models::slung::SlungLoadConfig;

@@ -74,7 +74,12 @@ fn graph() -> BTreeMap<String, BTreeSet<String>> {
     let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for f in files {
         let rel = f.strip_prefix(&src).unwrap();
-        let first = rel.components().next().unwrap().as_os_str().to_string_lossy();
+        let first = rel
+            .components()
+            .next()
+            .unwrap()
+            .as_os_str()
+            .to_string_lossy();
         if first == "bin" || first == "lib.rs" || first == "main.rs" {
             continue;
         }
@@ -162,7 +167,10 @@ fn loops(edges: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
 fn the_module_graph_of_src_has_no_loop() {
     let g = graph();
     let l = loops(&g);
-    assert!(l.is_empty(), "import loops among src/ modules: {l:?}\nedges: {g:#?}");
+    assert!(
+        l.is_empty(),
+        "import loops among src/ modules: {l:?}\nedges: {g:#?}"
+    );
     let into_cli: Vec<&String> = g
         .iter()
         .filter(|(m, d)| *m != "cli" && d.contains("cli"))
@@ -192,7 +200,11 @@ fn only_the_command_line_knows_clap_anyhow_and_indicatif() {
     rust_files(&src, &mut files);
     let mut bad = Vec::new();
     for f in files {
-        let rel = f.strip_prefix(&src).unwrap().to_string_lossy().replace('\\', "/");
+        let rel = f
+            .strip_prefix(&src)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
         if rel.starts_with("cli/") || rel.starts_with("bin/") {
             continue;
         }

@@ -470,7 +470,8 @@ fn one_and_two_threads_write_identical_bytes() {
         assert!(a.contains(&PathBuf::from(f)), "{f}");
     }
     for f in &a {
-        if f == Path::new("summary.json") {
+        // Timings are the one file that depends on the machine and threads.
+        if f == Path::new("timings.json") {
             continue;
         }
         let (x, y) = (
@@ -483,11 +484,18 @@ fn one_and_two_threads_write_identical_bytes() {
         .iter()
         .map(|o| read_json(&o.join("summary.json")))
         .collect();
-    for v in &mut s {
-        let removed = v.as_object_mut().unwrap().remove("compute_seconds");
-        assert!(removed.is_some_and(|t| t.is_f64()));
+    for v in &s {
+        assert!(
+            v.get("compute_seconds").is_none(),
+            "timings live in timings.json, not summary.json"
+        );
     }
-    assert_eq!(s[0], s[1], "summary.json differs only by compute_seconds");
+    assert_eq!(s[0], s[1], "summary.json is the same for any thread count");
+    let t: Vec<Value> = outs
+        .iter()
+        .map(|o| read_json(&o.join("timings.json")))
+        .collect();
+    assert!(t.iter().all(|v| v["compute_seconds"].is_f64()));
 }
 
 /// One station, heading, speed and sea state with the time-domain method

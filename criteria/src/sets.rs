@@ -1009,7 +1009,9 @@ impl CriteriaSet {
 
     /// Read a set from a TOML file (I/O at the edge).
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        // A criteria file is a few kB: refuse anything past 16 MB (and
+        // devices) before reading it.
+        let text = shipmotion::io::read_text_limited(path, 16 << 20).map_err(|e| Error::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;

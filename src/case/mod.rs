@@ -155,7 +155,8 @@ impl Case {
 
     /// Resolve case text; `path` names it in messages and anchors relative paths.
     pub fn from_str(text: &str, path: &Path) -> Result<Self> {
-        let raw: RawCase = toml::from_str(text).map_err(|e| config(path, explain_toml_error(&e)))?;
+        let raw: RawCase =
+            toml::from_str(text).map_err(|e| config(path, explain_toml_error(&e)))?;
         resolve(raw, path)
     }
 

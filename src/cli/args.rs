@@ -25,6 +25,10 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Turn the seed's legacy psm3d.inp into a case file.
     ImportPsm3d(ImportArgs),
+    /// Turn the seed's legacy grm3d.inp (the Graham block program) into a case file.
+    ImportGrm3d(ImportGrm3dArgs),
+    /// Turn a legacy depsm.inp (the coupled DEPSM environment) into a case file.
+    ImportDepsm(ImportDepsmArgs),
 }
 
 /// `mii import-psm3d`.
@@ -38,6 +42,29 @@ pub struct ImportArgs {
     /// Run duration, s.
     #[arg(long, allow_negative_numbers = true, default_value_t = 60.0)]
     pub duration: f64,
+    /// The case file to write.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `mii import-grm3d`.
+#[derive(Debug, Args)]
+pub struct ImportGrm3dArgs {
+    /// The legacy input file.
+    pub inp: PathBuf,
+    /// Run duration, s (default: the file's start and end times).
+    #[arg(long, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// The case file to write.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `mii import-depsm`.
+#[derive(Debug, Args)]
+pub struct ImportDepsmArgs {
+    /// The legacy input file (the model files it names are read beside it).
+    pub inp: PathBuf,
     /// The case file to write.
     #[arg(long)]
     pub out: PathBuf,
@@ -136,4 +163,3 @@ pub struct SweepArgs {
     #[arg(long)]
     pub shard: Option<String>,
 }
-

@@ -9,7 +9,8 @@ pub mod progress;
 pub mod sweep;
 
 pub use args::{
-    Cli, Command, ImportArgs, MotionArgs, RunArgs, SeastatesArgs, SweepArgs,
+    Cli, Command, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MotionArgs, RunArgs, SeastatesArgs,
+    SweepArgs,
 };
 pub use sweep::sweep;
 
@@ -24,11 +25,30 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Seastates(a) => seastates(a),
         Command::Sweep(a) => sweep(a),
         Command::ImportPsm3d(a) => {
-            let text = crate::import::case::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;
-            crate::outdir::write_atomic(&a.out, text.as_bytes())?;
-            Ok(ExitCode::SUCCESS)
+            let text = crate::import::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;
+            write_case(&a.out, &text)
+        }
+        Command::ImportGrm3d(a) => {
+            let text = crate::import::case_from_grm3d(&a.inp, a.duration)?;
+            write_case(&a.out, &text)
+        }
+        Command::ImportDepsm(a) => {
+            let text = crate::import::case_from_depsm(&a.inp)?;
+            write_case(&a.out, &text)
         }
     }
+}
+
+/// Write an imported case file (refusing to replace an existing file).
+fn write_case(out: &std::path::Path, text: &str) -> Result<ExitCode> {
+    if out.exists() {
+        anyhow::bail!(
+            "{}: exists: the importer never replaces a file; choose another name",
+            out.display()
+        );
+    }
+    crate::outdir::write_atomic(out, text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn run_case(a: RunArgs) -> Result<ExitCode> {

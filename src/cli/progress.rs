@@ -57,7 +57,10 @@ impl LogLines {
             return;
         }
         let now = Instant::now();
-        let mut last = self.last.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut last = self
+            .last
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         if now.duration_since(*last) < self.every && done < self.total {
             return;
         }

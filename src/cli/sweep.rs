@@ -87,15 +87,17 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
     }
     if est_s > MAX_ESTIMATED_S && !a.force {
         bail!(
-            "the study would take about {:.1} days on {n_threads} threads (estimated {est_s:.3e} s, \
+            "{}: the study would take about {:.1} days on {n_threads} threads (estimated {est_s:.3e} s, \
              more than the {:.0}-day limit): reduce it, split it with --shard, or run with --force",
+            study.label().display(),
             est_s / 86_400.0,
             MAX_ESTIMATED_S / 86_400.0
         );
     }
     if cases > study.max_cases && !a.force {
         bail!(
-            "the study has {cases} cases, more than its limit of {} ([limits] max_cases); estimated {est_s:.0} s. Run with --force to go on",
+            "{}: the study has {cases} cases, more than its limit of {} ([limits] max_cases); estimated {est_s:.0} s. Run with --force to go on",
+            study.label().display(),
             study.max_cases
         );
     }
@@ -122,7 +124,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
     }
     if !quiet {
-        for n in &outcome.notices {
+        for n in study.notes.iter().chain(&outcome.notices) {
             eprintln!("notice: {n}");
         }
         eprintln!(

@@ -18,7 +18,7 @@
 
 use super::depsm::{DEFAULT_SPEED_KN, DepsmMotion, DepsmStability, read_depsm};
 use super::grm3d::{LegacyGrm3d, read_grm3d};
-use super::psm3d::{LegacyPsm3d, read_psm3d};
+use super::psm3d::read_psm3d;
 use crate::error::{Error, Result};
 use crate::models::graham::GrahamBlock;
 use crate::models::pendulum::{JointModel, PendulumConfig};
@@ -328,12 +328,6 @@ pub fn case_from_grm3d(inp: &Path, duration: Option<f64>) -> Result<String> {
     )
 }
 
-/// The person of a DEPSM run, read from its own file.
-enum Person {
-    Graham(LegacyGrm3d),
-    Pendulum(LegacyPsm3d),
-}
-
 /// The case text for a legacy `depsm.inp` (layout in
 /// [`super::depsm`]): its time grid and motion source, and the person of
 /// the `grm3d.inp` or `psm3d.inp` beside it.
@@ -343,13 +337,36 @@ pub fn case_from_depsm(inp: &Path) -> Result<String> {
         .parent()
         .unwrap_or(Path::new(""))
         .join(d.stability.file_name());
-    let person = match d.stability {
-        DepsmStability::Grm3d => Person::Graham(read_grm3d(&person_file)?),
-        DepsmStability::Psm3d => Person::Pendulum(read_psm3d(&person_file)?),
-    };
-    let (person_title, sequence) = match &person {
-        Person::Graham(g) => (g.title.as_str(), g.sequence),
-        Person::Pendulum(p) => (p.title.as_str(), Some(p.sequence)),
+    // The person: its title, angle sequence, station, stability table and notes.
+    let (person_title, sequence, station, stability, person_notes) = match d.stability {
+        DepsmStability::Grm3d => {
+            let g = read_grm3d(&person_file)?;
+            (
+                g.title.clone(),
+                g.sequence,
+                station_table(g.position.map_or([0.0; 3], |p| p.to_array()), g.beta),
+                graham_table(&g.block),
+                grm3d_notes(&g, &person_file),
+            )
+        }
+        DepsmStability::Psm3d => {
+            let p = read_psm3d(&person_file)?;
+            let mut n = Vec::new();
+            if (p.dt - d.dt).abs() > 1e-12 {
+                n.push(format!(
+                    "psm3d.inp's internal step {} s is not used: the case steps at DEPSM's {} s.",
+                    p.dt, d.dt
+                ));
+            }
+            let pc = &p.pendulum;
+            (
+                p.title.clone(),
+                Some(p.sequence),
+                station_table(pc.station.position.to_array(), pc.station.beta),
+                pendulum_table(pc),
+                n,
+            )
+        }
     };
     let mut notes = vec![
         format!(
@@ -394,28 +411,7 @@ pub fn case_from_depsm(inp: &Path) -> Result<String> {
             motion_file(&beside(inp, name)?, sequence)?
         }
     };
-    let (station, stability) = match &person {
-        Person::Graham(g) => {
-            notes.extend(grm3d_notes(g, &person_file));
-            (
-                station_table(g.position.map_or([0.0; 3], |p| p.to_array()), g.beta),
-                graham_table(&g.block),
-            )
-        }
-        Person::Pendulum(p) => {
-            if (p.dt - d.dt).abs() > 1e-12 {
-                notes.push(format!(
-                    "psm3d.inp's internal step {} s is not used: the case steps at DEPSM's {} s.",
-                    p.dt, d.dt
-                ));
-            }
-            let pc = &p.pendulum;
-            (
-                station_table(pc.station.position.to_array(), pc.station.beta),
-                pendulum_table(pc),
-            )
-        }
-    };
+    notes.extend(person_notes);
     write_case(
         inp,
         &notes,

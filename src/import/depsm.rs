@@ -58,7 +58,7 @@
 //!   rather than imported with invented parameters.
 
 use super::fortran::{Records, fortran_values, is_header};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use std::path::Path;
 
 /// The ship speed used when the sea record gives none, kn.
@@ -119,7 +119,7 @@ pub struct LegacyDepsm {
 
 /// Read and import a `depsm.inp` file.
 pub fn read_depsm(path: &Path) -> Result<LegacyDepsm> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::io(path, source))?;
+    let text = shipmotion::io::read_text_limited(path, crate::spec::MAX_INPUT_BYTES)?;
     parse_depsm(&text, path)
 }
 

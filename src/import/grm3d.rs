@@ -112,7 +112,7 @@ pub struct LegacyGrm3d {
 
 /// Read and import a `grm3d.inp` file.
 pub fn read_grm3d(path: &Path) -> Result<LegacyGrm3d> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::io(path, source))?;
+    let text = shipmotion::io::read_text_limited(path, crate::spec::MAX_INPUT_BYTES)?;
     parse_grm3d(&text, path)
 }
 

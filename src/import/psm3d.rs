@@ -84,10 +84,7 @@ pub struct LegacyPsm3d {
 
 /// Read and import a `psm3d.inp` file.
 pub fn read_psm3d(path: &Path) -> Result<LegacyPsm3d> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = shipmotion::io::read_text_limited(path, crate::spec::MAX_INPUT_BYTES)?;
     parse_psm3d(&text, path)
 }
 

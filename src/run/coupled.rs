@@ -7,23 +7,20 @@ use super::Progress;
 use super::files::{PERSON_COLUMNS, events_summary, person_row, write_events};
 use crate::case::Case;
 use crate::detect::PersonEvents;
-use crate::error::Result;
-use crate::models::coupled::{CouplingScheme, CoupledConfig, CoupledRun, Row, Sink};
+use crate::error::{Error, Result};
+use crate::models::coupled::{CoupledConfig, CoupledRun, CouplingScheme, Row, Sink};
 use crate::models::stepper::Event;
-use crate::outdir::{CsvStream, OutputDir};
+use crate::outdir::{OutputDir, csv_stream};
 use crate::spec::person::person_config;
 use serde_json::json;
 use shipmotion::motion::MotionSource;
 
 /// The coupled configuration of a case.
 pub fn coupled_config(case: &Case, t0: f64) -> CoupledConfig {
-    let person = case.person.as_ref().map(|p| {
-        person_config(
-            p,
-            case.station,
-            case.link.as_ref().map(|l| l.person_point),
-        )
-    });
+    let person = case
+        .person
+        .as_ref()
+        .map(|p| person_config(p, case.station, case.link.as_ref().map(|l| l.person_point)));
     CoupledConfig {
         start: t0,
         duration: case.run.steps() as f64 * case.run.dt,
@@ -38,7 +35,7 @@ pub fn coupled_config(case: &Case, t0: f64) -> CoupledConfig {
 }
 
 struct CsvSink<'a> {
-    csv: CsvStream,
+    csv: reports::CsvStream,
     row: Vec<f64>,
     events: Option<PersonEvents<'a>>,
     model_events: usize,
@@ -91,7 +88,19 @@ pub fn run_coupled(
     progress: &dyn Progress,
 ) -> Result<serde_json::Value> {
     let config = coupled_config(case, t0);
-    let mut run = CoupledRun::new(&config, source)?;
+    let mut run = CoupledRun::new(&config, source).map_err(|e| match e {
+        // A model's own check: name the case file (and the step, when the
+        // step is what the model cannot take).
+        Error::InvalidModel { field, message } => {
+            let hint = if message.contains("dt") {
+                " (run.dt of the case)"
+            } else {
+                ""
+            };
+            Error::config(&case.path, format!("{field}: {message}{hint}"))
+        }
+        other => other,
+    })?;
     let mut columns = vec!["t".to_string()];
     let (has_person, has_load, has_link) = run.has();
     if has_person {
@@ -112,7 +121,7 @@ pub fn run_coupled(
     }
     let person = case.person.as_ref();
     let mut sink = CsvSink {
-        csv: CsvStream::create(&dir.file("timeseries.csv"), columns)?,
+        csv: csv_stream(&dir.file("timeseries.csv"), columns)?,
         row: Vec::with_capacity(64),
         events: person
             .map(|p| PersonEvents::new(p.thresholds, p.footprint.as_ref(), case.events.min_gap))

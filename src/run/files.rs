@@ -2,7 +2,7 @@
 //! `events.csv`, and the events part of `summary.json`.
 
 use crate::error::Result;
-use crate::outdir::CsvStream;
+use crate::outdir::csv_stream;
 use criteria::events::{EventLog, MiiEvent};
 use criteria::indices::{Indices, Reaction};
 use serde_json::json;
@@ -42,7 +42,7 @@ pub fn person_row(row: &mut Vec<f64>, r: &Reaction, ix: &Indices) {
 
 /// Write `events.csv`: one row per MII.
 pub fn write_events(path: &Path, events: &[MiiEvent]) -> Result<()> {
-    let mut csv = CsvStream::create(
+    let mut csv = csv_stream(
         path,
         ["start", "end", "mode", "peak"]
             .iter()
@@ -57,7 +57,8 @@ pub fn write_events(path: &Path, events: &[MiiEvent]) -> Result<()> {
             format!("{}", e.peak),
         ])?;
     }
-    csv.finish()
+    csv.finish()?;
+    Ok(())
 }
 
 /// Counts, rates per minute (with 95% intervals) and maxima as JSON.

@@ -1,13 +1,13 @@
 //! `mii run` of a Graham block alone: the quasi-static reaction at every
 //! output time, streamed to `timeseries.csv`, and its MII events.
 
-use super::files::{PERSON_COLUMNS, events_summary, person_row, write_events};
 use super::Progress;
+use super::files::{PERSON_COLUMNS, events_summary, person_row, write_events};
 use crate::case::Case;
 use crate::detect::PersonEvents;
 use crate::error::Result;
 use crate::models::graham::GrahamBlock;
-use crate::outdir::{CsvStream, OutputDir};
+use crate::outdir::{OutputDir, csv_stream};
 use crate::spec::person::PersonSpec;
 use shipmotion::kinematics::ShipState;
 use shipmotion::motion::MotionSource;
@@ -25,7 +25,7 @@ pub(super) fn run_graham(
 ) -> Result<serde_json::Value> {
     let mut columns = vec!["t".to_string()];
     columns.extend(PERSON_COLUMNS.iter().map(|s| s.to_string()));
-    let mut csv = CsvStream::create(&dir.file("timeseries.csv"), columns)?;
+    let mut csv = csv_stream(&dir.file("timeseries.csv"), columns)?;
     let mut events = PersonEvents::new(
         person.thresholds,
         person.footprint.as_ref(),
@@ -53,4 +53,3 @@ pub(super) fn run_graham(
     write_events(&dir.file("events.csv"), &log.events)?;
     Ok(events_summary(&log, &person.thresholds))
 }
-

@@ -108,4 +108,3 @@ fn finish_summary(
     });
     s
 }
-

@@ -6,8 +6,8 @@ use crate::case::{Case, MotionSpec};
 use crate::error::{Error, Result};
 use shipmotion::kinematics::AngleSequence;
 use shipmotion::motion::analytic::{SineComponent, SineMotion, SweepMotion};
-use shipmotion::motion::tabulated::TabulatedMotion;
 use shipmotion::motion::file::{Column, MotionFileOptions};
+use shipmotion::motion::tabulated::TabulatedMotion;
 use shipmotion::motion::{DerivativeOrigin, MotionSource};
 
 /// A ready motion source and what the user should be told about it.
@@ -96,7 +96,13 @@ pub fn prepare_motion(case: &Case) -> Result<PreparedMotion> {
                     MotionFileOptions::headerless(units, *sequence, cols)
                 }
             };
-            let record = shipmotion::motion::file::read_motion_file_with(path, &options)?;
+            let record =
+                shipmotion::motion::file::read_motion_file_with(path, &options).map_err(|e| {
+                    Error::config(
+                        &case.path,
+                        format!("motion.file = {:?}: {e}", path.display().to_string()),
+                    )
+                })?;
             let mut notices = vec![];
             match record.derivatives {
                 DerivativeOrigin::Spline => notices.push(format!(
@@ -127,7 +133,19 @@ pub fn prepare_motion(case: &Case) -> Result<PreparedMotion> {
                     seed: g.seed,
                 },
                 case.run.duration,
-            )?;
+            )
+            .map_err(|e| {
+                let field = match (&e, &g.study) {
+                    (Error::Io { .. }, Some(p)) => {
+                        format!("motion.generate.study = {:?}", p.display().to_string())
+                    }
+                    _ if e.to_string().contains("sea state") => {
+                        format!("motion.generate.sea_state = {}", g.sea_state)
+                    }
+                    _ => "motion.generate".to_string(),
+                };
+                Error::config(&case.path, format!("{field}: {e}"))
+            })?;
             Ok(PreparedMotion {
                 source: Box::new(TabulatedMotion::new(&generated.record)?),
                 notices: generated.notices,
@@ -159,4 +177,3 @@ pub fn time_grid(case: &Case, source: &dyn MotionSource) -> Result<(f64, usize)>
     }
     Ok((t0, n))
 }
-

@@ -255,6 +255,19 @@ pub struct MotionRequest<'a> {
 
 /// The record `mii motion` writes.
 pub fn motion_record(a: &MotionRequest<'_>) -> Result<MotionRecord> {
+    let c = &a.condition;
+    if !(c.speed_kn.is_finite() && c.speed_kn >= 0.0) {
+        return Err(cfg(
+            Path::new("--speed-kn"),
+            format!("{}: expected a ship speed >= 0 kn", c.speed_kn),
+        ));
+    }
+    if !c.heading_deg.is_finite() {
+        return Err(cfg(
+            Path::new("--heading-deg"),
+            format!("{}: expected a finite heading in deg", c.heading_deg),
+        ));
+    }
     let mut study = load_study(a.condition.study)?;
     if let Some(d) = a.duration {
         study.record_s = d;
@@ -262,9 +275,22 @@ pub fn motion_record(a: &MotionRequest<'_>) -> Result<MotionRecord> {
     if let Some(dt) = a.dt {
         study.dt = dt;
     }
-    crate::study::check_record(&study.label(), study.record_s, study.dt, "--duration", "--dt")?;
-    let c = &a.condition;
-    let record = condition_record(&study, c.sea_state, c.heading_deg, c.speed_kn, c.seed)?;
+    crate::study::check_record(
+        &study.label(),
+        study.record_s,
+        study.dt,
+        "--duration",
+        "--dt",
+    )?;
+    let record =
+        condition_record(&study, c.sea_state, c.heading_deg, c.speed_kn, c.seed).map_err(|e| {
+            match e {
+                Error::Config { path, message } if message.contains("sea state") => {
+                    Error::config(path, format!("--sea-state {}: {message}", c.sea_state))
+                }
+                other => other,
+            }
+        })?;
     Ok(match a.station {
         None => record,
         Some(name) => {

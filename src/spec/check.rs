@@ -42,9 +42,10 @@ pub fn read_input(path: &Path) -> Result<String> {
         .take(MAX_INPUT_BYTES + 1)
         .read_to_string(&mut text)
         .map_err(|e| match e.kind() {
-            std::io::ErrorKind::InvalidData => {
-                Error::config(path, "not a text file (invalid UTF-8): expected a TOML file")
-            }
+            std::io::ErrorKind::InvalidData => Error::config(
+                path,
+                "not a text file (invalid UTF-8): expected a TOML file",
+            ),
             _ => Error::io(path, e),
         })?;
     if n as u64 > MAX_INPUT_BYTES {
@@ -76,7 +77,7 @@ const UNTAGGED: [(&str, &str); 5] = [
     ),
     (
         "RawRao",
-        "expected ship.rao as \"builtin:frigate\", { file, format, ... }, { particulars = { ... } } or a list of { file, format, speed_kn }",
+        "expected ship.rao as \"builtin:frigate\", { file, format, ... } or { particulars = { ... } }",
     ),
     (
         "RawSpectrum",
@@ -121,7 +122,9 @@ mod tests {
     fn positive_and_finite_checks_name_the_field() {
         let p = Path::new("c.toml");
         assert!(finite_positive(p, "run.dt", 0.1, "s").is_ok());
-        let e = finite_positive(p, "run.dt", -1.0, "s").unwrap_err().to_string();
+        let e = finite_positive(p, "run.dt", -1.0, "s")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("run.dt = -1") && e.contains("c.toml"), "{e}");
         assert!(finite(p, "x", &[1.0, f64::NAN]).is_err());
     }

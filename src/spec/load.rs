@@ -24,7 +24,10 @@ fn deg2(v: [f64; 2]) -> [f64; 2] {
 }
 
 /// The fields that belong to one load model only, as (name, given).
-fn given_fields(l: &RawLoad) -> ([(&'static str, bool); 6], [(&'static str, bool); 15]) {
+/// Which named fields were given, as (name, given).
+type Given<const N: usize> = [(&'static str, bool); N];
+
+fn given_fields(l: &RawLoad) -> (Given<6>, Given<15>) {
     (
         [
             ("mass", l.mass.is_some()),
@@ -54,14 +57,22 @@ fn given_fields(l: &RawLoad) -> ([(&'static str, bool); 6], [(&'static str, bool
     )
 }
 
-fn spring(s: &Option<RawSpring>, d: SpringDamper, path: &Path, field: &str) -> Result<SpringDamper> {
+fn spring(
+    s: &Option<RawSpring>,
+    d: SpringDamper,
+    path: &Path,
+    field: &str,
+) -> Result<SpringDamper> {
     match s {
         None => Ok(d),
         Some(s) => {
             if !(s.k.is_finite() && s.k >= 0.0 && s.c.is_finite() && s.c >= 0.0) {
                 return Err(cfg(
                     path,
-                    format!("{field} = {{ k = {}, c = {} }}: expected k, c >= 0", s.k, s.c),
+                    format!(
+                        "{field} = {{ k = {}, c = {} }}: expected k, c >= 0",
+                        s.k, s.c
+                    ),
                 ));
             }
             Ok(SpringDamper { k: s.k, c: s.c })
@@ -105,7 +116,7 @@ pub fn load_config(
             let limits = match l.joint_limits_deg {
                 Some(x) => {
                     for (i, lim) in x.iter().enumerate() {
-                        if !(lim[0] < lim[1]) {
+                        if lim[0].partial_cmp(&lim[1]) != Some(std::cmp::Ordering::Less) {
                             return Err(cfg(
                                 path,
                                 format!(
@@ -119,9 +130,12 @@ pub fn load_config(
                 }
                 None => d.limits,
             };
-            let raw_inertia = l.inertia.clone().unwrap_or(RawInertia::Full(
-                std::array::from_fn(|i| std::array::from_fn(|j| d.inertia[(i, j)])),
-            ));
+            let raw_inertia = l
+                .inertia
+                .clone()
+                .unwrap_or(RawInertia::Full(std::array::from_fn(|i| {
+                    std::array::from_fn(|j| d.inertia[(i, j)])
+                })));
             Ok(LoadConfig::Slung(SlungLoadConfig {
                 station,
                 mass: mass(defaults.or(l.mass, f("mass"), d.mass), path, &f("mass"))?,
@@ -164,17 +178,23 @@ pub fn load_config(
                 RawInertia::Full(std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])))
             };
             let travel = l.travel_limits.unwrap_or(d.travel_limits);
-            if !(travel[0] < travel[1]) {
+            if travel[0].partial_cmp(&travel[1]) != Some(std::cmp::Ordering::Less) {
                 return Err(cfg(
                     path,
-                    format!("{} = {travel:?}: expected [min, max] with min < max", f("travel_limits")),
+                    format!(
+                        "{} = {travel:?}: expected [min, max] with min < max",
+                        f("travel_limits")
+                    ),
                 ));
             }
             let turn = l.turn_limits_deg.map_or(d.turn_limits, deg2);
-            if !(turn[0] < turn[1]) {
+            if turn[0].partial_cmp(&turn[1]) != Some(std::cmp::Ordering::Less) {
                 return Err(cfg(
                     path,
-                    format!("{}: expected [min, max] with min < max", f("turn_limits_deg")),
+                    format!(
+                        "{}: expected [min, max] with min < max",
+                        f("turn_limits_deg")
+                    ),
                 ));
             }
             let initial = [
@@ -183,7 +203,8 @@ pub fn load_config(
             ];
             let initial_rate = [
                 l.initial_travel_rate.unwrap_or(d.initial_rate[0]),
-                l.initial_turn_rate_deg.map_or(d.initial_rate[1], f64::to_radians),
+                l.initial_turn_rate_deg
+                    .map_or(d.initial_rate[1], f64::to_radians),
             ];
             finite(path, &f("initial"), &[initial, initial_rate].concat())?;
             Ok(LoadConfig::Cart(CartConfig {
@@ -282,10 +303,22 @@ pub fn link_config(
         &[l.person_point, l.load_point].concat(),
     )?;
     let law = [
-        ("stiffness_tension", l.stiffness_tension, d.stiffness_tension),
+        (
+            "stiffness_tension",
+            l.stiffness_tension,
+            d.stiffness_tension,
+        ),
         ("damping_tension", l.damping_tension, d.damping_tension),
-        ("stiffness_compression", l.stiffness_compression, d.stiffness_compression),
-        ("damping_compression", l.damping_compression, d.damping_compression),
+        (
+            "stiffness_compression",
+            l.stiffness_compression,
+            d.stiffness_compression,
+        ),
+        (
+            "damping_compression",
+            l.damping_compression,
+            d.damping_compression,
+        ),
     ]
     .map(|(name, given, dv)| (name, defaults.or(given, f(name), dv)));
     for (name, v) in &law {

@@ -56,7 +56,8 @@ impl Defaults {
         match given {
             Some(v) => v,
             None => {
-                self.note(field, format!("{default:?}"));
+                let text = format!("{default:?}");
+                self.note(field, text.trim_matches('"'));
                 default
             }
         }

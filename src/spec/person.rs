@@ -91,7 +91,10 @@ pub fn inertia(r: &RawInertia, path: &Path, field: &str) -> Result<Matrix3<f64>>
         RawInertia::Diagonal(d) => Matrix3::from_diagonal(&Vector3::from(*d)),
         RawInertia::Full(m) => Matrix3::from_fn(|i, j| m[i][j]),
     };
-    if let Some(x) = m.iter().find(|x| !(x.is_finite() && x.abs() <= MAX_INERTIA)) {
+    if let Some(x) = m
+        .iter()
+        .find(|x| !(x.is_finite() && x.abs() <= MAX_INERTIA))
+    {
         return Err(cfg(
             path,
             format!(
@@ -133,7 +136,9 @@ pub fn gravity(v: f64, path: &Path, field: &str) -> Result<f64> {
     } else {
         Err(cfg(
             path,
-            format!("{field} = {v} m/s^2: expected a gravitational acceleration in 1 ..= 100 m/s^2"),
+            format!(
+                "{field} = {v} m/s^2: expected a gravitational acceleration in 1 ..= 100 m/s^2"
+            ),
         ))
     }
 }
@@ -301,7 +306,7 @@ fn pendulum(
     let limits = match s.joint_limits_deg {
         Some(l) => {
             for (i, lim) in l.iter().enumerate() {
-                if !(lim[0] < lim[1]) {
+                if lim[0].partial_cmp(&lim[1]) != Some(std::cmp::Ordering::Less) {
                     return Err(cfg(
                         path,
                         format!(
@@ -366,14 +371,20 @@ fn pendulum(
         None | Some("ankle") => Some(match &s.controller_gains {
             Some(g) => AnkleController { ak: g.ak, ac: g.ac },
             None => {
-                defaults.note(f("controller_gains"), "{ ak = [2472.22, 2472.22], ac = [1972.22, 1972.22] }");
+                defaults.note(
+                    f("controller_gains"),
+                    "{ ak = [2472.22, 2472.22], ac = [1972.22, 1972.22] }",
+                );
                 AnkleController::default()
             }
         }),
         Some(other) => {
             return Err(cfg(
                 path,
-                format!("{} = {other:?}: expected \"ankle\" or \"none\"", f("controller")),
+                format!(
+                    "{} = {other:?}: expected \"ankle\" or \"none\"",
+                    f("controller")
+                ),
             ));
         }
     };

@@ -32,7 +32,10 @@ pub fn resolve_persons(
     if raw.is_empty() {
         let s: RawStability = toml::from_str("model = \"graham\"")
             .map_err(|e| Error::Internal(format!("the default person: {e}")))?;
-        defaults.note("persons", "one Graham block named table1 (the seed's Table 1 person)");
+        defaults.note(
+            "persons",
+            "one Graham block named table1 (the seed's Table 1 person)",
+        );
         persons.push(Person {
             name: "table1".into(),
             spec: resolve_person(&s, path, "persons[table1]", defaults)?,
@@ -169,11 +172,7 @@ pub fn resolve_stations(
             "no [[stations]]: give at least one deck station (name, position, beta_deg)",
         ));
     }
-    check_unique(
-        path,
-        "stations",
-        raw.iter().map(|s| s.name.as_str()),
-    )?;
+    check_unique(path, "stations", raw.iter().map(|s| s.name.as_str()))?;
     let mut stations = Vec::new();
     for s in raw {
         if !(s.position.iter().all(|x| x.is_finite()) && s.beta_deg.is_finite()) {

@@ -242,6 +242,8 @@ pub struct Study {
     pub max_cases: u64,
     /// The defaults applied to fields the study file left out.
     pub defaults: Defaults,
+    /// What the user should be told about the inputs (conversions applied).
+    pub notes: Vec<String>,
 }
 
 fn cfg(path: &Path, message: impl Into<String>) -> Error {

@@ -13,6 +13,11 @@ fn cfg(path: &Path, message: impl Into<String>) -> Error {
     Error::config(path, message)
 }
 
+/// An RAO file's error, named as the study field that points to it.
+fn file_err(study: &Path, e: shipmotion::Error) -> Error {
+    Error::config(study, format!("ship.rao.file: {e}"))
+}
+
 fn num(t: &toml::Table, key: &str, path: &Path) -> Result<Option<f64>> {
     match t.get(key) {
         None => Ok(None),
@@ -92,7 +97,10 @@ fn capytaine_choice(
 ) -> Result<shipmotion::rao::capytaine::CapytaineRaos> {
     use shipmotion::rao::capytaine::CapytaineRaos;
     use shipmotion::rao::equations::RollDamping;
-    match (num(t, "roll_damping", path)?, t.get("raos").and_then(|v| v.as_str())) {
+    match (
+        num(t, "roll_damping", path)?,
+        t.get("raos").and_then(|v| v.as_str()),
+    ) {
         (Some(_), Some(_)) => Err(cfg(
             path,
             "ship.rao: give roll_damping (RAOs rebuilt) or raos = \"stored\", not both",
@@ -101,7 +109,9 @@ fn capytaine_choice(
             if !(f.is_finite() && (0.0..1.0).contains(&f)) {
                 return Err(cfg(
                     path,
-                    format!("ship.rao.roll_damping = {f}: expected a fraction of critical in 0 ..< 1"),
+                    format!(
+                        "ship.rao.roll_damping = {f}: expected a fraction of critical in 0 ..< 1"
+                    ),
                 ));
             }
             Ok(CapytaineRaos::Rebuilt {
@@ -111,7 +121,9 @@ fn capytaine_choice(
         (None, Some("stored")) => Ok(CapytaineRaos::Stored),
         (None, Some(other)) => Err(cfg(
             path,
-            format!("ship.rao.raos = {other:?}: expected \"stored\" (or give roll_damping instead)"),
+            format!(
+                "ship.rao.raos = {other:?}: expected \"stored\" (or give roll_damping instead)"
+            ),
         )),
         (None, None) => Err(cfg(
             path,
@@ -141,8 +153,16 @@ fn resolve_rao_table(
         return particulars(v, speeds_kn, path);
     }
     for k in t.keys() {
-        if !["file", "format", "length_scale", "cg", "convention", "roll_damping", "raos"]
-            .contains(&k.as_str())
+        if ![
+            "file",
+            "format",
+            "length_scale",
+            "cg",
+            "convention",
+            "roll_damping",
+            "raos",
+        ]
+        .contains(&k.as_str())
         {
             return Err(cfg(
                 path,
@@ -189,14 +209,16 @@ fn resolve_rao_table(
         return Err(cfg(
             path,
             format!(
-                "ship.rao.convention = {conv:?}: expected \"wamit\" (the formats' own conventions are converted on import)"
+                "ship.rao.convention = {conv:?}: expected \"wamit\" or \"mii\" (the formats' own conventions are converted on import)"
             ),
         ));
     }
     if format != "capytaine" && (t.contains_key("roll_damping") || t.contains_key("raos")) {
         return Err(cfg(
             path,
-            format!("ship.rao: roll_damping and raos apply to format = \"capytaine\", not {format:?}"),
+            format!(
+                "ship.rao: roll_damping and raos apply to format = \"capytaine\", not {format:?}"
+            ),
         ));
     }
     let set = match format.as_str() {
@@ -212,12 +234,14 @@ fn resolve_rao_table(
                     .try_into::<[f64; 3]>()
                     .map_err(|e| cfg(path, format!("ship.rao.cg: expected [x, y, z] in m: {e}")))?,
             };
-            shipmotion::rao::wamit::read_4(&file, &opts, cg)?
+            shipmotion::rao::wamit::read_4(&file, &opts, cg).map_err(|e| file_err(path, e))?
         }
-        "csv" => shipmotion::rao::csv::read_csv(&file)?,
+        "csv" => shipmotion::rao::csv::read_csv(&file).map_err(|e| file_err(path, e))?,
         "capytaine" => {
             let choice = capytaine_choice(t, path)?;
-            shipmotion::rao::capytaine::CapytaineDataset::open(&file)?.raos(&choice)?
+            shipmotion::rao::capytaine::CapytaineDataset::open(&file)
+                .and_then(|d| d.raos(&choice))
+                .map_err(|e| file_err(path, e))?
         }
         other => {
             return Err(cfg(
@@ -263,4 +287,3 @@ pub fn resolve_rao(
         )),
     }
 }
-

@@ -4,8 +4,8 @@
 //! that a bad model is refused before any work starts.
 
 use super::crew::{resolve_footprints, resolve_loads, resolve_persons, resolve_stations};
-use super::raw::{RawHeadings, RawStudy};
 use super::rao::resolve_rao;
+use super::raw::{RawHeadings, RawStudy};
 use super::rules::{resolve_criteria, resolve_weights};
 use super::sea::resolve_sea;
 use super::{Method, SpectralModel, Study};
@@ -28,7 +28,11 @@ pub const MAX_DYNAMIC_STEPS: f64 = 1.0e8;
 pub const DEFAULT_MAX_CASES: u64 = 2_000_000;
 
 /// Every name non-empty and used once (`what` names the list).
-pub fn check_unique<'a>(path: &Path, what: &str, names: impl Iterator<Item = &'a str>) -> Result<()> {
+pub fn check_unique<'a>(
+    path: &Path,
+    what: &str,
+    names: impl Iterator<Item = &'a str>,
+) -> Result<()> {
     let mut seen = std::collections::BTreeSet::new();
     for n in names {
         if n.trim().is_empty() {
@@ -103,6 +107,15 @@ fn headings(path: &Path, h: &RawHeadings) -> Result<Vec<f64>> {
             (0..=n).map(|i| from + i as f64 * step).collect()
         }
     };
+    if v.len() > MAX_HEADINGS {
+        return Err(cfg(
+            path,
+            format!(
+                "headings_deg: {} headings, more than the limit of {MAX_HEADINGS}",
+                v.len()
+            ),
+        ));
+    }
     check_list(path, "headings_deg", &v, -180.0, 360.0)?;
     if v.last().copied().unwrap_or(0.0) - v[0] >= 360.0 {
         return Err(cfg(
@@ -167,7 +180,11 @@ pub fn resolve(
     let sea = resolve_sea(&raw.seaway, path, base, &mut defaults)?;
     let persons = resolve_persons(&raw.persons, method, path, &mut defaults)?;
     let (loads, loads_given) = resolve_loads(&raw.loads, method, path, &mut defaults)?;
-    let dynamics_dt = defaults.or(raw.dynamics.as_ref().and_then(|d| d.dt), "dynamics.dt", 0.05);
+    let dynamics_dt = defaults.or(
+        raw.dynamics.as_ref().and_then(|d| d.dt),
+        "dynamics.dt",
+        0.05,
+    );
     if !(dynamics_dt.is_finite() && dynamics_dt > 0.0 && dynamics_dt < sea.record_s) {
         return Err(cfg(
             path,
@@ -242,7 +259,11 @@ pub fn resolve(
     );
     let seed = defaults.or(raw.seed, "seed", 1);
     let symmetric = defaults.or(raw.ship.symmetric, "ship.symmetric", false);
-    let plots = defaults.or(raw.output.as_ref().and_then(|o| o.plots), "output.plots", true);
+    let plots = defaults.or(
+        raw.output.as_ref().and_then(|o| o.plots),
+        "output.plots",
+        true,
+    );
     let study = Study {
         path: file.map(Path::to_path_buf),
         text: text.to_string(),
@@ -278,6 +299,7 @@ pub fn resolve(
         plots,
         max_cases,
         defaults,
+        notes: sea.notes,
     };
     check_dynamic_cases(&study, path)?;
     Ok(study)

@@ -5,7 +5,9 @@
 use super::raw::{RawCriteria, RawOperability};
 use crate::error::{Error, Result};
 use crate::spec::Defaults;
-use criteria::sets::{CriteriaSet, CriterionSpec, Limit, LocationSpec, Quantity, ShipContext, Unit};
+use criteria::sets::{
+    CriteriaSet, CriterionSpec, Limit, LocationSpec, Quantity, ShipContext, Unit,
+};
 use std::path::Path;
 
 fn cfg(path: &Path, message: impl Into<String>) -> Error {
@@ -54,7 +56,10 @@ pub fn resolve_criteria(
     let given = crit.and_then(|c| c.mii_per_min);
     if let Some(v) = given {
         if !(v.is_finite() && v > 0.0) {
-            return Err(cfg(path, format!("criteria.mii_per_min = {v}: expected > 0 per minute")));
+            return Err(cfg(
+                path,
+                format!("criteria.mii_per_min = {v}: expected > 0 per minute"),
+            ));
         }
         let mut any = false;
         for c in criteria.criteria.iter_mut() {
@@ -79,6 +84,9 @@ pub fn resolve_criteria(
                 source: Some("study file: criteria.mii_per_min".into()),
                 confirmed: Some(true),
                 note: None,
+                model: None,
+                needs: None,
+                threshold_velocity_coefficient: None,
             };
             let origin = path.display().to_string();
             let c = spec.resolve(&origin, "criteria.mii_per_min", "study file", true)?;
@@ -89,11 +97,17 @@ pub fn resolve_criteria(
         .criteria
         .iter()
         .find(|c| c.quantity == Quantity::MiiRate)
-        .and_then(|c| c.limit.at(lpp).map(|l| if c.unit == Unit::PerHour { l / 60.0 } else { l }));
+        .and_then(|c| {
+            c.limit
+                .at(lpp)
+                .map(|l| if c.unit == Unit::PerHour { l / 60.0 } else { l })
+        });
     if given.is_none() {
         defaults.note(
             "criteria.mii_per_min",
-            limit.map_or("none (the set has no MII criterion)".to_string(), |l| format!("{l} (the set's)")),
+            limit.map_or("none (the set has no MII criterion)".to_string(), |l| {
+                format!("{l} (the set's)")
+            }),
         );
     }
     Ok((criteria, limit.unwrap_or(f64::INFINITY)))
@@ -116,7 +130,10 @@ fn weights(w: Option<&Vec<f64>>, n: usize, field: &str, path: &Path) -> Result<V
     }
     let s: f64 = w.iter().sum();
     if s <= 0.0 {
-        return Err(cfg(path, format!("operability.{field}: weights sum to zero")));
+        return Err(cfg(
+            path,
+            format!("operability.{field}: weights sum to zero"),
+        ));
     }
     Ok(w.iter().map(|x| x / s).collect())
 }

@@ -70,6 +70,8 @@ pub struct Sea {
     pub dt: f64,
     /// Records per condition.
     pub seeds: u32,
+    /// What the user should be told (conversions of a scatter diagram).
+    pub notes: Vec<String>,
 }
 
 /// Resolve `[seaway]` (`base` anchors a scatter file's path).
@@ -101,6 +103,7 @@ pub fn resolve_sea(
             )
         })?,
     };
+    let mut notes = Vec::new();
     let (area_label, conditions) = match (&sw.area, &sw.scatter) {
         (Some(_), Some(_)) => return Err(cfg(path, "[seaway]: give area or scatter, not both")),
         (None, None) => {
@@ -154,7 +157,7 @@ pub fn resolve_sea(
                 }
                 let spec = spectrum
                     .for_sea_state(ss)
-                    .map_err(|e| cfg(path, format!("seaway.sea_states: sea state {n}: {e}")))?;
+                    .map_err(|e| cfg(path, format!("seaway.spectrum (sea state {n}): {e}")))?;
                 out.push(SeaCondition {
                     label: ss.label(),
                     number: Some(n8),
@@ -174,7 +177,9 @@ pub fn resolve_sea(
                 ));
             }
             let f = base.join(s);
-            let sd = ScatterDiagram::from_csv_file(&f)?;
+            let sd = ScatterDiagram::from_csv_file(&f)
+                .map_err(|e| cfg(path, format!("seaway.scatter = {s:?}: {e}")))?;
+            notes.extend(sd.notes().iter().cloned());
             let mut out = Vec::new();
             for c in sd.cells() {
                 out.push(SeaCondition {
@@ -215,5 +220,6 @@ pub fn resolve_sea(
         record_s,
         dt,
         seeds,
+        notes,
     })
 }

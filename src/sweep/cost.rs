@@ -55,7 +55,7 @@ pub struct Estimate {
 }
 
 /// Estimated wall-clock time and peak memory of `study` on `threads`
-/// threads, from the constants of [`cost`]: the engine's per-condition
+/// threads, from the constants of [`constants`]: the engine's per-condition
 /// work spread over the threads, the per-case output work, the polars, and
 /// a memory peak that does not grow with the number of cases (a constant,
 /// the Parquet metadata, and the time domain's record buffers per thread).
@@ -102,4 +102,3 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
     }
     Estimate { seconds, memory_mb }
 }
-

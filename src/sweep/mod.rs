@@ -123,12 +123,7 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
     let (pairs, of_case) = pairs(cases);
     let items: Vec<_> = pairs
         .iter()
-        .map(|&(s, p)| {
-            (
-                study.persons[p].spec.model.block(),
-                study.stations[s].frame,
-            )
-        })
+        .map(|&(s, p)| (study.persons[p].spec.model.block(), study.stations[s].frame))
         .collect();
     let batch = GrahamBatch::new(&items)?;
     let g = batch.gravity();
@@ -614,7 +609,6 @@ pub fn run_blocks(
     }
     outcome
 }
-
 
 /// Parse `--shard K/N` (1 <= K <= N).
 pub fn parse_shard(s: &str) -> Result<(usize, usize)> {

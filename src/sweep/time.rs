@@ -81,8 +81,8 @@ pub fn add_external_force(
     let f = frame
         .mo_to_sh
         .inverse_apply(&ship.rotation.inverse_apply(&e.force));
-    r.force = r.force - f;
-    r.moment = r.moment - e.point.cross(&f);
+    r.force -= f;
+    r.moment -= e.point.cross(&f);
 }
 
 /// A dynamic case of the condition (a pendulum person, or a person with a

@@ -5,9 +5,9 @@ use super::likelihood::{Episodes, Hold, Nuisance, Problem, SIGMA_MAX, SIGMA_MIN,
 use super::observed::{EventKind, INDEX_MODES, ObservedEvent, index_mode_position};
 use crate::error::{Error, Result};
 use crate::events::Mode;
-use crate::special::gamma_q;
 use crate::thresholds::Thresholds;
 use serde::Serialize;
+use statrs::function::gamma::gamma_ur;
 
 /// Half the 95% chi-square(1) quantile: `2 (log L_max - log L) < 3.84`.
 const HALF_CHI2_95: f64 = 0.5 * 3.841_458_820_694_124;
@@ -1084,7 +1084,7 @@ fn goodness(rows: &[CountRow], params: usize) -> GoodnessOfFit {
         d += 2.0 * (if o > 0.0 { o * (o / e).ln() } else { 0.0 } - (o - e));
     }
     let dof = used - params as i64;
-    let p_value = (dof > 0).then(|| gamma_q(0.5 * dof as f64, 0.5 * d));
+    let p_value = (dof > 0).then(|| chi_square_sf(dof, d));
     let statement = match p_value {
         Some(p) if p >= 0.05 => format!(
             "observed counts per run, station and kind are consistent with the fitted model \
@@ -1104,5 +1104,16 @@ fn goodness(rows: &[CountRow], params: usize) -> GoodnessOfFit {
         dof,
         p_value,
         statement,
+    }
+}
+
+/// Survival function of the chi-square distribution with `dof` degrees of
+/// freedom at `x` (the regularised upper incomplete gamma `Q(dof/2, x/2)`);
+/// 1 for `x <= 0`.
+fn chi_square_sf(dof: i64, x: f64) -> f64 {
+    if x <= 0.0 {
+        1.0
+    } else {
+        gamma_ur(0.5 * dof as f64, 0.5 * x)
     }
 }

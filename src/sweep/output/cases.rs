@@ -61,7 +61,8 @@ pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) 
     let id = matrix::case_id(study, &c, &k);
     let cid = matrix::condition_id(study, &c);
     let seed = matrix::condition_seed(study, &c, 0);
-    let primary = r.primary();
+    // A failed case reports its reason only: no rate, no statistic.
+    let primary = if r.error.is_some() { None } else { r.primary() };
     let worst = r.evaluation.worst();
     let failed = r.error.is_some();
     let fidelity = study.rao(c.speed).fidelity().label();
@@ -85,24 +86,30 @@ pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) 
     for m in 0..Mode::ALL.len() {
         row.push(opt(primary.and_then(|p| p.by_mode[m])));
     }
-    let ci = r.time.as_ref().and_then(|t| t.ci95);
+    let (spectral, time) = if r.error.is_some() {
+        (None, None)
+    } else {
+        (r.spectral.as_ref(), r.time.as_ref())
+    };
+    let ci = time.and_then(|t| t.ci95);
     row.extend([
         opt(primary.map(|p| p.total)),
-        opt(r.spectral.as_ref().map(|s| s.total)),
-        opt(r.time.as_ref().map(|s| s.total)),
+        opt(spectral.map(|s| s.total)),
+        opt(time.map(|s| s.total)),
         opt(ci.map(|c| c.0)),
         opt(ci.map(|c| c.1)),
-        r.time
-            .as_ref()
-            .and_then(|t| t.events)
-            .map_or(Value::Null, Value::U64),
+        time.and_then(|t| t.events).map_or(Value::Null, Value::U64),
         // A failed case has no statistics: blank, never a misleading 0.
         ok(r.stats.roll_rms.to_degrees()),
         ok(r.stats.pitch_rms.to_degrees()),
         ok(r.stats.vertical_acc_rms),
         ok(r.stats.lateral_acc_rms),
         ok(r.longitudinal_acc_rms),
-        if failed { Value::Null } else { opt(r.stats.msi_percent) },
+        if failed {
+            Value::Null
+        } else {
+            opt(r.stats.msi_percent)
+        },
         Value::Bool(!failed && r.evaluation.all_pass()),
         worst.map_or(Value::Null, |w| Value::Str(&w.criterion)),
         opt(worst.map(|w| w.ratio)),

@@ -159,7 +159,13 @@ impl FoldedGroups {
 
     /// The row of case `p` (position in the sorted keys, within `rows`) at
     /// (`speed`, `heading`), if that (speed, heading) was run.
-    pub(crate) fn row(&self, rows: &CaseRows, p: usize, speed: usize, heading: usize) -> Option<GroupRow> {
+    pub(crate) fn row(
+        &self,
+        rows: &CaseRows,
+        p: usize,
+        speed: usize,
+        heading: usize,
+    ) -> Option<GroupRow> {
         let c = self.columns[speed * self.n_headings + heading]?;
         let at = (c * rows.n + (p - rows.first)) * rows.record;
         Some(GroupRow::decode(
@@ -173,4 +179,3 @@ impl FoldedGroups {
         self.spill.remove()
     }
 }
-

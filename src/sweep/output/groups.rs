@@ -211,7 +211,6 @@ pub(crate) fn criterion_index(study: &Study, name: &str) -> Result<u16> {
         .ok_or_else(|| Error::Internal(format!("criterion {name:?} not in the study")))
 }
 
-
 /// The ratio model of a criterion (how its ratio grows with Hs).
 pub(crate) fn ratio_model(study: &Study, criterion: u16) -> RatioModel {
     RatioModel::of(study.criteria.criteria[criterion as usize].quantity)
@@ -246,4 +245,3 @@ pub(crate) fn limiting_hs_of(
         HsLimit::FailsFrom { .. } => 0.0,
     })
 }
-

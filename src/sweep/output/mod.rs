@@ -1,8 +1,8 @@
 //! The outputs of a sweep: `cases.csv` (streamed) and `cases.parquet`
-//! ([`cases`]), `operability.csv` ([`operability`], from the groups folded
-//! as the conditions stream: [`groups`], [`fold`], [`spill`]),
-//! `summary.json` ([`summary`]), polar plots ([`polars`]) and `report.html`
-//! ([`report`]), all in an output folder whose files appear only when
+//! (module `cases`), `operability.csv` (`operability`, from the groups
+//! folded as the conditions stream: `groups`, `fold`, `spill`),
+//! `summary.json` (`summary`), polar plots (`polars`) and `report.html`
+//! (`report`), all in an output folder whose files appear only when
 //! everything succeeded.
 
 mod cases;
@@ -26,10 +26,10 @@ use summary::*;
 
 use super::matrix::{self, CaseKey};
 use super::{CaseResult, SweepOptions, run_blocks};
-use criteria::events::Mode;
 use crate::error::{Error, Result};
 use crate::outdir::{OutputDir, write_json};
 use crate::study::Study;
+use criteria::events::Mode;
 use criteria::operability::{
     HsLimit, RatioModel, SeaStateOutcome, Weights, limiting_hs_interpolated, limiting_sea_state,
     operability_index, percent_time_operable,
@@ -144,7 +144,6 @@ pub fn run_study(
         notices,
     })
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -710,12 +709,14 @@ mod tests {
         assert_eq!(
             names,
             [
+                ".mii-manifest.json",
                 "cases.csv",
                 "cases.parquet",
                 "operability.csv",
                 "plots",
                 "report.html",
-                "summary.json"
+                "summary.json",
+                "timings.json"
             ]
         );
         // The report inlines each station's all-criteria polar as drawn.
@@ -729,4 +730,3 @@ mod tests {
         }
     }
 }
-

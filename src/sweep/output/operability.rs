@@ -135,4 +135,3 @@ pub(crate) fn write_operability(
         criteria: first_criteria.unwrap_or_default(),
     })
 }
-

@@ -5,6 +5,9 @@ use super::*;
 /// Stations whose polars are drawn at once.
 pub(crate) const POLAR_STATIONS_PER_BATCH: usize = 8;
 
+/// One polar to draw: station, criterion (`None`: all), cells, caption note.
+type PolarJob<'a> = (usize, Option<u16>, Vec<Option<f64>>, &'a str);
+
 /// Draw the polars: per station (its first case: first person, footprint
 /// and load), the limiting Hs over all criteria and per criterion of
 /// `criteria`. Returns (caption, SVG file) of the all-criteria polars, for
@@ -94,7 +97,7 @@ pub(crate) fn draw_polars(
     let stations: Vec<usize> = (0..study.stations.len()).collect();
     for batch in stations.chunks(POLAR_STATIONS_PER_BATCH) {
         // (station, criterion, cells, note) of every polar of the batch.
-        let mut jobs: Vec<(usize, Option<u16>, Vec<Option<f64>>, &str)> = vec![];
+        let mut jobs: Vec<PolarJob<'_>> = vec![];
         for &si in batch {
             let pi = study.stations[si].persons[0];
             let li = study.stations[si].loads[0];
@@ -104,10 +107,15 @@ pub(crate) fn draw_polars(
                 })
             };
             let p = find(si);
-            let mirror = if study.symmetric { mirror_source(study, si) } else { None };
+            let mirror = if study.symmetric {
+                mirror_source(study, si)
+            } else {
+                None
+            };
             let pm = mirror.and_then(find);
-            let note = if study.symmetric && mirror.is_none() && drawn_headings.iter().any(|d| d.2) {
-                " (starboard half not computed: the station is off the centreline and the study has no mirror twin)"
+            let note = if study.symmetric && mirror.is_none() && drawn_headings.iter().any(|d| d.2)
+            {
+                " (headings 180-360 not drawn: the station is off the centreline and the study has no mirror twin)"
             } else {
                 ""
             };
@@ -120,7 +128,11 @@ pub(crate) fn draw_polars(
                 groups.read(pm, 1, &mut mirror_rows)?;
             }
             for (d, &(_, heading, mirrored)) in drawn_headings.iter().enumerate() {
-                let (case, buf) = if mirrored { (pm, &mirror_rows) } else { (p, &rows) };
+                let (case, buf) = if mirrored {
+                    (pm, &mirror_rows)
+                } else {
+                    (p, &rows)
+                };
                 let Some(case) = case else { continue };
                 for speed in 0..nv {
                     let Some(g) = groups.row(buf, case, speed, heading) else {

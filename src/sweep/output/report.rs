@@ -58,4 +58,3 @@ pub(crate) fn write_report(
     page.write(path)?;
     Ok(())
 }
-

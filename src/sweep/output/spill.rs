@@ -79,4 +79,3 @@ impl Spill {
         std::fs::remove_file(&self.path).map_err(|e| self.io(e))
     }
 }
-

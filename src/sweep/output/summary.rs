@@ -69,6 +69,6 @@ pub(crate) fn summary_json(
         "note": "operability index: weighted mean over speeds and headings of the percent time operable, the sea-state probabilities of the study's sea states (their sum is probability_covered); overall: mean over stations",
         "mii_version": env!("CARGO_PKG_VERSION"),
         "defaults": study.defaults.to_json(),
+        "notes": study.notes,
     }))
 }
-
