@@ -480,7 +480,7 @@ fn one_and_two_threads_write_identical_bytes() {
         );
         assert!(x == y, "{} differs between 1 and 2 threads", f.display());
     }
-    let mut s: Vec<Value> = outs
+    let s: Vec<Value> = outs
         .iter()
         .map(|o| read_json(&o.join("summary.json")))
         .collect();
