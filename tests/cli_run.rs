@@ -1023,3 +1023,36 @@ fn motion_refuses_a_sea_state_outside_the_study() {
     assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
     assert!(!out.exists());
 }
+
+/// Issue 9: one default per quantity. A person and a load that leave out
+/// `gravity` both get the toolkit's standard gravity (a load used to get
+/// 9.80665 and a person 9.81), and every default applied is written in
+/// `summary.json`.
+#[test]
+fn person_and_load_share_one_default_gravity_and_defaults_are_recorded() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("graham-slung-load.toml")).unwrap();
+    let text = text.replace("gravity = 9.81\n", "");
+    assert!(
+        !text.contains("gravity"),
+        "the example sets no other gravity"
+    );
+    let case = dir.path().join("case.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.path().join("out");
+    let r = run(mii()
+        .arg("run")
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet"));
+    assert!(r.success, "{}", r.stderr);
+    let s = read_json(&out.join("summary.json"));
+    let d = &s["defaults"];
+    assert_eq!(d["stability.gravity"], "9.80665", "{d}");
+    assert_eq!(d["load.gravity"], "9.80665", "{d}");
+    assert_eq!(
+        mii::spec::DEFAULT_GRAVITY,
+        shipmotion::kinematics::STANDARD_GRAVITY
+    );
+}

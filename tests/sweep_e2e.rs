@@ -504,8 +504,30 @@ fn one_and_two_threads_write_identical_bytes() {
 /// s), the same block, thresholds, footprint and events.
 #[test]
 fn a_one_case_study_reproduces_mii_run() {
+    one_case_study_reproduces_mii_run(PERSON);
+}
+
+/// The person of the one-case tests.
+const PERSON: &str = "model = \"graham\"\nmass = 85.0\ninertia = [55.0, 55.0, 1.2]\ncg = [0.0, 0.0, 1.0]\ngravity = 9.81";
+
+/// Issue 9: the sweep applied no external force to a Graham person (`mii
+/// run` did). With a steady 150 N push to port at the hands the sweep's
+/// time-domain events are `mii run`'s again, and differ from the unpushed
+/// person's.
+#[test]
+fn a_graham_persons_external_force_acts_in_the_sweep() {
+    let pushed = format!(
+        "{PERSON}\nexternal_force = {{ force = [0.0, 150.0, 0.0], point = [0.0, 0.0, 1.0] }}"
+    );
+    let with = one_case_study_reproduces_mii_run(&pushed);
+    let without = one_case_study_reproduces_mii_run(PERSON);
+    assert_ne!(with, without, "the force changes the MII count");
+}
+
+/// Runs the one-case study and `mii run` of the same case; returns the
+/// sweep's event count (checked equal to `mii run`'s, mode by mode).
+fn one_case_study_reproduces_mii_run(person: &str) -> u64 {
     let dir = tempfile::tempdir().unwrap();
-    let person = "model = \"graham\"\nmass = 85.0\ninertia = [55.0, 55.0, 1.2]\ncg = [0.0, 0.0, 1.0]\ngravity = 9.81";
     let polygon = "[[0.15, 0.20], [-0.15, 0.20], [-0.15, -0.20], [0.15, -0.20]]";
     let study = format!(
         r#"
@@ -630,6 +652,7 @@ footprint = {polygon}
         nonzero += usize::from(run_rate > 0.0);
     }
     assert!(nonzero >= 2, "more than one mode is exercised");
+    sweep_events
 }
 
 // ---------------------------------------------------------------------------
