@@ -1051,8 +1051,9 @@ fn person_and_load_share_one_default_gravity_and_defaults_are_recorded() {
     let d = &s["defaults"];
     assert_eq!(d["stability.gravity"], "9.80665", "{d}");
     assert_eq!(d["load.gravity"], "9.80665", "{d}");
-    assert_eq!(
+    assert_relative_eq!(
         mii::spec::DEFAULT_GRAVITY,
-        shipmotion::kinematics::STANDARD_GRAVITY
+        shipmotion::kinematics::STANDARD_GRAVITY,
+        max_relative = 0.0
     );
 }
