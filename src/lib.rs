@@ -10,6 +10,7 @@
 //! clap, anyhow and indicatif). [`outdir`] writes output folders;
 //! [`import`] reads the source report's legacy input files.
 
+pub mod calibrate;
 pub mod case;
 pub mod cli;
 pub mod detect;

@@ -23,6 +23,8 @@ pub enum Command {
     Seastates(SeastatesArgs),
     /// The batch engine over a study (same as `mii-sweep`).
     Sweep(SweepArgs),
+    /// Tune a Graham person's MII thresholds against sea-trial observations (docs/formats.md, "Trials file").
+    Calibrate(CalibrateArgs),
     /// Turn the seed's legacy psm3d.inp into a case file.
     ImportPsm3d(ImportArgs),
     /// Turn the seed's legacy grm3d.inp (the Graham block program) into a case file.
@@ -85,6 +87,25 @@ pub struct RunArgs {
     /// other file there is left alone).
     #[arg(long)]
     pub force: bool,
+}
+
+/// `mii calibrate`.
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// The trials file (TOML).
+    pub trials: PathBuf,
+    /// Output folder (default: `calibration` beside the trials file).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace the files an earlier run wrote in the output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// No notices on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Print calibration.json on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `mii motion`.

@@ -9,8 +9,8 @@ pub mod progress;
 pub mod sweep;
 
 pub use args::{
-    Cli, Command, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MotionArgs, RunArgs, SeastatesArgs,
-    SweepArgs,
+    CalibrateArgs, Cli, Command, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MotionArgs, RunArgs,
+    SeastatesArgs, SweepArgs,
 };
 pub use sweep::sweep;
 
@@ -24,6 +24,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Motion(a) => motion(a),
         Command::Seastates(a) => seastates(a),
         Command::Sweep(a) => sweep(a),
+        Command::Calibrate(a) => calibrate(a),
         Command::ImportPsm3d(a) => {
             let text = crate::import::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;
             write_case(&a.out, &text)
@@ -48,6 +49,17 @@ fn write_case(out: &std::path::Path, text: &str) -> Result<ExitCode> {
         );
     }
     crate::outdir::write_atomic(out, text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn calibrate(a: CalibrateArgs) -> Result<ExitCode> {
+    let outcome = crate::calibrate::calibrate(&a.trials, a.out.as_deref(), a.force)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
+    }
+    if !a.quiet {
+        eprintln!("wrote {}", outcome.output.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
 
