@@ -18,6 +18,7 @@ pub mod time;
 
 use crate::error::{Error, Result};
 use crate::models::graham::GrahamBatch;
+use crate::models::pendulum_batch::PendulumBatch;
 use crate::study::Study;
 use criteria::events::{EventLog, Mode};
 use criteria::indices::IndexScale;
@@ -305,17 +306,49 @@ fn time_method(
                 derivatives: shipmotion::motion::DerivativeOrigin::Exact,
             },
         )?;
-        let outcomes: Vec<Result<time::DynamicOutcome>> = dc
+        // Pendulum persons without a load step together (batches of at most
+        // DYNAMIC_BATCH cases); the rest one at a time; rayon spreads the jobs.
+        let (batched, alone): (Vec<usize>, Vec<usize>) = (0..dc.len()).partition(|&j| {
+            dc[j]
+                .as_ref()
+                .is_ok_and(|d| PendulumBatch::supports(&d.config).is_ok())
+        });
+        let jobs: Vec<&[usize]> = batched
+            .chunks(DYNAMIC_BATCH)
+            .chain(alone.chunks(1))
+            .collect();
+        let done: Vec<Vec<(usize, Result<time::DynamicOutcome>)>> = jobs
             .par_iter()
             .with_max_len(1)
-            .map(|d| match d {
-                Ok(d) => time::run_dynamic(d, &motion),
-                Err(e) => Err(Error::Config {
-                    path: study.label(),
-                    message: e.to_string(),
-                }),
+            .map(|job| match job {
+                [j] => vec![(
+                    *j,
+                    match &dc[*j] {
+                        Ok(d) => time::run_dynamic(d, &motion),
+                        Err(e) => Err(Error::Config {
+                            path: study.label(),
+                            message: e.to_string(),
+                        }),
+                    },
+                )],
+                _ => {
+                    let ds: Vec<&time::DynamicCase<'_>> =
+                        job.iter().filter_map(|&j| dc[j].as_ref().ok()).collect();
+                    job.iter()
+                        .copied()
+                        .zip(time::run_dynamic_batch(&ds, &motion))
+                        .collect()
+                }
             })
             .collect();
+        let mut outcomes: Vec<Option<Result<time::DynamicOutcome>>> =
+            (0..dc.len()).map(|_| None).collect();
+        for (j, o) in done.into_iter().flatten() {
+            outcomes[j] = Some(o);
+        }
+        let outcomes = outcomes
+            .into_iter()
+            .map(|o| o.expect("every dynamic case ran in one job"));
         for (&i, o) in dynamic.iter().zip(outcomes) {
             match o {
                 Ok(o) => add(&mut counts[i], &o.log),
@@ -349,6 +382,12 @@ fn time_method(
     }
     Ok(())
 }
+
+/// Most pendulum cases stepped together in one [`PendulumBatch`] of the
+/// time-domain method (small enough that a condition with many cases makes
+/// several batches for rayon to spread over the threads, besides the
+/// conditions themselves running in parallel).
+const DYNAMIC_BATCH: usize = 8;
 
 /// Slide rates (per minute) below which the cheap half-plane estimate of
 /// the friction circle is kept instead of the exact outcrossing rate.

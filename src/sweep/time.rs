@@ -6,10 +6,11 @@
 //! ones, the expectation of the record's.)
 
 use crate::detect::PersonEvents;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::models::coupled::{CoupledConfig, CoupledRun, Row, Sink};
-use crate::models::graham::{ExternalForce, GrahamBatch};
-use crate::models::stepper::Event;
+use crate::models::graham::{ExternalForce, GrahamBatch, ship_state};
+use crate::models::pendulum_batch::{BatchSink, CaseStatus, PendulumBatch};
+use crate::models::stepper::{Event, ModelOutput};
 use criteria::events::EventLog;
 use criteria::footprint::Footprint;
 use criteria::indices::Reaction;
@@ -51,7 +52,7 @@ pub fn run_record(
         .collect::<Result<Vec<_>>>()?;
     let mut reactions = vec![Reaction::default(); batch.len()];
     for s in record {
-        let ship = ShipState::from_sample(s, sequence);
+        let ship = ship_state(s, sequence);
         let shared = batch.shared(&ship);
         batch.evaluate_into(&shared, &mut reactions);
         for (c, det) in cases.iter().zip(detectors.iter_mut()) {
@@ -137,4 +138,72 @@ pub fn run_dynamic(case: &DynamicCase<'_>, motion: &dyn MotionSource) -> Result<
         log,
         falls: falls.len(),
     })
+}
+
+/// The events of each case of a [`PendulumBatch`], counted as
+/// [`run_dynamic`]'s sink counts them; a case whose counting failed keeps
+/// its error and counts nothing more (the single-case run would have
+/// stopped there).
+struct BatchEvents<'a> {
+    events: Vec<Result<PersonEvents<'a>>>,
+}
+
+impl BatchSink for BatchEvents<'_> {
+    fn row(&mut self, case: usize, t: f64, out: &ModelOutput) -> Result<()> {
+        if let Ok(ev) = &mut self.events[case]
+            && let Err(e) = ev.sample(t, &out.reaction)
+        {
+            self.events[case] = Err(e);
+        }
+        Ok(())
+    }
+    fn event(&mut self, case: usize, e: &Event) -> Result<()> {
+        if let Ok(ev) = &mut self.events[case] {
+            ev.event(e);
+        }
+        Ok(())
+    }
+}
+
+/// Run several dynamic cases over the record `motion` together, through one
+/// [`PendulumBatch`] (the same bits, hence the same events, as
+/// [`run_dynamic`] for each). Cases the batch cannot take together (see
+/// [`PendulumBatch::new`]) run one at a time through [`run_dynamic`], so the
+/// outcome of every case, error included, is the single-case one.
+pub fn run_dynamic_batch(
+    cases: &[&DynamicCase<'_>],
+    motion: &dyn MotionSource,
+) -> Vec<Result<DynamicOutcome>> {
+    let single = || cases.iter().map(|c| run_dynamic(c, motion)).collect();
+    let configs: Vec<_> = cases.iter().map(|c| &c.config).collect();
+    let Ok(mut batch) = PendulumBatch::new(&configs, motion) else {
+        return single();
+    };
+    let mut sink = BatchEvents {
+        events: cases
+            .iter()
+            .map(|c| PersonEvents::new(c.thresholds, c.footprint, 0.0))
+            .collect(),
+    };
+    if batch.run(&mut sink).is_err() {
+        return single();
+    }
+    sink.events
+        .into_iter()
+        .enumerate()
+        .map(|(i, ev)| {
+            let ev = ev?;
+            if let CaseStatus::Failed { quantity, t } = batch.status(i) {
+                return Err(Error::NonFinite {
+                    quantity: quantity.clone(),
+                    t: *t,
+                });
+            }
+            let (log, falls) = ev.finish()?;
+            Ok(DynamicOutcome {
+                log,
+                falls: falls.len(),
+            })
+        })
+        .collect()
 }
