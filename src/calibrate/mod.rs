@@ -289,9 +289,11 @@ pub fn calibrate(path: &Path, out: Option<&Path>, force: bool) -> Result<Outcome
     let mut runs = Vec::new();
     let mut filters = Vec::new();
     for (name, motion, events_path) in &tf.runs {
-        let (states, filter) = run_states(&tf, motion)?;
+        let (states, filter) = run_states(&tf, motion)
+            .map_err(|e| Error::config(path, format!("runs[{name}].motion: {e}")))?;
         filters.push(json!({"run": name, "filter": filter}));
-        let text = read_input(events_path)?;
+        let text = read_input(events_path)
+            .map_err(|e| Error::config(path, format!("runs[{name}].events: {e}")))?;
         let label = events_path.display().to_string();
         let events = parse_events(&text, &label)?;
         let stations = tf

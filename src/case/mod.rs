@@ -213,6 +213,15 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
             PathBuf::from("out/run")
         }
     };
+    if raw.run.integrator.is_none() {
+        defaults.note("run.integrator", "rk4");
+    }
+    if raw.run.coupling.is_none() {
+        defaults.note("run.coupling", "stage");
+    }
+    if raw.limits.as_ref().and_then(|l| l.max_steps).is_none() {
+        defaults.note("limits.max_steps", DEFAULT_MAX_STEPS);
+    }
     let integrator = match raw.run.integrator.as_deref() {
         None | Some("rk4") => Integrator::Rk4,
         Some("dopri5") => Integrator::Dopri5(Dopri5Control::default()),
@@ -279,10 +288,16 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
                         format!("events.min_gap = {g}: expected >= 0 s"),
                     ));
                 }
-                None => 0.0,
+                None => {
+                    defaults.note("events.min_gap", "0");
+                    0.0
+                }
             },
         },
-        None => EventSettings::default(),
+        None => {
+            defaults.note("events.min_gap", "0");
+            EventSettings::default()
+        }
     };
     let link = raw
         .link

@@ -283,6 +283,18 @@ pub fn link_config(
 ) -> Result<ResolvedLink> {
     let d = LinkConfig::default();
     let f = |name: &str| format!("{field}.{name}");
+    if l.mode.is_none() {
+        defaults.note(format!("{field}.mode"), "both");
+    }
+    if l.rest_length.is_none() {
+        defaults.note(
+            format!("{field}.rest_length"),
+            "the initial distance of the two points",
+        );
+    }
+    if l.force_limit.is_none() {
+        defaults.note(format!("{field}.force_limit"), "unlimited");
+    }
     let mode = match l.mode.as_deref().unwrap_or("both") {
         "both" => LinkMode::Both,
         "tension" => LinkMode::Tension,

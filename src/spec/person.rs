@@ -404,6 +404,17 @@ fn pendulum(
             d.fall_inclination
         }
     };
+    for (name, given, value) in [
+        ("joint_stiffness", s.joint_stiffness.is_some(), "[0, 0]"),
+        ("joint_damping", s.joint_damping.is_some(), "[0, 0]"),
+        ("initial_deg", s.initial_deg.is_some(), "[0, 0]"),
+        ("initial_rate_deg", s.initial_rate_deg.is_some(), "[0, 0]"),
+        ("locked", s.locked.is_some(), "[false, false]"),
+    ] {
+        if !given {
+            defaults.note(f(name), value);
+        }
+    }
     Ok(PendulumConfig {
         mass: b.mass,
         inertia: b.inertia,
