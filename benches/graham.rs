@@ -8,15 +8,13 @@
 //!
 //! * `batch_20_stations_18000_samples`: `ShipState::from_sample` and the
 //!   batch kernel (`GrahamBatch::evaluate_into`);
-//! * `..._fast_state`: the same with `graham::ship_state` (same bits, fewer
-//!   `sin_cos`);
 //! * `reference_kernel_...`: the original kernel, for comparison.
 //!
 //! Run: `cargo bench --bench graham`
 
 use criteria::indices::Reaction;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use mii::models::graham::{GrahamBatch, GrahamBlock, ship_state};
+use mii::models::graham::{GrahamBatch, GrahamBlock};
 use shipmotion::frames::ShVec;
 use shipmotion::kinematics::{Dof, ShipState, StationFrame};
 use shipmotion::motion::MotionSource;
@@ -63,17 +61,6 @@ fn bench(c: &mut Criterion) {
             let mut acc = 0.0;
             for s in &rec {
                 let ship = ShipState::from_sample(black_box(s), seq);
-                batch.evaluate_into(&batch.shared(&ship), &mut out);
-                acc += out[7].force.z();
-            }
-            black_box(acc)
-        })
-    });
-    g.bench_function("batch_20_stations_18000_samples_fast_state", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for s in &rec {
-                let ship = ship_state(black_box(s), seq);
                 batch.evaluate_into(&batch.shared(&ship), &mut out);
                 acc += out[7].force.z();
             }

@@ -2,7 +2,7 @@
 //! same bits as the reference kernel and `ShipState::from_sample`.
 
 use criteria::indices::Reaction;
-use mii::models::graham::{GrahamBatch, GrahamBlock, ship_state};
+use mii::models::graham::{GrahamBatch, GrahamBlock};
 use nalgebra::Matrix3;
 use proptest::prelude::*;
 use shipmotion::frames::{InVec, MoVec, ShVec};
@@ -56,17 +56,6 @@ fn bits(r: &[Reaction]) -> Vec<u64> {
         .collect()
 }
 
-fn state_bits(s: &ShipState) -> Vec<u64> {
-    let mut v = vec![s.t];
-    v.extend(s.origin.position.to_array());
-    v.extend(s.origin.velocity.to_array());
-    v.extend(s.origin.acceleration.to_array());
-    v.extend(s.rotation.matrix().iter().copied());
-    v.extend(s.omega.to_array());
-    v.extend(s.alpha.to_array());
-    v.into_iter().map(f64::to_bits).collect()
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
@@ -90,11 +79,27 @@ proptest! {
         }
     }
 
+    /// `ShipState::from_sample` shares the angles' sines and cosines
+    /// between the rotation, `E` and `dE/dt`: the same bits as composing
+    /// the elementary rotations and the public rate matrices one by one.
     #[test]
-    fn fast_ship_state_has_the_from_sample_bits(v in prop::array::uniform18(-2.0f64..2.0), zyx in any::<bool>()) {
+    fn from_sample_has_the_bits_of_its_separate_parts(v in prop::array::uniform18(-2.0f64..2.0), zyx in any::<bool>()) {
+        use shipmotion::frames::{rot_x, rot_y, rot_z};
         let seq = if zyx { AngleSequence::Zyx } else { AngleSequence::Xyz };
         let s = sample(&v, 0.7);
-        prop_assert_eq!(state_bits(&ship_state(&s, seq)), state_bits(&ShipState::from_sample(&s, seq)));
+        let st = ShipState::from_sample(&s, seq);
+        let a = &s.angles;
+        let m = match seq {
+            AngleSequence::Xyz => rot_x(a.roll) * rot_y(a.pitch) * rot_z(a.yaw),
+            AngleSequence::Zyx => rot_z(a.yaw) * rot_y(a.pitch) * rot_x(a.roll),
+        };
+        let rates = s.angle_rates.as_vector();
+        let e = seq.rate_matrix(a);
+        let omega = e * rates;
+        let alpha = e * s.angle_accelerations.as_vector() + seq.rate_matrix_dot(a, &s.angle_rates) * rates;
+        prop_assert_eq!(st.rotation.matrix().map(f64::to_bits), m.map(f64::to_bits));
+        prop_assert_eq!(st.omega.raw().map(f64::to_bits), omega.map(f64::to_bits));
+        prop_assert_eq!(st.alpha.raw().map(f64::to_bits), alpha.map(f64::to_bits));
     }
 }
 

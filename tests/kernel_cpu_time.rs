@@ -6,7 +6,7 @@
 
 use criteria::indices::Reaction;
 use mii::models::coupled::{CoupledConfig, CoupledRun, FallAction, PersonConfig};
-use mii::models::graham::{GrahamBatch, GrahamBlock, ship_state};
+use mii::models::graham::{GrahamBatch, GrahamBlock};
 use mii::models::pendulum::PendulumConfig;
 use mii::models::pendulum_batch::{BatchSink, PendulumBatch};
 use mii::models::stepper::ModelOutput;
@@ -106,7 +106,7 @@ fn graham_cpu_time() {
     });
     rate("graham new kernel + ship_state", n, || {
         for s in &rec {
-            let ship = ship_state(black_box(s), seq);
+            let ship = ShipState::from_sample(black_box(s), seq);
             batch.evaluate_into(&batch.shared(&ship), &mut out);
         }
         black_box(&out);

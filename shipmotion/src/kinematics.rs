@@ -17,7 +17,7 @@
 //! frame MO at `r` from A with `a = a_A + Q (a_m x r + w_m x (w_m x r))`, where
 //! `Q = R Rz(beta)` maps MO to IN.
 
-use crate::frames::{In, InVec, Mo, MoVec, Rot, Sh, ShVec, rot_x, rot_y, rot_z, skew};
+use crate::frames::{In, InVec, Mo, MoVec, Rot, Sh, ShVec, rot_z, skew};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -113,12 +113,49 @@ impl Euler {
     }
 }
 
+/// The sines and cosines of a set of Euler angles, computed once and shared
+/// by the rotation, the rate matrix and its derivative (a ship state needs
+/// all three: three `sin_cos` calls instead of seven, the same bits).
+#[derive(Copy, Clone, Debug)]
+struct AngleTrig {
+    sa: f64,
+    ca: f64,
+    sb: f64,
+    cb: f64,
+    sc: f64,
+    cc: f64,
+}
+
+impl AngleTrig {
+    fn of(a: &Euler) -> Self {
+        let (sa, ca) = a.roll.sin_cos();
+        let (sb, cb) = a.pitch.sin_cos();
+        let (sc, cc) = a.yaw.sin_cos();
+        Self {
+            sa,
+            ca,
+            sb,
+            cb,
+            sc,
+            cc,
+        }
+    }
+}
+
 impl AngleSequence {
     /// `T_SHIN`: maps SH components to IN for the given angles (rad).
     pub fn rotation(self, a: &Euler) -> Rot<Sh, In> {
+        self.rotation_of(&AngleTrig::of(a))
+    }
+
+    fn rotation_of(self, t: &AngleTrig) -> Rot<Sh, In> {
+        // rot_x, rot_y, rot_z of the shared sines and cosines.
+        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, t.ca, -t.sa, 0.0, t.sa, t.ca);
+        let ry = Matrix3::new(t.cb, 0.0, t.sb, 0.0, 1.0, 0.0, -t.sb, 0.0, t.cb);
+        let rz = Matrix3::new(t.cc, -t.sc, 0.0, t.sc, t.cc, 0.0, 0.0, 0.0, 1.0);
         let m = match self {
-            Self::Xyz => rot_x(a.roll) * rot_y(a.pitch) * rot_z(a.yaw),
-            Self::Zyx => rot_z(a.yaw) * rot_y(a.pitch) * rot_x(a.roll),
+            Self::Xyz => rx * ry * rz,
+            Self::Zyx => rz * ry * rx,
         };
         Rot::from_matrix_unchecked(m)
     }
@@ -126,28 +163,42 @@ impl AngleSequence {
     /// `E(theta)`: body (SH) angular velocity per unit Euler-angle rate,
     /// columns ordered roll, pitch, yaw: `w_s = E theta_dot`.
     pub fn rate_matrix(self, a: &Euler) -> Matrix3<f64> {
+        self.rate_matrix_of(&AngleTrig::of(a))
+    }
+
+    fn rate_matrix_of(self, t: &AngleTrig) -> Matrix3<f64> {
+        let AngleTrig {
+            sa,
+            ca,
+            sb,
+            cb,
+            sc,
+            cc,
+        } = *t;
         match self {
-            Self::Xyz => {
-                // w = Rz^T Ry^T e_x roll' + Rz^T e_y pitch' + e_z yaw'
-                let (sb, cb) = a.pitch.sin_cos();
-                let (sc, cc) = a.yaw.sin_cos();
-                Matrix3::new(cb * cc, sc, 0.0, -cb * sc, cc, 0.0, sb, 0.0, 1.0)
-            }
-            Self::Zyx => {
-                // w = e_x roll' + Rx^T e_y pitch' + Rx^T Ry^T e_z yaw'
-                let (sa, ca) = a.roll.sin_cos();
-                let (sb, cb) = a.pitch.sin_cos();
-                Matrix3::new(1.0, 0.0, -sb, 0.0, ca, sa * cb, 0.0, -sa, ca * cb)
-            }
+            // w = Rz^T Ry^T e_x roll' + Rz^T e_y pitch' + e_z yaw'
+            Self::Xyz => Matrix3::new(cb * cc, sc, 0.0, -cb * sc, cc, 0.0, sb, 0.0, 1.0),
+            // w = e_x roll' + Rx^T e_y pitch' + Rx^T Ry^T e_z yaw'
+            Self::Zyx => Matrix3::new(1.0, 0.0, -sb, 0.0, ca, sa * cb, 0.0, -sa, ca * cb),
         }
     }
 
     /// `dE/dt` for the given angles (rad) and angle rates (rad/s).
     pub fn rate_matrix_dot(self, a: &Euler, r: &Euler) -> Matrix3<f64> {
+        self.rate_matrix_dot_of(&AngleTrig::of(a), r)
+    }
+
+    fn rate_matrix_dot_of(self, t: &AngleTrig, r: &Euler) -> Matrix3<f64> {
+        let AngleTrig {
+            sa,
+            ca,
+            sb,
+            cb,
+            sc,
+            cc,
+        } = *t;
         match self {
             Self::Xyz => {
-                let (sb, cb) = a.pitch.sin_cos();
-                let (sc, cc) = a.yaw.sin_cos();
                 let (db, dc) = (r.pitch, r.yaw);
                 Matrix3::new(
                     -sb * db * cc - cb * sc * dc,
@@ -162,8 +213,6 @@ impl AngleSequence {
                 )
             }
             Self::Zyx => {
-                let (sa, ca) = a.roll.sin_cos();
-                let (sb, cb) = a.pitch.sin_cos();
                 let (da, db) = (r.roll, r.pitch);
                 Matrix3::new(
                     0.0,
@@ -264,8 +313,9 @@ impl ShipState {
 
     /// The state for a motion sample whose angles are in `sequence`.
     pub fn from_sample(sample: &ShipMotionSample, sequence: AngleSequence) -> Self {
-        let e = sequence.rate_matrix(&sample.angles);
-        let e_dot = sequence.rate_matrix_dot(&sample.angles, &sample.angle_rates);
+        let trig = AngleTrig::of(&sample.angles);
+        let e = sequence.rate_matrix_of(&trig);
+        let e_dot = sequence.rate_matrix_dot_of(&trig, &sample.angle_rates);
         let rates = sample.angle_rates.as_vector();
         let omega = e * rates;
         let alpha = e * sample.angle_accelerations.as_vector() + e_dot * rates;
@@ -276,7 +326,7 @@ impl ShipState {
                 velocity: sample.velocity,
                 acceleration: sample.acceleration,
             },
-            rotation: sequence.rotation(&sample.angles),
+            rotation: sequence.rotation_of(&trig),
             omega: ShVec::from_raw(omega),
             alpha: ShVec::from_raw(alpha),
         }

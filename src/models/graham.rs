@@ -27,11 +27,8 @@
 use crate::error::{Error, Result};
 use criteria::indices::Reaction;
 use nalgebra::{Matrix3, Vector3};
-use shipmotion::frames::{InVec, MoVec, Rot, ShVec};
-use shipmotion::kinematics::{
-    AngleSequence, PointMotion, STANDARD_GRAVITY, ShipMotionSample, ShipState, StationFrame,
-    StationState,
-};
+use shipmotion::frames::{InVec, MoVec};
+use shipmotion::kinematics::{STANDARD_GRAVITY, ShipState, StationFrame, StationState};
 
 /// Mass properties of a rigid block standing at a station.
 #[derive(Clone, Debug, PartialEq)]
@@ -417,76 +414,6 @@ fn apply_pairs(c: &[[[f64; 2]; 3]; 12], u: &[f64; 12]) -> [[f64; 2]; 3] {
         }
     }
     r
-}
-
-/// The ship state of a motion sample, with the same bits as
-/// [`ShipState::from_sample`] but three `sin_cos` evaluations instead of
-/// seven (the rotation, the rate matrix and its derivative share the
-/// angles' sines and cosines; every other operation is the same, in the same
-/// order). The sweep's per-sample cost for a batch of stations.
-pub fn ship_state(sample: &ShipMotionSample, sequence: AngleSequence) -> ShipState {
-    let a = &sample.angles;
-    let r = &sample.angle_rates;
-    let (sa, ca) = a.roll.sin_cos();
-    let (sb, cb) = a.pitch.sin_cos();
-    let (sc, cc) = a.yaw.sin_cos();
-    // frames::rot_x, rot_y, rot_z from the shared sines and cosines.
-    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
-    let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
-    let rz = Matrix3::new(cc, -sc, 0.0, sc, cc, 0.0, 0.0, 0.0, 1.0);
-    // AngleSequence::rotation, rate_matrix, rate_matrix_dot.
-    let (m, e, e_dot) = match sequence {
-        AngleSequence::Xyz => {
-            let (db, dc) = (r.pitch, r.yaw);
-            (
-                rx * ry * rz,
-                Matrix3::new(cb * cc, sc, 0.0, -cb * sc, cc, 0.0, sb, 0.0, 1.0),
-                Matrix3::new(
-                    -sb * db * cc - cb * sc * dc,
-                    cc * dc,
-                    0.0,
-                    sb * db * sc - cb * cc * dc,
-                    -sc * dc,
-                    0.0,
-                    cb * db,
-                    0.0,
-                    0.0,
-                ),
-            )
-        }
-        AngleSequence::Zyx => {
-            let (da, db) = (r.roll, r.pitch);
-            (
-                rz * ry * rx,
-                Matrix3::new(1.0, 0.0, -sb, 0.0, ca, sa * cb, 0.0, -sa, ca * cb),
-                Matrix3::new(
-                    0.0,
-                    0.0,
-                    -cb * db,
-                    0.0,
-                    -sa * da,
-                    ca * da * cb - sa * sb * db,
-                    0.0,
-                    -ca * da,
-                    -sa * da * cb - ca * sb * db,
-                ),
-            )
-        }
-    };
-    let rates = sample.angle_rates.as_vector();
-    let omega = e * rates;
-    let alpha = e * sample.angle_accelerations.as_vector() + e_dot * rates;
-    ShipState {
-        t: sample.t,
-        origin: PointMotion {
-            position: sample.position,
-            velocity: sample.velocity,
-            acceleration: sample.acceleration,
-        },
-        rotation: Rot::from_matrix_unchecked(m),
-        omega: ShVec::from_raw(omega),
-        alpha: ShVec::from_raw(alpha),
-    }
 }
 
 /// `(F, M)` of a block at a station as an explicitly linear function of

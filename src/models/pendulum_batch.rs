@@ -8,7 +8,7 @@
 //! [`ShipState`]s, the station frame's attitude and angular motion (which
 //! depend on the station's heading `beta` only), and the controller's
 //! vertical angles (a function of the station attitude). [`PendulumBatch`]
-//! computes those once per sample (the ship, by [`ship_state`], the same
+//! computes those once per sample (the ship, by [`ShipState::from_sample`], the same
 //! bits as `ShipState::from_sample` with fewer `sin_cos`) or once per sample and heading
 //! (the frame's attitude, the vertical angles) and keeps per case only what
 //! is the case's own: its state (stored structure-of-arrays), the position
@@ -62,7 +62,6 @@
 
 use crate::error::{Error, Result};
 use crate::models::coupled::{CoupledConfig, CoupledRun, FallAction, Integrator, PersonConfig};
-use crate::models::graham::ship_state;
 use crate::models::pendulum::{CheckPre, Pendulum, PendulumSolution, vertical_angles};
 use crate::models::stepper::{Channels, Event, Model, ModelOutput, StopReason};
 use criteria::indices::Reaction;
@@ -272,7 +271,7 @@ impl<'m> PendulumBatch<'m> {
             group.push(g);
         }
         let sequence = motion.sequence();
-        let ship = ship_state(&motion.sample(first.start), sequence);
+        let ship = ShipState::from_sample(&motion.sample(first.start), sequence);
         let frame_now: Vec<FrameMotion> = heads
             .iter()
             .map(|(f, c)| FrameMotion::new(&ship, f, *c))
@@ -394,8 +393,8 @@ impl<'m> PendulumBatch<'m> {
         let t = self.time();
         let h = self.dt;
         let t_end = self.start + (self.index + 1) as f64 * h;
-        let end_ship = ship_state(&self.motion.sample(t_end), self.sequence);
-        let mid_ship = ship_state(&self.motion.sample(t + 0.5 * h), self.sequence);
+        let end_ship = ShipState::from_sample(&self.motion.sample(t_end), self.sequence);
+        let mid_ship = ShipState::from_sample(&self.motion.sample(t + 0.5 * h), self.sequence);
         for (g, (f, c)) in self.heads.iter().enumerate() {
             self.frame_mid[g] = FrameMotion::new(&mid_ship, f, *c);
             self.frame_end[g] = FrameMotion::new(&end_ship, f, *c);

@@ -8,7 +8,7 @@
 use crate::detect::PersonEvents;
 use crate::error::{Error, Result};
 use crate::models::coupled::{CoupledConfig, CoupledRun, Row, Sink};
-use crate::models::graham::{ExternalForce, GrahamBatch, ship_state};
+use crate::models::graham::{ExternalForce, GrahamBatch};
 use crate::models::pendulum_batch::{BatchSink, CaseStatus, PendulumBatch};
 use crate::models::stepper::{Event, ModelOutput};
 use criteria::events::EventLog;
@@ -52,7 +52,7 @@ pub fn run_record(
         .collect::<Result<Vec<_>>>()?;
     let mut reactions = vec![Reaction::default(); batch.len()];
     for s in record {
-        let ship = ship_state(s, sequence);
+        let ship = ShipState::from_sample(s, sequence);
         let shared = batch.shared(&ship);
         batch.evaluate_into(&shared, &mut reactions);
         for (c, det) in cases.iter().zip(detectors.iter_mut()) {
