@@ -21,6 +21,12 @@
 //!   refuses a second run into the same folder while the first is alive. A
 //!   lock, staging or old-output folder left by a killed run is removed
 //!   (it holds only this toolkit's files) and reported as a notice.
+//! * Resumable runs (`mii-sweep --resume`): top-level entries of the
+//!   staging folder whose names start with [`SCRATCH_PREFIX`] are the run's
+//!   scratch (checkpoints), never published. A staging folder holding
+//!   [`RESUME_MARKER`] is kept when the run fails (its scratch only) and,
+//!   opened with `resume`, the staging folder of a killed or failed run is
+//!   taken over with its scratch instead of being removed.
 
 use crate::error::{Error, Result};
 use std::io::Write;
@@ -31,6 +37,10 @@ use std::path::{Path, PathBuf};
 pub const MANIFEST: &str = ".mii-manifest.json";
 /// The lock file of a folder being written.
 pub const LOCK: &str = ".mii-lock";
+/// Top-level names in a staging folder that are scratch, not outputs.
+pub const SCRATCH_PREFIX: &str = ".mii-";
+/// The file that makes a staging folder resumable (written by the run).
+pub const RESUME_MARKER: &str = ".mii-resume.json";
 const STAGING_PREFIX: &str = ".mii-staging-";
 const OLD_PREFIX: &str = ".mii-old-";
 
@@ -47,6 +57,8 @@ pub struct OutputDir {
     /// The folders this run created (the target and missing parents), deepest first.
     created: Vec<PathBuf>,
     committed: bool,
+    /// The staging folder is that of an interrupted run, taken over.
+    pub resumed: bool,
     /// What the user should be told (stale folders of killed runs removed).
     pub notices: Vec<String>,
 }
@@ -109,6 +121,14 @@ impl OutputDir {
     /// missing). `replace`: an existing output of the toolkit may be
     /// replaced (see the module's rules).
     pub fn create(target: &Path, replace: bool) -> Result<Self> {
+        Self::open(target, replace, false)
+    }
+
+    /// [`Self::create`]; with `resume`, the staging folder an interrupted
+    /// run left (one holding [`RESUME_MARKER`]) is taken over with its
+    /// scratch entries ([`Self::resumed`] is then true); its other files
+    /// are removed.
+    pub fn open(target: &Path, replace: bool, resume: bool) -> Result<Self> {
         if target.exists() && !target.is_dir() {
             return Err(Error::config(
                 target,
@@ -132,12 +152,16 @@ impl OutputDir {
             staging: target.join(format!("{STAGING_PREFIX}{}", std::process::id())),
             created,
             committed: false,
+            resumed: false,
             notices,
         };
-        dir.clean_stale()?;
+        let ours = |f: &String| {
+            let first = f.split('/').next().unwrap_or("");
+            f == LOCK || first.starts_with(STAGING_PREFIX) || first.starts_with(OLD_PREFIX)
+        };
         let existing: Vec<String> = list_files(target)?
             .into_iter()
-            .filter(|f| f != LOCK)
+            .filter(|f| !ours(f))
             .collect();
         if !existing.is_empty() && !replace {
             return Err(Error::config(
@@ -151,8 +175,51 @@ impl OutputDir {
                 ),
             ));
         }
-        std::fs::create_dir(&dir.staging).map_err(|e| io(&dir.staging, e))?;
+        if resume {
+            dir.take_over()?;
+        }
+        dir.clean_stale()?;
+        if !dir.resumed {
+            std::fs::create_dir(&dir.staging).map_err(|e| io(&dir.staging, e))?;
+        }
         Ok(dir)
+    }
+
+    /// Takes over the resumable staging folder of an interrupted run (the
+    /// one whose marker is newest), keeping only its scratch entries.
+    fn take_over(&mut self) -> Result<()> {
+        let mut best: Option<(std::time::SystemTime, PathBuf)> = None;
+        for e in std::fs::read_dir(&self.target).map_err(|e| io(&self.target, e))? {
+            let e = e.map_err(|e| io(&self.target, e))?;
+            let name = e.file_name().to_string_lossy().into_owned();
+            let marker = e.path().join(RESUME_MARKER);
+            if name.starts_with(STAGING_PREFIX) && e.path() != self.staging && marker.is_file() {
+                let t = std::fs::metadata(&marker)
+                    .and_then(|m| m.modified())
+                    .unwrap_or(std::time::UNIX_EPOCH);
+                if best.as_ref().is_none_or(|(b, _)| t > *b) {
+                    best = Some((t, e.path()));
+                }
+            }
+        }
+        let Some((_, from)) = best else {
+            self.notices
+                .push("--resume: no interrupted run in the output folder: starting afresh".into());
+            return Ok(());
+        };
+        std::fs::rename(&from, &self.staging).map_err(|e| io(&from, e))?;
+        for e in std::fs::read_dir(&self.staging).map_err(|e| io(&self.staging, e))? {
+            let e = e.map_err(|e| io(&self.staging, e))?;
+            if !e.file_name().to_string_lossy().starts_with(SCRATCH_PREFIX) {
+                remove_entry(&e.path())?;
+            }
+        }
+        self.resumed = true;
+        self.notices.push(format!(
+            "resuming the interrupted run left in {}",
+            from.display()
+        ));
+        Ok(())
     }
 
     /// Removes staging and old-output folders of killed runs (named with
@@ -161,12 +228,20 @@ impl OutputDir {
         for e in std::fs::read_dir(&self.target).map_err(|e| io(&self.target, e))? {
             let e = e.map_err(|e| io(&self.target, e))?;
             let name = e.file_name().to_string_lossy().into_owned();
-            if name.starts_with(STAGING_PREFIX) || name.starts_with(OLD_PREFIX) {
+            if (name.starts_with(STAGING_PREFIX) || name.starts_with(OLD_PREFIX))
+                && e.path() != self.staging
+            {
                 let p = e.path();
+                let resumable = p.join(RESUME_MARKER).is_file();
                 std::fs::remove_dir_all(&p).map_err(|x| io(&p, x))?;
                 self.notices.push(format!(
-                    "removed {} left by an interrupted run",
-                    p.display()
+                    "removed {} left by an interrupted run{}",
+                    p.display(),
+                    if resumable {
+                        " (it held checkpoints: --resume would have continued that run)"
+                    } else {
+                        ""
+                    }
                 ));
             }
         }
@@ -192,7 +267,10 @@ impl OutputDir {
     /// files (and only those), and write the manifest. `writer` names the
     /// command for the manifest.
     pub fn commit(mut self, writer: &str) -> Result<PathBuf> {
-        let new = list_files(&self.staging)?;
+        let new: Vec<String> = list_files(&self.staging)?
+            .into_iter()
+            .filter(|f| !f.split('/').next().unwrap_or("").starts_with(SCRATCH_PREFIX))
+            .collect();
         let old = read_manifest(&self.target)?.unwrap_or_default();
         let old_set: std::collections::BTreeSet<&str> =
             old.files.iter().map(String::as_str).collect();
@@ -207,6 +285,12 @@ impl OutputDir {
                 ));
             }
         }
+        // First a manifest that lists the earlier and the new files: a run
+        // killed while it moves files leaves only files the manifest names.
+        let mut union: Vec<String> = old.files.iter().chain(&new).cloned().collect();
+        union.sort();
+        union.dedup();
+        write_manifest(&self.target, writer, union)?;
         // Earlier outputs aside, new ones in, manifest, old ones removed.
         let aside = self
             .target
@@ -229,13 +313,7 @@ impl OutputDir {
             let from = self.staging.join(f);
             std::fs::rename(&from, &to).map_err(|e| io(&to, e))?;
         }
-        let manifest = Manifest {
-            writer: format!("{writer} {}", env!("CARGO_PKG_VERSION")),
-            files: new,
-        };
-        let text = serde_json::to_string_pretty(&manifest)
-            .map_err(|e| Error::Internal(format!("manifest: {e}")))?;
-        reports::write_bytes_atomic(&self.target.join(MANIFEST), (text + "\n").as_bytes())?;
+        write_manifest(&self.target, writer, new)?;
         if aside.exists() {
             std::fs::remove_dir_all(&aside).map_err(|e| io(&aside, e))?;
         }
@@ -255,9 +333,56 @@ impl OutputDir {
     }
 }
 
+impl OutputDir {
+    /// True when the staging folder holds a scratch folder with something
+    /// in it (checkpoints worth keeping for `--resume`).
+    fn has_scratch(&self) -> bool {
+        let Ok(rd) = std::fs::read_dir(&self.staging) else {
+            return false;
+        };
+        rd.flatten().any(|e| {
+            e.file_name().to_string_lossy().starts_with(SCRATCH_PREFIX)
+                && std::fs::read_dir(e.path()).is_ok_and(|mut d| d.next().is_some())
+        })
+    }
+}
+
+/// Removes a file or a folder with everything in it.
+fn remove_entry(p: &Path) -> Result<()> {
+    let r = if p.is_dir() {
+        std::fs::remove_dir_all(p)
+    } else {
+        std::fs::remove_file(p)
+    };
+    r.map_err(|e| io(p, e))
+}
+
+/// Writes the manifest of `target` (temporary name, then rename).
+fn write_manifest(target: &Path, writer: &str, files: Vec<String>) -> Result<()> {
+    let manifest = Manifest {
+        writer: format!("{writer} {}", env!("CARGO_PKG_VERSION")),
+        files,
+    };
+    let text = serde_json::to_string_pretty(&manifest)
+        .map_err(|e| Error::Internal(format!("manifest: {e}")))?;
+    reports::write_bytes_atomic(&target.join(MANIFEST), (text + "\n").as_bytes())?;
+    Ok(())
+}
+
 impl Drop for OutputDir {
     fn drop(&mut self) {
-        if !self.committed {
+        if !self.committed && self.staging.join(RESUME_MARKER).is_file() && self.has_scratch() {
+            // A resumable run that failed: keep its scratch (checkpoints)
+            // for `--resume`, remove its other files and the lock.
+            if let Ok(rd) = std::fs::read_dir(&self.staging) {
+                for e in rd.flatten() {
+                    if !e.file_name().to_string_lossy().starts_with(SCRATCH_PREFIX) {
+                        let _ = remove_entry(&e.path());
+                    }
+                }
+            }
+            let _ = std::fs::remove_file(self.target.join(LOCK));
+        } else if !self.committed {
             let _ = std::fs::remove_dir_all(&self.staging);
             let _ = std::fs::remove_file(self.target.join(LOCK));
             // The folders this run made, only when empty again (never a

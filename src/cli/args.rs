@@ -23,6 +23,8 @@ pub enum Command {
     Seastates(SeastatesArgs),
     /// The batch engine over a study (same as `mii-sweep`).
     Sweep(SweepArgs),
+    /// Join the parts of a sweep (`mii-sweep --shard K/N`) into the outputs of the whole study.
+    Merge(MergeArgs),
     /// Tune a Graham person's MII thresholds against sea-trial observations (docs/formats.md, "Trials file").
     Calibrate(CalibrateArgs),
     /// Turn the seed's legacy psm3d.inp into a case file.
@@ -180,7 +182,37 @@ pub struct SweepArgs {
     /// exceeds its case limit.
     #[arg(long)]
     pub force: bool,
-    /// Run only shard K of N (`K/N`, 1-based) of the case matrix.
+    /// Run only shard K of N (`K/N`, 1-based) of the case matrix: writes a
+    /// part (its condition records and part.json) for `mii merge`.
     #[arg(long)]
     pub shard: Option<String>,
+    /// Continue the interrupted run (killed, or stopped by an error) of the
+    /// same study and shard in the output folder from its checkpoints;
+    /// starts afresh when there is none.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+/// `mii merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The part folders (outputs of `mii-sweep --shard K/N`, all N of one study).
+    #[arg(required = true)]
+    pub parts: Vec<PathBuf>,
+    /// Output folder of the merged outputs.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The study file, when it is no longer where the parts were run (its
+    /// digest must still be that of the parts).
+    #[arg(long)]
+    pub study: Option<PathBuf>,
+    /// Replace the files an earlier sweep or merge wrote in the output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress or notices on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Print summary.json on stdout.
+    #[arg(long)]
+    pub json: bool,
 }

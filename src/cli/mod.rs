@@ -5,12 +5,13 @@
 //! indicatif.
 
 pub mod args;
+pub mod merge;
 pub mod progress;
 pub mod sweep;
 
 pub use args::{
-    CalibrateArgs, Cli, Command, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MotionArgs, RunArgs,
-    SeastatesArgs, SweepArgs,
+    CalibrateArgs, Cli, Command, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MergeArgs,
+    MotionArgs, RunArgs, SeastatesArgs, SweepArgs,
 };
 pub use sweep::sweep;
 
@@ -24,6 +25,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Motion(a) => motion(a),
         Command::Seastates(a) => seastates(a),
         Command::Sweep(a) => sweep(a),
+        Command::Merge(a) => merge::merge(a),
         Command::Calibrate(a) => calibrate(a),
         Command::ImportPsm3d(a) => {
             let text = crate::import::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;

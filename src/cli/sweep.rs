@@ -59,6 +59,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
     let share = n_conditions as f64 / study.conditions_count().max(1) as f64;
     let est_s = est.seconds * share;
     if a.dry_run {
+        let what = shard.map_or(String::new(), |(k, n)| format!("shard {k}/{n}: "));
         let v = json!({
             "cases": cases, "conditions": n_conditions, "threads": n_threads,
             "estimated_seconds": est_s, "estimated_memory_mb": est.memory_mb,
@@ -69,9 +70,16 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&v)?);
         } else {
             println!(
-                "{cases} cases ({n_conditions} conditions x {} cases each) on {n_threads} threads",
+                "{what}{cases} cases ({n_conditions} conditions x {} cases each) on {n_threads} threads",
                 study.cases_per_condition()
             );
+            if let Some((_, n)) = shard {
+                println!(
+                    "(the whole study: {} cases in {} conditions, {n} parts to merge with `mii merge`)",
+                    study.case_count(),
+                    study.conditions_count()
+                );
+            }
             println!(
                 "estimated time {est_s:.1} s, memory {:.0} MB",
                 est.memory_mb
@@ -116,7 +124,13 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         pbc.inc(n as u64);
         lines.update(d);
     };
-    let opts = SweepOptions { shard, block: None };
+    let opts = SweepOptions {
+        shard,
+        resume: a.resume,
+        checkpoint_cases: env_usize("MII_CHECKPOINT_CASES")?,
+        abort_after_checkpoints: env_usize("MII_ABORT_AFTER_CHECKPOINTS")?,
+        ..SweepOptions::default()
+    };
     let outcome = pool.install(|| run_study(&study, &target, a.force, &opts, &progress));
     pb.finish_and_clear();
     let outcome = outcome.context("sweep failed")?;
@@ -127,26 +141,50 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         for n in study.notes.iter().chain(&outcome.notices) {
             eprintln!("notice: {n}");
         }
-        eprintln!(
-            "{} cases ({} failed) -> {}; overall operability index {}",
-            outcome.cases,
-            outcome.failed,
-            outcome.output.display(),
-            outcome.summary["operability_index_percent"]["overall"]
-                .as_f64()
-                .map_or("n/a".into(), |v| format!("{v:.1} %"))
-        );
+        match outcome.part {
+            Some((k, n)) => eprintln!(
+                "part {k} of {n}: {} cases ({} failed) -> {}; merge all {n} parts with `mii merge PART_DIR... --out DIR`",
+                outcome.cases,
+                outcome.failed,
+                outcome.output.display()
+            ),
+            None => eprintln!(
+                "{} cases ({} failed) -> {}; overall operability index {}",
+                outcome.cases,
+                outcome.failed,
+                outcome.output.display(),
+                outcome.summary["operability_index_percent"]["overall"]
+                    .as_f64()
+                    .map_or("n/a".into(), |v| format!("{v:.1} %"))
+            ),
+        }
     }
     if outcome.failed > 0 {
+        let where_ = if outcome.part.is_some() {
+            "cases.csv of the merged parts".to_string()
+        } else {
+            format!("{}/cases.csv", outcome.output.display())
+        };
         eprintln!(
-            "error: {} of {} cases failed (their reasons are in the error column of {}/cases.csv)",
-            outcome.failed,
-            outcome.cases,
-            outcome.output.display()
+            "error: {} of {} cases failed (their reasons are in the error column of {where_})",
+            outcome.failed, outcome.cases
         );
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A non-negative integer from the environment variable `name`, if set
+/// (the hidden test knobs of the checkpoints).
+fn env_usize(name: &str) -> Result<Option<usize>> {
+    match std::env::var(name) {
+        Ok(v) => v
+            .trim()
+            .parse()
+            .map(Some)
+            .with_context(|| format!("environment variable {name}={v:?}: expected a whole number")),
+        Err(_) => Ok(None),
+    }
 }
 
 /// The message of an error and its causes, each once (a cause whose text

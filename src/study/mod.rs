@@ -4,6 +4,7 @@
 //! `examples/default-study.toml`, embedded.
 
 pub mod crew;
+pub mod hash;
 pub mod rao;
 pub mod raw;
 pub mod resolve;

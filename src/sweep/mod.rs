@@ -11,8 +11,10 @@
 //! A failing case becomes a row with its reason; the sweep goes on.
 
 pub mod cost;
+pub mod journal;
 pub mod matrix;
 pub mod output;
+pub mod part;
 pub mod spectral;
 pub mod time;
 
@@ -507,6 +509,18 @@ pub struct SweepOptions {
     /// Conditions in flight at most: started and not yet handed to the
     /// sink (default: [`default_block`]).
     pub block: Option<usize>,
+    /// Take over the checkpoints of an interrupted run of the same study
+    /// and shard in the output folder (`--resume`).
+    pub resume: bool,
+    /// Leading conditions (of the shard's list) that [`run_blocks`] skips:
+    /// done before an interruption.
+    pub skip: usize,
+    /// Cases per checkpoint file (default [`journal::CHECKPOINT_CASES`]).
+    pub checkpoint_cases: Option<usize>,
+    /// A test hook: abort the process, as `kill -9` would, after this many
+    /// checkpoint files (the `MII_ABORT_AFTER_CHECKPOINTS` variable of
+    /// `mii-sweep`).
+    pub abort_after_checkpoints: Option<usize>,
 }
 
 /// Cases per thread in flight in [`run_blocks`] by default: 32 conditions
@@ -600,7 +614,8 @@ pub fn run_blocks(
     mut sink: impl FnMut(&[CaseResult]) -> Result<()>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<()> {
-    let conds = conditions(study, opts.shard);
+    let mut conds = conditions(study, opts.shard);
+    conds.drain(..opts.skip.min(conds.len()));
     let cases = matrix::cases_of(study);
     let window = opts
         .block

@@ -53,10 +53,19 @@ pub(crate) fn opt(v: Option<f64>) -> Value<'static> {
     v.map_or(Value::Null, Value::F64)
 }
 
-/// Write one case row.
-pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) -> Result<()> {
+/// An optional float as a cell (null when absent).
+fn cell(v: Option<f64>) -> Cell {
+    v.map_or(Cell::Null, Cell::F64)
+}
+
+/// The `cases.csv` row of one case, as owned cells (what a part or a
+/// checkpoint stores, so that the row is written from them later with the
+/// same bytes).
+pub(crate) fn case_cells(study: &Study, r: &CaseResult) -> Result<Vec<Cell>> {
     let c = matrix::condition(study, r.condition);
-    let k = r.key.expect("cases carry keys");
+    let k = r
+        .key
+        .ok_or_else(|| Error::Internal("a case without keys".into()))?;
     let sea = &study.conditions[c.sea];
     let id = matrix::case_id(study, &c, &k);
     let cid = matrix::condition_id(study, &c);
@@ -66,25 +75,26 @@ pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) 
     let worst = r.evaluation.worst();
     let failed = r.error.is_some();
     let fidelity = study.rao(c.speed).fidelity().label();
-    let ok = |v: f64| if failed { Value::Null } else { Value::F64(v) };
-    let mut row: Vec<Value<'_>> = vec![
-        Value::Str(&id),
-        Value::Str(&cid),
-        Value::Str(&sea.label),
-        Value::F64(sea.hs),
-        Value::F64(sea.tp),
-        Value::F64(sea.probability),
-        Value::F64(study.headings_deg[c.heading]),
-        Value::F64(study.speeds_kn[c.speed]),
-        Value::Str(&study.stations[k.station].name),
-        Value::Str(&study.persons[k.person].name),
-        Value::Str(&study.footprints[k.footprint].name),
-        Value::Str(&study.loads[k.load].name),
-        Value::Str(study.method.name()),
-        Value::U64(seed),
+    let ok = |v: f64| if failed { Cell::Null } else { Cell::F64(v) };
+    let s = |t: &str| Cell::Str(t.to_string());
+    let mut row: Vec<Cell> = vec![
+        Cell::Str(id),
+        Cell::Str(cid),
+        s(&sea.label),
+        Cell::F64(sea.hs),
+        Cell::F64(sea.tp),
+        Cell::F64(sea.probability),
+        Cell::F64(study.headings_deg[c.heading]),
+        Cell::F64(study.speeds_kn[c.speed]),
+        s(&study.stations[k.station].name),
+        s(&study.persons[k.person].name),
+        s(&study.footprints[k.footprint].name),
+        s(&study.loads[k.load].name),
+        s(study.method.name()),
+        Cell::U64(seed),
     ];
     for m in 0..Mode::ALL.len() {
-        row.push(opt(primary.and_then(|p| p.by_mode[m])));
+        row.push(cell(primary.and_then(|p| p.by_mode[m])));
     }
     let (spectral, time) = if r.error.is_some() {
         (None, None)
@@ -93,12 +103,12 @@ pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) 
     };
     let ci = time.and_then(|t| t.ci95);
     row.extend([
-        opt(primary.map(|p| p.total)),
-        opt(spectral.map(|s| s.total)),
-        opt(time.map(|s| s.total)),
-        opt(ci.map(|c| c.0)),
-        opt(ci.map(|c| c.1)),
-        time.and_then(|t| t.events).map_or(Value::Null, Value::U64),
+        cell(primary.map(|p| p.total)),
+        cell(spectral.map(|s| s.total)),
+        cell(time.map(|s| s.total)),
+        cell(ci.map(|c| c.0)),
+        cell(ci.map(|c| c.1)),
+        time.and_then(|t| t.events).map_or(Cell::Null, Cell::U64),
         // A failed case has no statistics: blank, never a misleading 0.
         ok(r.stats.roll_rms.to_degrees()),
         ok(r.stats.pitch_rms.to_degrees()),
@@ -106,15 +116,21 @@ pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) 
         ok(r.stats.lateral_acc_rms),
         ok(r.longitudinal_acc_rms),
         if failed {
-            Value::Null
+            Cell::Null
         } else {
-            opt(r.stats.msi_percent)
+            cell(r.stats.msi_percent)
         },
-        Value::Bool(!failed && r.evaluation.all_pass()),
-        worst.map_or(Value::Null, |w| Value::Str(&w.criterion)),
-        opt(worst.map(|w| w.ratio)),
-        Value::Str(fidelity),
-        r.error.as_deref().map_or(Value::Null, Value::Str),
+        Cell::Bool(!failed && r.evaluation.all_pass()),
+        worst.map_or(Cell::Null, |w| s(&w.criterion)),
+        cell(worst.map(|w| w.ratio)),
+        s(fidelity),
+        r.error.as_deref().map_or(Cell::Null, s),
     ]);
+    Ok(row)
+}
+
+/// Write one case row from its cells.
+pub(crate) fn append_cells(out: &mut CsvAppender, cells: &[Cell]) -> Result<()> {
+    let row: Vec<Value<'_>> = cells.iter().map(Cell::value).collect();
     Ok(out.append_row(&row)?)
 }

@@ -51,28 +51,53 @@ impl<'a> OperabilityFold<'a> {
     }
 
     /// Folds one case in (cases arrive in condition order).
+    #[cfg(test)]
     pub(crate) fn push(&mut self, r: &CaseResult) -> Result<()> {
-        let c = matrix::condition(self.study, r.condition);
+        let k = r
+            .key
+            .ok_or_else(|| Error::Internal("a case without keys".into()))?;
+        let ratios = compact(self.study, &r.evaluation);
+        self.push_case(r.condition, k, r.error.is_some(), &ratios)
+    }
+
+    /// Folds one case in, given its condition, key, whether it failed and
+    /// its criterion ratios (cases arrive in condition order).
+    pub(crate) fn push_case(
+        &mut self,
+        condition: usize,
+        k: CaseKey,
+        failed: bool,
+        ratios: &[(u16, f64)],
+    ) -> Result<()> {
+        if condition >= self.study.conditions_count() {
+            return Err(Error::Internal(format!(
+                "condition {condition} is not in the study ({} conditions)",
+                self.study.conditions_count()
+            )));
+        }
+        let n_criteria = self.study.criteria.criteria.len();
+        if let Some((i, _)) = ratios.iter().find(|(i, _)| usize::from(*i) >= n_criteria) {
+            return Err(Error::Internal(format!(
+                "criterion {i} of condition {condition} is not in the study ({n_criteria} criteria)"
+            )));
+        }
+        let c = matrix::condition(self.study, condition);
         if self.open != Some((c.speed, c.heading)) {
             self.close()?;
             let slot = c.speed * self.study.headings.len() + c.heading;
             if self.columns[slot].is_some() {
                 return Err(Error::Internal(format!(
-                    "condition {} comes after the sea conditions of its speed and heading were folded",
-                    r.condition
+                    "condition {condition} comes after the sea conditions of its speed and heading were folded"
                 )));
             }
             self.open = Some((c.speed, c.heading));
         }
-        let k = r
-            .key
-            .ok_or_else(|| Error::Internal("a case without keys".into()))?;
         let p = self
             .keys
             .binary_search(&k)
             .map_err(|_| Error::Internal(format!("case {k:?} not in the case list")))?;
-        if r.error.is_none() {
-            self.entries[p].push((c.sea, compact(self.study, &r.evaluation)));
+        if !failed {
+            self.entries[p].push((c.sea, ratios.to_vec()));
         }
         Ok(())
     }

@@ -8,8 +8,11 @@
 mod cases;
 mod fold;
 mod groups;
+mod merge;
 mod operability;
+mod pipeline;
 mod polars;
+mod record;
 mod report;
 mod spill;
 mod summary;
@@ -18,8 +21,12 @@ pub use cases::case_schema;
 use cases::*;
 use fold::*;
 use groups::*;
+pub use merge::merge_parts;
 use operability::*;
+use pipeline::*;
 use polars::*;
+pub use record::ConditionRecord;
+use record::*;
 use report::*;
 use spill::*;
 use summary::*;
@@ -27,7 +34,14 @@ use summary::*;
 use super::matrix::{self, CaseKey};
 use super::{CaseResult, SweepOptions, run_blocks};
 use crate::error::{Error, Result};
-use crate::outdir::{OutputDir, write_json};
+use super::journal::{
+    self, CHECKPOINT_CASES, Identity, JournalWriter, RecordStream, conditions_per_chunk,
+};
+use super::part::{
+    PART_FILE, PART_FORMAT, PART_VERSION, PartConditions, PartFile, RECORDS_DIR, Shard,
+    StudySource,
+};
+use crate::outdir::{OutputDir, RESUME_MARKER, write_json};
 use crate::study::Study;
 use criteria::events::Mode;
 use criteria::operability::{
@@ -49,7 +63,7 @@ use std::time::Instant;
 pub struct SweepOutcome {
     /// The output folder.
     pub output: PathBuf,
-    /// `summary.json`.
+    /// `summary.json` (of a part: its `part.json`).
     pub summary: serde_json::Value,
     /// Cases written.
     pub cases: u64,
@@ -57,16 +71,34 @@ pub struct SweepOutcome {
     pub failed: u64,
     /// What the user should be told (stale folders of killed runs removed).
     pub notices: Vec<String>,
+    /// `(K, N)` when the output is a part.
+    pub part: Option<(usize, usize)>,
 }
 
 /// The temporary file of the operability rows in the staging folder
 /// (removed before the folder is committed).
 const SPILL_NAME: &str = ".operability-groups.spill";
 
+/// The checkpoint folder inside the staging folder (scratch, see
+/// [`crate::outdir::SCRATCH_PREFIX`]); a part's records become its
+/// `records/`.
+pub const CHECKPOINT_DIR: &str = ".mii-checkpoint";
+
 /// Rows of `operability.csv` shown in `report.html`.
 const REPORT_ROWS: usize = 2000;
 
-/// Run a study and write every output into `target`.
+/// Run a study (or a shard of it, `opts.shard`) and write every output
+/// into `target`.
+///
+/// Each condition's results are lowered to a [`ConditionRecord`] and
+/// checkpointed (files of about [`CHECKPOINT_CASES`] cases in the staging
+/// folder, each written whole and renamed), and a whole run hands them to
+/// the output [`Pipeline`]. With `opts.resume` the checkpoints of an
+/// interrupted run of the same study and shard are taken over: their
+/// records are replayed through the pipeline and only the other conditions
+/// run, so the outputs are the bytes of an uninterrupted run. A shard
+/// writes a part instead of the outputs: `part.json`, its records and
+/// `timings.json` ([`super::part`]).
 ///
 /// Memory does not grow with the number of cases: case rows stream to
 /// `cases.csv` as conditions finish; each (case, speed, heading) group is
@@ -84,65 +116,204 @@ pub fn run_study(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SweepOutcome> {
     let started = Instant::now();
-    let dir = OutputDir::create(target, replace)?;
-    let schema = case_schema()?;
-    let csv_path = dir.file("cases.csv");
-    let mut csv = CsvAppender::create(&csv_path, schema.clone())?;
-    let mut fold = OperabilityFold::new(study, &dir.file(SPILL_NAME))?;
-    let mut failed = 0u64;
+    let mut dir = OutputDir::open(target, replace, opts.resume)?;
+    let digest = study.digest();
+    let id = Identity {
+        study_sha256: digest.clone(),
+        shard: opts.shard,
+    };
+    let checkpoints = dir.file(CHECKPOINT_DIR);
+    let marker = dir.file(RESUME_MARKER);
+    let done = if dir.resumed {
+        check_marker(&marker, &id, target)?;
+        journal::scan(&checkpoints, &id, &mut dir.notices)?
+    } else {
+        write_json(
+            &marker,
+            &json!({
+                "what": "checkpoints of an interrupted mii-sweep: run it again with --resume to continue",
+                "study_sha256": id.study_sha256,
+                "part": id.describe(),
+                "shard": id.shard.map(|(k, n)| [k, n]),
+            }),
+        )?;
+        vec![]
+    };
+    let result = run_and_write(study, &dir, &id, done, opts, started, progress);
+    match result {
+        Ok((summary, cases, failed)) => {
+            let notices = dir.notices.clone();
+            let output = dir.commit("mii-sweep")?;
+            Ok(SweepOutcome {
+                output,
+                summary,
+                cases,
+                failed,
+                notices,
+                part: opts.shard,
+            })
+        }
+        Err(e) => {
+            let saved: usize = journal::scan(&checkpoints, &id, &mut vec![])
+                .map(|c| c.iter().map(|c| c.conditions).sum())
+                .unwrap_or(0);
+            if saved == 0 {
+                return Err(e);
+            }
+            Err(Error::config(
+                target,
+                format!(
+                    "{e}; the {saved} conditions done so far are checkpointed in the output \
+                     folder: run the same command with --resume to continue from there"
+                ),
+            ))
+        }
+    }
+}
+
+/// The checkpoints taken over are of this study and shard.
+fn check_marker(marker: &Path, id: &Identity, target: &Path) -> Result<()> {
+    let text = std::fs::read_to_string(marker).map_err(|e| Error::io(marker, e))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| Error::config(marker, format!("unreadable resume marker: {e}")))?;
+    let shard = id.shard.map(|(k, n)| json!([k, n])).unwrap_or_default();
+    if v["study_sha256"] != json!(id.study_sha256) {
+        return Err(Error::config(
+            target,
+            format!(
+                "--resume: the interrupted run in this folder was of another study (digest {}, \
+                 this one {}): run without --resume to start afresh (its checkpoints are then \
+                 removed), or choose another output folder",
+                v["study_sha256"], id.study_sha256
+            ),
+        ));
+    }
+    if v["shard"] != shard {
+        return Err(Error::config(
+            target,
+            format!(
+                "--resume: the interrupted run in this folder was {}, this one is {}: give the \
+                 same --shard, or run without --resume to start afresh",
+                v["part"].as_str().unwrap_or("?"),
+                id.describe()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Replays the checkpointed conditions `done`, runs the others, and writes
+/// the outputs (or the part) into `dir`'s staging folder; returns the
+/// summary (of a part: `part.json`), the cases and the failed cases.
+fn run_and_write(
+    study: &Study,
+    dir: &OutputDir,
+    id: &Identity,
+    done: Vec<journal::ChunkInfo>,
+    opts: &SweepOptions,
+    started: Instant,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<(serde_json::Value, u64, u64)> {
+    let checkpoints = dir.file(CHECKPOINT_DIR);
+    let per_chunk = conditions_per_chunk(
+        opts.checkpoint_cases.unwrap_or(CHECKPOINT_CASES),
+        study.cases_per_condition(),
+    );
+    let mut journal = JournalWriter::new(
+        &checkpoints,
+        id.clone(),
+        per_chunk,
+        done.clone(),
+        opts.abort_after_checkpoints,
+    )?;
+    let skip = journal.conditions();
+    let mut pipeline = match opts.shard {
+        None => Some(Pipeline::new(study, dir, &id.study_sha256)?),
+        Some(_) => None,
+    };
+    let (mut cases, mut failed) = (0u64, 0u64);
+    let mut stream = RecordStream::new(&checkpoints, done, id.clone());
+    while let Some(rec) = stream.next_record()? {
+        cases += rec.cases() as u64;
+        failed += rec.failed() as u64;
+        if let Some(p) = pipeline.as_mut() {
+            p.push(&rec)?;
+        }
+    }
+    if skip > 0 {
+        progress(skip);
+    }
+    let run_opts = SweepOptions {
+        skip,
+        ..opts.clone()
+    };
     run_blocks(
         study,
-        opts,
+        &run_opts,
         |block| {
-            for r in block {
-                append_case(&mut csv, study, r)?;
-                failed += u64::from(r.error.is_some());
-                fold.push(r)?;
+            let rec = ConditionRecord::lower(study, block)?;
+            cases += rec.cases() as u64;
+            failed += rec.failed() as u64;
+            journal.push(&rec)?;
+            if let Some(p) = pipeline.as_mut() {
+                p.push(&rec)?;
             }
             Ok(())
         },
         progress,
     )?;
-    let cases = csv.finish()?;
-    let mut groups = fold.finish()?;
-    csv_to_parquet(&csv_path, &dir.file("cases.parquet"), &schema)?;
-    let compute_s = started.elapsed().as_secs_f64();
-    let op = write_operability(study, &mut groups, &dir.file("operability.csv"))?;
-    let summary = summary_json(study, &groups.keys, &op.index, cases, failed)?;
-    write_json(&dir.file("summary.json"), &summary)?;
-    let plots = if study.plots {
-        draw_polars(study, &mut groups, &op.criteria, &dir.file("plots"))?
-    } else {
-        vec![]
+    let records = journal.finish()?;
+    if let Some(p) = pipeline {
+        let w = p.finish(dir, started)?;
+        return Ok((w.summary, w.cases, w.failed));
+    }
+    // A part: its records, part.json and timings.json.
+    let (k, n) = id.shard.unwrap_or((1, 1));
+    let conds = super::conditions(study, id.shard);
+    let records_dir = dir.file(RECORDS_DIR);
+    std::fs::rename(&checkpoints, &records_dir).map_err(|e| Error::io(&records_dir, e))?;
+    let source = StudySource {
+        path: study.path.as_ref().map(|p| p.display().to_string()),
+        cwd: std::env::current_dir()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
     };
-    groups.remove()?;
-    write_report(
-        study,
-        &op.head,
-        op.rows,
-        &summary,
-        &plots,
-        &dir.file("report.html"),
-    )?;
-    // Timings in their own file: every other file is the same, byte for
-    // byte, for any number of threads.
+    let part = PartFile {
+        format: PART_FORMAT.into(),
+        version: PART_VERSION,
+        part: id.describe(),
+        shard: Shard { k, n },
+        study_sha256: id.study_sha256.clone(),
+        study: source,
+        mii_version: env!("CARGO_PKG_VERSION").into(),
+        conditions: PartConditions {
+            study_total: study.conditions_count(),
+            count: conds.len(),
+            first: conds.first().map_or(0, |c| c.index),
+            last: conds.last().map_or(0, |c| c.index),
+            rule: super::part::rule(k, n),
+        },
+        cases,
+        failed_cases: failed,
+        records,
+        note: format!(
+            "part {k} of {n} of a sweep: its condition records only (no operability, polars or \
+             report); `mii merge` of all {n} parts writes the outputs of the whole study"
+        ),
+    };
+    let summary =
+        serde_json::to_value(&part).map_err(|e| Error::Internal(format!("{PART_FILE}: {e}")))?;
+    write_json(&dir.file(PART_FILE), &summary)?;
     write_json(
         &dir.file("timings.json"),
         &json!({
-            "compute_seconds": compute_s,
+            "part": id.describe(),
+            "compute_seconds": started.elapsed().as_secs_f64(),
             "total_seconds": started.elapsed().as_secs_f64(),
             "threads": rayon::current_num_threads(),
         }),
     )?;
-    let notices = dir.notices.clone();
-    let output = dir.commit("mii-sweep")?;
-    Ok(SweepOutcome {
-        output,
-        summary,
-        cases,
-        failed,
-        notices,
-    })
+    Ok((summary, cases, failed))
 }
 
 #[cfg(test)]
@@ -600,7 +771,10 @@ mod tests {
             .build()
             .unwrap();
         let mut out = vec![];
-        let opts = SweepOptions { block, shard: None };
+        let opts = SweepOptions {
+            block,
+            ..SweepOptions::default()
+        };
         pool.install(|| {
             run_blocks(
                 study,

@@ -23,6 +23,7 @@ pub(crate) fn summary_name(study: &Study, k: &CaseKey) -> String {
 /// `summary.json`; `index` is the operability index of each of the sorted `keys`.
 pub(crate) fn summary_json(
     study: &Study,
+    digest: &str,
     keys: &[CaseKey],
     index: &[Option<f64>],
     cases: u64,
@@ -54,6 +55,7 @@ pub(crate) fn summary_json(
     Ok(json!({
         "title": study.title,
         "study": study.path.as_ref().map_or("builtin:default".to_string(), |p| p.display().to_string()),
+        "study_sha256": digest,
         "method": study.method.name(),
         "ship": { "rao": study.rao_label, "speeds_kn": study.speeds_kn, "lpp_m": study.lpp },
         "seaway": {
