@@ -228,6 +228,13 @@ impl OutputDir {
         for e in std::fs::read_dir(&self.target).map_err(|e| io(&self.target, e))? {
             let e = e.map_err(|e| io(&self.target, e))?;
             let name = e.file_name().to_string_lossy().into_owned();
+            // The manifest's temporary of a run killed while it wrote it
+            // (`reports::AtomicFile` names it `.<name>.<random>.tmp`).
+            if name.starts_with(&format!(".{MANIFEST}.")) && name.ends_with(".tmp") {
+                let p = e.path();
+                std::fs::remove_file(&p).map_err(|x| io(&p, x))?;
+                continue;
+            }
             if (name.starts_with(STAGING_PREFIX) || name.starts_with(OLD_PREFIX))
                 && e.path() != self.staging
             {
@@ -269,7 +276,12 @@ impl OutputDir {
     pub fn commit(mut self, writer: &str) -> Result<PathBuf> {
         let new: Vec<String> = list_files(&self.staging)?
             .into_iter()
-            .filter(|f| !f.split('/').next().unwrap_or("").starts_with(SCRATCH_PREFIX))
+            .filter(|f| {
+                !f.split('/')
+                    .next()
+                    .unwrap_or("")
+                    .starts_with(SCRATCH_PREFIX)
+            })
             .collect();
         let old = read_manifest(&self.target)?.unwrap_or_default();
         let old_set: std::collections::BTreeSet<&str> =

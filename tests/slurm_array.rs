@@ -99,7 +99,11 @@ fn a_four_task_array_and_its_merge_job_give_the_single_run_bytes() {
     let work = tempfile::tempdir().unwrap();
     let w = work.path();
     std::fs::write(w.join("study.toml"), STUDY).unwrap();
-    ok(sweep_in(w, &s(&["study.toml", "--out", "single", "-q"]), &[]));
+    ok(sweep_in(
+        w,
+        &s(&["study.toml", "--out", "single", "-q"]),
+        &[],
+    ));
     let bin_dir = Path::new(env!("CARGO_BIN_EXE_mii")).parent().unwrap();
     let o = Command::new("timeout")
         .arg("600")
@@ -110,7 +114,8 @@ fn a_four_task_array_and_its_merge_job_give_the_single_run_bytes() {
         .env("MII_BIN_DIR", bin_dir)
         .output()
         .expect("bash starts");
-    let log = |f: &str| std::fs::read_to_string(w.join("merged.parts/logs").join(f)).unwrap_or_default();
+    let log =
+        |f: &str| std::fs::read_to_string(w.join("merged.parts/logs").join(f)).unwrap_or_default();
     assert!(
         o.status.success(),
         "mii-sweep-array.sh failed: {}{}\nmerge log:\n{}\npart 1 log:\n{}",
@@ -120,8 +125,13 @@ fn a_four_task_array_and_its_merge_job_give_the_single_run_bytes() {
         log("part-1.log")
     );
     for k in 1..=4 {
-        let pj = std::fs::read_to_string(w.join(format!("merged.parts/part-{k}/part.json"))).unwrap();
+        let pj =
+            std::fs::read_to_string(w.join(format!("merged.parts/part-{k}/part.json"))).unwrap();
         assert!(pj.contains(&format!("\"part {k} of 4\"")), "{pj}");
     }
-    assert_same(&tree(&w.join("single")), &tree(&w.join("merged")), "Slurm array merge");
+    assert_same(
+        &tree(&w.join("single")),
+        &tree(&w.join("merged")),
+        "Slurm array merge",
+    );
 }

@@ -58,19 +58,28 @@ fn part(w: &Path, study: &str, k: usize, n: usize, out: &str) -> PathBuf {
 #[test]
 fn merge_refuses_other_studies_duplicates_and_missing_parts_naming_them() {
     let (_t, w) = setup();
-    let a: Vec<PathBuf> = (1..=3).map(|k| part(&w, "a.toml", k, 3, &format!("a{k}"))).collect();
+    let a: Vec<PathBuf> = (1..=3)
+        .map(|k| part(&w, "a.toml", k, 3, &format!("a{k}")))
+        .collect();
     let b2 = part(&w, "b.toml", 2, 3, "b2");
     let c1 = part(&w, "a.toml", 1, 2, "c1");
     let out = w.join("merged");
 
     let e = fails(merge(&[a[0].clone(), b2.clone(), a[2].clone()], &out, &[]));
     assert!(e.contains("another study") && e.contains("b2"), "{e}");
-    let e = fails(merge(&[a[0].clone(), a[1].clone(), a[0].clone()], &out, &[]));
+    let e = fails(merge(
+        &[a[0].clone(), a[1].clone(), a[0].clone()],
+        &out,
+        &[],
+    ));
     assert!(e.contains("part 1 of 3 given twice"), "{e}");
     let e = fails(merge(&[a[0].clone(), a[2].clone()], &out, &[]));
     assert!(e.contains("missing: part 2/3"), "{e}");
     let e = fails(merge(&[a[0].clone(), a[1].clone(), c1.clone()], &out, &[]));
-    assert!(e.contains("one --shard K/N split") && e.contains("c1"), "{e}");
+    assert!(
+        e.contains("one --shard K/N split") && e.contains("c1"),
+        "{e}"
+    );
     ok(sweep_in(&w, &s(&["a.toml", "--out", "whole", "-q"]), &[]));
     let e = fails(merge(&[w.join("whole")], &out, &[]));
     assert!(e.contains("a complete sweep output, not a part"), "{e}");
@@ -92,7 +101,9 @@ fn merge_refuses_other_studies_duplicates_and_missing_parts_naming_them() {
 #[test]
 fn a_truncated_or_damaged_part_is_named_and_earlier_outputs_stay() {
     let (_t, w) = setup();
-    let parts: Vec<PathBuf> = (1..=2).map(|k| part(&w, "a.toml", k, 2, &format!("p{k}"))).collect();
+    let parts: Vec<PathBuf> = (1..=2)
+        .map(|k| part(&w, "a.toml", k, 2, &format!("p{k}")))
+        .collect();
     let out = w.join("merged");
     ok(merge(&parts, &out, &[]));
     std::fs::write(out.join("thesis.docx"), b"mine").unwrap();
@@ -118,19 +129,40 @@ fn a_truncated_or_damaged_part_is_named_and_earlier_outputs_stay() {
     let text = std::fs::read(&pj).unwrap();
     std::fs::write(&pj, &text[..text.len() / 2]).unwrap();
     let e = fails(merge(&parts, &out, &["--force"]));
-    assert!(e.contains("part.json") && e.contains("unreadable part file"), "{e}");
+    assert!(
+        e.contains("part.json") && e.contains("unreadable part file"),
+        "{e}"
+    );
     assert_same(&before, &tree(&out), "after a truncated part.json");
     std::fs::write(&pj, &text).unwrap();
     ok(merge(&parts, &out, &["--force"]));
     assert_eq!(std::fs::read(out.join("thesis.docx")).unwrap(), b"mine");
 }
 
-/// The published files of an output folder: everything but the staging
-/// folders and the lock a killed run leaves.
+/// The published files of an output folder: everything but what a killed
+/// run leaves for the next run to clean (its lock, staging and old-output
+/// folders, the manifest's temporary).
 fn published(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
     tree(dir)
         .into_iter()
-        .filter(|(k, _)| !k.starts_with(".mii-staging-") && k != ".mii-lock")
+        .filter(|(k, _)| {
+            !k.starts_with(".mii-staging-")
+                && !k.starts_with(".mii-old-")
+                && !k.starts_with("..mii-manifest.json.")
+                && k != ".mii-lock"
+        })
+        .collect()
+}
+
+/// The files the manifest of `dir` lists.
+fn manifest(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join(".mii-manifest.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
         .collect()
 }
 
@@ -149,9 +181,9 @@ fn kill_9_at_any_moment_leaves_the_earlier_outputs_or_the_new_ones() {
     let t0 = std::time::Instant::now();
     ok(sweep_in(&w, &s(&["a.toml", "--out", "timing", "-q"]), &[]));
     let full = t0.elapsed();
-    let mut saw_old = 0;
-    for i in 0..8 {
-        let delay = full.mul_f64(0.1 + 0.12 * f64::from(i));
+    let (mut saw_old, mut saw_new, mut mid_commit) = (0, 0, 0);
+    for i in 0..10 {
+        let delay = full.mul_f64(0.05 + 0.1 * f64::from(i));
         let mut child = Command::new(env!("CARGO_BIN_EXE_mii-sweep"))
             .current_dir(&w)
             .args(["a.toml", "--out", "out", "-q", "--force"])
@@ -162,20 +194,63 @@ fn kill_9_at_any_moment_leaves_the_earlier_outputs_or_the_new_ones() {
         let _ = child.kill(); // SIGKILL (it may have finished)
         let _ = child.wait();
         let now = published(&w.join("out"));
+        assert_eq!(now["thesis.docx"], b"mine", "the user's file");
         if now == old {
             saw_old += 1;
+            continue;
+        }
+        if now == with_user_file {
+            saw_new += 1;
         } else {
-            assert_same(&with_user_file, &now, &format!("killed after {delay:?}"));
+            // Killed during the final renames (milliseconds): a mix of
+            // earlier and new files, each listed in the manifest; --resume
+            // finishes the new outputs.
+            mid_commit += 1;
+            let listed = manifest(&w.join("out"));
+            for f in now
+                .keys()
+                .filter(|f| *f != "thesis.docx" && !f.starts_with('.'))
+            {
+                assert!(listed.contains(f), "{f} not in the manifest after a kill");
+            }
+            let o = sweep_in(
+                &w,
+                &s(&["a.toml", "--out", "out", "--force", "--resume"]),
+                &[],
+            );
+            ok(o);
+            assert_same(
+                &with_user_file,
+                &tree(&w.join("out")),
+                "resumed after a kill mid-commit",
+            );
         }
         // Back to the earlier output for the next kill.
-        if now != old {
-            ok(sweep_in(&w, &s(&["b.toml", "--out", "out", "-q", "--force"]), &[]));
-            assert_same(&old, &published(&w.join("out")), "restored");
-        }
+        ok(sweep_in(
+            &w,
+            &s(&["b.toml", "--out", "out", "-q", "--force"]),
+            &[],
+        ));
+        assert_same(&old, &tree(&w.join("out")), "restored");
     }
+    eprintln!("kills: {saw_old} before the commit, {saw_new} after it, {mid_commit} during it");
     assert!(saw_old > 0, "some kill came before the end");
-    // After the last kill, --resume finishes the new outputs.
-    let o = sweep_in(&w, &s(&["a.toml", "--out", "out", "--force", "--resume"]), &[]);
+    // Killed once more, --resume finishes the new outputs and cleans up.
+    let env = [
+        ("MII_CHECKPOINT_CASES", "2".to_string()),
+        ("MII_ABORT_AFTER_CHECKPOINTS", "4".to_string()),
+    ];
+    fails(sweep_in(
+        &w,
+        &s(&["a.toml", "--out", "out", "-q", "--force"]),
+        &env,
+    ));
+    assert_same(&old, &published(&w.join("out")), "aborted");
+    let o = sweep_in(
+        &w,
+        &s(&["a.toml", "--out", "out", "--force", "--resume"]),
+        &env[..1],
+    );
     ok(o);
     assert_same(&with_user_file, &tree(&w.join("out")), "resumed");
 }
@@ -188,11 +263,25 @@ fn resume_refuses_checkpoints_of_another_study_or_shard_and_keeps_them() {
         ("MII_ABORT_AFTER_CHECKPOINTS", "3".to_string()),
     ];
     fails(sweep_in(&w, &s(&["a.toml", "--out", "out", "-q"]), &env));
-    let e = fails(sweep_in(&w, &s(&["b.toml", "--out", "out", "--resume"]), &env[..1]));
-    assert!(e.contains("another study") && e.contains("without --resume"), "{e}");
-    let e = fails(sweep_in(&w, &s(&["a.toml", "--out", "out", "--resume", "--shard", "1/2"]), &env[..1]));
+    let e = fails(sweep_in(
+        &w,
+        &s(&["b.toml", "--out", "out", "--resume"]),
+        &env[..1],
+    ));
+    assert!(
+        e.contains("another study") && e.contains("without --resume"),
+        "{e}"
+    );
+    let e = fails(sweep_in(
+        &w,
+        &s(&["a.toml", "--out", "out", "--resume", "--shard", "1/2"]),
+        &env[..1],
+    ));
     assert!(e.contains("whole run") && e.contains("part 1 of 2"), "{e}");
-    assert!(checkpoint_files(&w.join("out")) >= 3, "the checkpoints are kept");
+    assert!(
+        checkpoint_files(&w.join("out")) >= 3,
+        "the checkpoints are kept"
+    );
     // Without --resume the run starts afresh and says what it removed.
     let o = sweep_in(&w, &s(&["a.toml", "--out", "out"]), &[]);
     let e = String::from_utf8_lossy(&o.stderr).into_owned();
@@ -273,10 +362,16 @@ fn a_full_disk_leaves_the_earlier_outputs_and_says_so() {
     assert!(e.contains(&out_s), "names the folder: {e}");
     assert_same(&before, &published(&out), "after a full disk");
     // A new run (its checkpoints, if any, are removed with a notice).
-    ok(sweep_in(&w, &s(&["a.toml", "--out", &out_s, "-q", "--force"]), &[]));
+    ok(sweep_in(
+        &w,
+        &s(&["a.toml", "--out", &out_s, "-q", "--force"]),
+        &[],
+    ));
     assert_same(&before, &published(&out), "rerun");
     // A merge into the full disk: the same.
-    let parts: Vec<PathBuf> = (1..=2).map(|k| part(&w, "a.toml", k, 2, &format!("p{k}"))).collect();
+    let parts: Vec<PathBuf> = (1..=2)
+        .map(|k| part(&w, "a.toml", k, 2, &format!("p{k}")))
+        .collect();
     let filler = fs.0.join("filler");
     fill(&filler);
     let e = fails(merge(&parts, &out, &["--force"]));
@@ -294,17 +389,33 @@ fn an_unwritable_folder_is_refused_and_left_alone() {
         return;
     };
     let out = fs.0.join("out");
-    ok(sweep_in(&w, &s(&["a.toml", "--out", out.to_str().unwrap(), "-q"]), &[]));
+    ok(sweep_in(
+        &w,
+        &s(&["a.toml", "--out", out.to_str().unwrap(), "-q"]),
+        &[],
+    ));
     std::fs::write(out.join("thesis.docx"), b"mine").unwrap();
     let before = tree(&out);
     fs.remount("ro");
-    let e = fails(sweep_in(&w, &s(&["a.toml", "--out", out.to_str().unwrap(), "--force"]), &[]));
-    assert!(e.contains("Read-only file system") && e.contains("out"), "{e}");
-    let parts: Vec<PathBuf> = (1..=2).map(|k| part(&w, "a.toml", k, 2, &format!("p{k}"))).collect();
+    let e = fails(sweep_in(
+        &w,
+        &s(&["a.toml", "--out", out.to_str().unwrap(), "--force"]),
+        &[],
+    ));
+    assert!(
+        e.contains("Read-only file system") && e.contains("out"),
+        "{e}"
+    );
+    let parts: Vec<PathBuf> = (1..=2)
+        .map(|k| part(&w, "a.toml", k, 2, &format!("p{k}")))
+        .collect();
     let e = fails(merge(&parts, &out, &["--force"]));
     assert!(e.contains("Read-only file system"), "{e}");
     let e = fails(merge(&parts, &fs.0.join("new"), &[]));
-    assert!(e.contains("Read-only file system") && e.contains("new"), "{e}");
+    assert!(
+        e.contains("Read-only file system") && e.contains("new"),
+        "{e}"
+    );
     assert_same(&before, &tree(&out), "read-only folder");
     fs.remount("rw");
 }

@@ -94,7 +94,10 @@ fn check_identity(work: &Path, study: Option<&str>, checkpoint_cases: &str, abor
     ok(sweep_in(work, &args("single"), &[]));
     let reference = tree(&single);
     assert!(reference.contains_key("report.html") && reference.contains_key("cases.parquet"));
-    assert!(reference.keys().any(|k| k.starts_with("plots/")), "plots compared too");
+    assert!(
+        reference.keys().any(|k| k.starts_with("plots/")),
+        "plots compared too"
+    );
 
     for n in [2usize, 3, 7] {
         let mut parts = vec![];
@@ -105,7 +108,13 @@ fn check_identity(work: &Path, study: Option<&str>, checkpoint_cases: &str, abor
             ok(sweep_in(work, &a, &[]));
             let part = work.join(&name);
             // A part holds no table, polar or report that looks complete.
-            for f in ["operability.csv", "summary.json", "report.html", "cases.csv", "plots"] {
+            for f in [
+                "operability.csv",
+                "summary.json",
+                "report.html",
+                "cases.csv",
+                "plots",
+            ] {
                 assert!(!part.join(f).exists(), "{name} has {f}");
             }
             let pj: serde_json::Value =
@@ -162,19 +171,43 @@ fn a_part_killed_and_resumed_merges_to_the_single_run() {
     let work = tempfile::tempdir().unwrap();
     let w = work.path();
     std::fs::write(w.join("study.toml"), PENDULUM_STUDY).unwrap();
-    ok(sweep_in(w, &s(&["study.toml", "--out", "single", "-q"]), &[]));
+    ok(sweep_in(
+        w,
+        &s(&["study.toml", "--out", "single", "-q"]),
+        &[],
+    ));
     let env = [
         ("MII_CHECKPOINT_CASES", "8".to_string()),
         ("MII_ABORT_AFTER_CHECKPOINTS", "2".to_string()),
     ];
-    let o = sweep_in(w, &s(&["study.toml", "--out", "p1", "-q", "--shard", "1/2"]), &env);
+    let o = sweep_in(
+        w,
+        &s(&["study.toml", "--out", "p1", "-q", "--shard", "1/2"]),
+        &env,
+    );
     assert!(!o.status.success());
     assert!(!w.join("p1/part.json").exists(), "a killed part is no part");
-    let a = s(&["study.toml", "--out", "p1", "-q", "--shard", "1/2", "--resume"]);
+    let a = s(&[
+        "study.toml",
+        "--out",
+        "p1",
+        "-q",
+        "--shard",
+        "1/2",
+        "--resume",
+    ]);
     ok(sweep_in(w, &a, &env[..1]));
-    ok(sweep_in(w, &s(&["study.toml", "--out", "p2", "-q", "--shard", "2/2"]), &[]));
+    ok(sweep_in(
+        w,
+        &s(&["study.toml", "--out", "p2", "-q", "--shard", "2/2"]),
+        &[],
+    ));
     ok(merge(&[w.join("p1"), w.join("p2")], &w.join("merged"), &[]));
-    assert_same(&tree(&w.join("single")), &tree(&w.join("merged")), "merge of a resumed part");
+    assert_same(
+        &tree(&w.join("single")),
+        &tree(&w.join("merged")),
+        "merge of a resumed part",
+    );
 }
 
 #[test]
@@ -184,14 +217,26 @@ fn a_sweep_killed_by_sigkill_while_running_resumes_to_the_same_bytes() {
     // Longer records: the run lasts long enough to be killed in the middle.
     let study = PENDULUM_STUDY.replace("record_s = 60.0", "record_s = 600.0");
     std::fs::write(w.join("study.toml"), study).unwrap();
-    ok(sweep_in(w, &s(&["study.toml", "--out", "single", "-q"]), &[]));
+    ok(sweep_in(
+        w,
+        &s(&["study.toml", "--out", "single", "-q"]),
+        &[],
+    ));
     let reference = tree(&w.join("single"));
     // A thesis next to the outputs must survive everything.
     std::fs::create_dir(w.join("killed")).unwrap();
     std::fs::write(w.join("killed/thesis.docx"), b"my thesis").unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_mii-sweep"))
         .current_dir(w)
-        .args(["study.toml", "--out", "killed", "-q", "--force", "--threads", "1"])
+        .args([
+            "study.toml",
+            "--out",
+            "killed",
+            "-q",
+            "--force",
+            "--threads",
+            "1",
+        ])
         .env("MII_CHECKPOINT_CASES", "8")
         .spawn()
         .unwrap();
@@ -202,15 +247,24 @@ fn a_sweep_killed_by_sigkill_while_running_resumes_to_the_same_bytes() {
         if n >= 2 {
             break;
         }
-        assert!(child.try_wait().unwrap().is_none(), "the sweep ended before the kill");
-        assert!(started.elapsed().as_secs() < 120, "no checkpoint after 120 s");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before the kill"
+        );
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "no checkpoint after 120 s"
+        );
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     child.kill().unwrap(); // SIGKILL
     let status = child.wait().unwrap();
     assert!(!status.success());
     assert!(!w.join("killed/summary.json").exists());
-    assert_eq!(std::fs::read(w.join("killed/thesis.docx")).unwrap(), b"my thesis");
+    assert_eq!(
+        std::fs::read(w.join("killed/thesis.docx")).unwrap(),
+        b"my thesis"
+    );
     let o = sweep_in(
         w,
         &s(&["study.toml", "--out", "killed", "--force", "--resume"]),

@@ -50,7 +50,9 @@ study_arg=()
 
 parts="$out.parts"
 mkdir -p "$parts/logs"
+# Shell-quoted words, each followed by a space (for --wrap command lines).
 q() { printf '%q ' "$@"; }
+q1() { printf '%q' "$1"; }
 
 # The study's size is checked before anything is queued.
 "$sweep" "${study_arg[@]}" --shard "1/$n" --dry-run >/dev/null
@@ -58,7 +60,7 @@ q() { printf '%q ' "$@"; }
 # shellcheck disable=SC2086
 array=$(sbatch --parsable $extra --job-name=mii-sweep --array="1-$n" \
   --output="$parts/logs/part-%a.log" \
-  --wrap "exec $(q "$sweep" "${study_arg[@]}") --shard \${SLURM_ARRAY_TASK_ID}/$n --resume --out $(q "$parts")/part-\${SLURM_ARRAY_TASK_ID}")
+  --wrap "exec $(q "$sweep" "${study_arg[@]}") --shard \${SLURM_ARRAY_TASK_ID}/$n --resume --out $(q1 "$parts")/part-\${SLURM_ARRAY_TASK_ID}")
 array=${array%%;*}
 part_dirs=""
 for k in $(seq 1 "$n"); do part_dirs+="$(q "$parts/part-$k")"; done

@@ -16,7 +16,8 @@ use std::time::Duration;
 /// An absolute form of `p` (against the current folder), without touching
 /// the file system beyond the current folder.
 fn absolute(p: &Path) -> Result<PathBuf> {
-    std::path::absolute(p).with_context(|| format!("{}: cannot make the path absolute", p.display()))
+    std::path::absolute(p)
+        .with_context(|| format!("{}: cannot make the path absolute", p.display()))
 }
 
 /// Run `mii merge`.

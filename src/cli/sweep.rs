@@ -178,11 +178,11 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
 /// (the hidden test knobs of the checkpoints).
 fn env_usize(name: &str) -> Result<Option<usize>> {
     match std::env::var(name) {
-        Ok(v) => v
-            .trim()
-            .parse()
-            .map(Some)
-            .with_context(|| format!("environment variable {name}={v:?}: expected a whole number")),
+        Ok(v) => {
+            v.trim().parse().map(Some).with_context(|| {
+                format!("environment variable {name}={v:?}: expected a whole number")
+            })
+        }
         Err(_) => Ok(None),
     }
 }

@@ -61,7 +61,11 @@ mod tests {
         assert_ne!(a.digest(), c.digest(), "one ulp of one weight");
         let mut d = a.clone();
         d.path = Some("elsewhere.toml".into());
-        assert_ne!(a.digest(), d.digest(), "the study's label is in summary.json");
+        assert_ne!(
+            a.digest(),
+            d.digest(),
+            "the study's label is in summary.json"
+        );
     }
 
     #[test]

@@ -358,7 +358,9 @@ pub fn scan(dir: &Path, id: &Identity, notices: &mut Vec<String>) -> Result<Vec<
         }
         let path = dir.join(&name);
         match read_chunk(&path, id, i) {
-            Ok((h, _)) if h.first == out.iter().map(|c: &ChunkInfo| c.conditions).sum::<usize>() => {
+            Ok((h, _))
+                if h.first == out.iter().map(|c: &ChunkInfo| c.conditions).sum::<usize>() =>
+            {
                 out.push(ChunkInfo {
                     file: name,
                     conditions: h.conditions,

@@ -86,7 +86,7 @@ pub struct PartFile {
 
 /// The rule of [`PartConditions::rule`].
 pub fn rule(k: usize, n: usize) -> String {
-    format!("every {n}-th condition from condition {}: index % {n} == {}", k - 1, k - 1)
+    format!("the conditions whose index % {n} == {}", k - 1)
 }
 
 impl PartFile {
@@ -139,7 +139,10 @@ impl Part {
         }
         let Shard { k, n } = file.shard;
         if k == 0 || k > n {
-            return Err(Error::config(&p, format!("shard {k}/{n}: expected 1 <= K <= N")));
+            return Err(Error::config(
+                &p,
+                format!("shard {k}/{n}: expected 1 <= K <= N"),
+            ));
         }
         let listed: usize = file.records.iter().map(|c| c.conditions).sum();
         if listed != file.conditions.count {

@@ -31,16 +31,15 @@ use report::*;
 use spill::*;
 use summary::*;
 
-use super::matrix::{self, CaseKey};
-use super::{CaseResult, SweepOptions, run_blocks};
-use crate::error::{Error, Result};
 use super::journal::{
     self, CHECKPOINT_CASES, Identity, JournalWriter, RecordStream, conditions_per_chunk,
 };
+use super::matrix::{self, CaseKey};
 use super::part::{
-    PART_FILE, PART_FORMAT, PART_VERSION, PartConditions, PartFile, RECORDS_DIR, Shard,
-    StudySource,
+    PART_FILE, PART_FORMAT, PART_VERSION, PartConditions, PartFile, RECORDS_DIR, Shard, StudySource,
 };
+use super::{CaseResult, SweepOptions, run_blocks};
+use crate::error::{Error, Result};
 use crate::outdir::{OutputDir, RESUME_MARKER, write_json};
 use crate::study::Study;
 use criteria::events::Mode;
@@ -139,6 +138,14 @@ pub fn run_study(
         )?;
         vec![]
     };
+    let resumed_from: usize = done.iter().map(|c| c.conditions).sum();
+    if dir.resumed {
+        let total = super::conditions(study, opts.shard).len();
+        dir.notices.push(format!(
+            "{resumed_from} of {total} conditions taken from the checkpoints; computing the other {}",
+            total.saturating_sub(resumed_from)
+        ));
+    }
     let result = run_and_write(study, &dir, &id, done, opts, started, progress);
     match result {
         Ok((summary, cases, failed)) => {

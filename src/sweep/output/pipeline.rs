@@ -70,7 +70,8 @@ impl<'a> Pipeline<'a> {
         for (c, k) in rec.cases.iter().zip(&self.keys) {
             append_cells(&mut self.csv, &c.cells)?;
             self.failed += u64::from(c.failed);
-            self.fold.push_case(rec.condition, *k, c.failed, &c.ratios)?;
+            self.fold
+                .push_case(rec.condition, *k, c.failed, &c.ratios)?;
         }
         self.next = Some(rec.condition + 1);
         Ok(())
