@@ -277,3 +277,27 @@ fn a_sweep_killed_by_sigkill_while_running_resumes_to_the_same_bytes() {
     assert_eq!(got.remove("thesis.docx").unwrap(), b"my thesis");
     assert_same(&reference, &got, "resumed after kill -9");
 }
+
+#[test]
+fn a_dry_run_of_a_shard_estimates_that_shard_only() {
+    let work = tempfile::tempdir().unwrap();
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let mut a = s(&["--dry-run", "--json"]);
+        a.extend(s(extra));
+        let o = sweep_in(work.path(), &a, &[]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let whole = json(&[]);
+    let part = json(&["--shard", "3/4"]);
+    assert_eq!(whole["cases"], 14_400);
+    assert_eq!(part["cases"], 3_600);
+    assert_eq!(part["conditions"], 180);
+    assert_eq!(part["shard"], "3/4");
+    let (w, p) = (
+        whole["estimated_seconds"].as_f64().unwrap(),
+        part["estimated_seconds"].as_f64().unwrap(),
+    );
+    assert!((p / w - 0.25).abs() < 1e-9, "{p} s of {w} s");
+    assert!(!work.path().join("out").exists());
+}

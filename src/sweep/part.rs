@@ -197,7 +197,18 @@ pub fn check_set(mut parts: Vec<Part>) -> Result<Vec<Part>> {
         .clone();
     for p in &parts[1..] {
         let (a, b) = (&first.file, &p.file);
-        if a.study_sha256 != b.study_sha256 || a.study != b.study {
+        if a.mii_version != b.mii_version {
+            return Err(Error::config(
+                &p.dir,
+                format!(
+                    "written by mii {}, {} by mii {}: parts merge only when one mii version wrote them all",
+                    b.mii_version,
+                    first.dir.display(),
+                    a.mii_version
+                ),
+            ));
+        }
+        if a.study_sha256 != b.study_sha256 {
             return Err(Error::config(
                 &p.dir,
                 format!(

@@ -23,6 +23,16 @@ pub fn merge_parts(
     let first = parts
         .first()
         .ok_or_else(|| Error::config("mii merge", "no part folder given"))?;
+    if first.file.mii_version != env!("CARGO_PKG_VERSION") {
+        return Err(Error::config(
+            first.dir.join(PART_FILE),
+            format!(
+                "written by mii {}, this is mii {}: merge the parts with the mii that wrote them",
+                first.file.mii_version,
+                env!("CARGO_PKG_VERSION")
+            ),
+        ));
+    }
     if first.file.study_sha256 != digest {
         return Err(Error::config(
             first.dir.join(PART_FILE),
