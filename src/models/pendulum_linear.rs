@@ -223,6 +223,7 @@ pub fn exceedance_probability(mean: f64, m0: f64, m2: f64, lo: f64, hi: f64, dur
 #[derive(Clone, Debug)]
 pub struct PendulumLinear {
     ss: StateSpace,
+    dense: Dense,
     free: Vec<usize>,
     q0: [f64; 2],
     mu0: [f64; 3],
@@ -457,6 +458,7 @@ impl PendulumLinear {
             }
         }
         Ok(Self {
+            dense: Dense::new(&ss),
             ss,
             free,
             q0,
@@ -496,16 +498,7 @@ impl PendulumLinear {
     /// heave, roll, pitch, yaw; m/m, rad/m; as [`WaveComponent::rao`]) at
     /// encounter frequency `omega_e` (rad/s; `e^{i we t}` convention).
     pub fn response(&self, rao: &[Complex64; 6], omega_e: f64) -> LinearResponse {
-        let s = Complex64::new(0.0, omega_e);
-        let w2 = -omega_e * omega_e;
-        let mut u = [Complex64::new(0.0, 0.0); SHIP_INPUTS];
-        for k in 0..3 {
-            u[k] = rao[k] * w2;
-            u[3 + k] = rao[3 + k];
-            u[6 + k] = rao[3 + k] * s;
-            u[9 + k] = rao[3 + k] * w2;
-        }
-        let y = self.output_phasors(&u, s);
+        let y = self.dense.outputs(rao, omega_e);
         LinearResponse {
             reaction: [y[0], y[1], y[2], y[3], y[4], y[5]],
             angles: [y[6], y[7]],
@@ -514,66 +507,55 @@ impl PendulumLinear {
         }
     }
 
-    /// `Y = C (s - A)^-1 B u + D u` for complex inputs `u` at `s = i we`.
-    fn output_phasors(&self, u: &[Complex64; SHIP_INPUTS], s: Complex64) -> [Complex64; OUTPUTS] {
-        let ss = &self.ss;
-        let nx = ss.a.nrows();
-        let zero = Complex64::new(0.0, 0.0);
-        // (s I - A) x = B u, at most 4 x 4: Gaussian elimination with pivoting.
-        let mut m = [[zero; 5]; 4];
-        for i in 0..nx {
-            for j in 0..nx {
-                m[i][j] = Complex64::new(-ss.a[(i, j)], 0.0) + if i == j { s } else { zero };
-            }
-            let mut acc = zero;
-            for (k, uk) in u.iter().enumerate() {
-                acc += *uk * ss.b[(i, k)];
-            }
-            m[i][nx] = acc;
-        }
-        let x = solve_complex(&mut m, nx);
-        let mut y = [zero; OUTPUTS];
-        for (r, yr) in y.iter_mut().enumerate() {
-            let mut acc = zero;
-            for j in 0..nx {
-                acc += x[j] * ss.c[(r, j)];
-            }
-            for (k, uk) in u.iter().enumerate() {
-                acc += *uk * ss.d[(r, k)];
-            }
-            *yr = acc;
-        }
-        y
-    }
-
     /// The reaction's spectral moments (for the MII rates, as the rigid
     /// block's `LinearStation::reaction_moments`) and the joint statistics
     /// (for [`PendulumLinear::validity`]) over a condition's wave components.
     pub fn moments(&self, components: &[WaveComponent]) -> (ReactionMoments, JointStatistics) {
-        let mut r = ReactionMoments::new(self.mean);
         let mut js = JointStatistics {
             angle_mean: self.q0,
             torque_mean: self.mean_torque(),
             total_mean: self.q0,
             ..Default::default()
         };
+        // Upper triangles of m0, m2 (symmetric) and m1 (antisymmetric), as
+        // ReactionMoments::add_component sums them in full.
+        let (mut m0, mut m1, mut m2) = ([[0.0; 6]; 6], [[0.0; 6]; 6], [[0.0; 6]; 6]);
         for c in components {
-            let h = self.response(&c.rao, c.omega_e);
-            r.add_component(c.omega_e, c.energy, &h.reaction);
-            let w2 = c.omega_e * c.omega_e;
+            let y = self.dense.outputs(&c.rao, c.omega_e);
+            let (e, w) = (c.energy, c.omega_e);
+            let (ew, ew2) = (e * w, e * w * w);
+            for i in 0..6 {
+                for j in i..6 {
+                    let p = y[i] * y[j].conj();
+                    m0[i][j] += e * p.re;
+                    m1[i][j] += ew * p.im;
+                    m2[i][j] += ew2 * p.re;
+                }
+            }
             for k in 0..2 {
                 let add = |m0: &mut f64, m2: &mut f64, z: Complex64| {
-                    *m0 += c.energy * z.norm_sqr();
-                    *m2 += c.energy * w2 * z.norm_sqr();
+                    let n = z.norm_sqr();
+                    *m0 += e * n;
+                    *m2 += ew2 * n;
                 };
-                add(&mut js.angle_m0[k], &mut js.angle_m2[k], h.angles[k]);
-                add(&mut js.torque_m0[k], &mut js.torque_m2[k], h.torques[k]);
-                add(&mut js.total_m0[k], &mut js.total_m2[k], h.total_angles[k]);
+                add(&mut js.angle_m0[k], &mut js.angle_m2[k], y[6 + k]);
+                add(&mut js.torque_m0[k], &mut js.torque_m2[k], y[8 + k]);
+                add(&mut js.total_m0[k], &mut js.total_m2[k], y[10 + k]);
             }
         }
-        r.m0 = (r.m0 + r.m0.transpose()) * 0.5;
-        r.m1 = (r.m1 - r.m1.transpose()) * 0.5;
-        r.m2 = (r.m2 + r.m2.transpose()) * 0.5;
+        let mut r = ReactionMoments::new(self.mean);
+        for i in 0..6 {
+            for j in i..6 {
+                r.m0[(i, j)] = m0[i][j];
+                r.m0[(j, i)] = m0[i][j];
+                r.m2[(i, j)] = m2[i][j];
+                r.m2[(j, i)] = m2[i][j];
+                if i != j {
+                    r.m1[(i, j)] = m1[i][j];
+                    r.m1[(j, i)] = -m1[i][j];
+                }
+            }
+        }
         (r, js)
     }
 
@@ -772,30 +754,126 @@ fn state_space(lin: &Linearisation, free: &[usize]) -> Result<StateSpace> {
     Ok(StateSpace { a, b, c, d })
 }
 
-/// Solve the `n x n` complex system held in `m` (augmented by its right-hand
-/// side in column `n`) by Gaussian elimination with partial pivoting.
-fn solve_complex(m: &mut [[Complex64; 5]; 4], n: usize) -> [Complex64; 4] {
-    for col in 0..n {
-        let piv = (col..n)
-            .max_by(|&i, &j| m[i][col].norm_sqr().total_cmp(&m[j][col].norm_sqr()))
-            .unwrap_or(col);
-        m.swap(col, piv);
-        let p = m[col][col];
-        for r in col + 1..n {
-            let f = m[r][col] / p;
-            for k in col..=n {
-                let v = m[col][k];
-                m[r][k] -= f * v;
+/// The state-space model in fixed-size arrays, for the spectral method's
+/// inner loop (once per wave component, case and condition).
+///
+/// The state is `(dq, dq')` with `A = [[0, I], [K, Cd]]` and `B = [0; Bv]`
+/// by construction ([`state_space`]), so at `s = i we` the state solve is
+/// the second-order `(-we^2 - i we Cd - K) dq = Bv u` (2 x 2 at most, by
+/// Cramer's rule) and `dq' = i we dq`. The inputs are grouped as a wave
+/// component gives them: per unit wave, `a_G = -we^2 X_t`, `theta = X_r`,
+/// `theta' = i we X_r`, `theta'' = -we^2 X_r` from the RAOs `X = (X_t, X_r)`
+/// at G, so `D u = -we^2 (D_a X_t + D_2 X_r) + D_0 X_r + i we D_1 X_r`. The
+/// coefficients are stored output-innermost so the loops over the twelve
+/// outputs vectorise (plain multiplies and adds: the same bits on every
+/// machine).
+#[derive(Clone, Debug)]
+struct Dense {
+    /// Number of free DOFs (0, 1 or 2).
+    nf: usize,
+    k: [[f64; 2]; 2],
+    cd: [[f64; 2]; 2],
+    /// `Bv` by input kind `[a_G, theta, theta', theta'']`, input `k`, DOF `i`.
+    bv: [[[f64; 2]; 3]; 4],
+    /// `C` on `dq` and on `dq'`: `[dof][output]`.
+    cq: [[f64; OUTPUTS]; 2],
+    cv: [[f64; OUTPUTS]; 2],
+    /// `D` by input kind, input `k`: `[kind][k][output]`.
+    d: [[[f64; OUTPUTS]; 3]; 4],
+}
+
+impl Dense {
+    fn new(ss: &StateSpace) -> Self {
+        let nf = ss.a.nrows() / 2;
+        let mut m = Self {
+            nf,
+            k: [[0.0; 2]; 2],
+            cd: [[0.0; 2]; 2],
+            bv: [[[0.0; 2]; 3]; 4],
+            cq: [[0.0; OUTPUTS]; 2],
+            cv: [[0.0; OUTPUTS]; 2],
+            d: [[[0.0; OUTPUTS]; 3]; 4],
+        };
+        for i in 0..nf {
+            for j in 0..nf {
+                m.k[i][j] = ss.a[(nf + i, j)];
+                m.cd[i][j] = ss.a[(nf + i, nf + j)];
+            }
+            for kind in 0..4 {
+                for k in 0..3 {
+                    m.bv[kind][k][i] = ss.b[(nf + i, 3 * kind + k)];
+                }
             }
         }
-    }
-    let mut x = [Complex64::new(0.0, 0.0); 4];
-    for r in (0..n).rev() {
-        let mut acc = m[r][n];
-        for k in r + 1..n {
-            acc -= m[r][k] * x[k];
+        for r in 0..OUTPUTS {
+            for j in 0..nf {
+                m.cq[j][r] = ss.c[(r, j)];
+                m.cv[j][r] = ss.c[(r, nf + j)];
+            }
+            for kind in 0..4 {
+                for k in 0..3 {
+                    m.d[kind][k][r] = ss.d[(r, 3 * kind + k)];
+                }
+            }
         }
-        x[r] = acc / m[r][r];
+        m
     }
-    x
+
+    /// `Y = C (i we - A)^-1 B u + D u` per unit wave of RAOs `rao` at G.
+    #[inline]
+    fn outputs(&self, rao: &[Complex64; 6], we: f64) -> [Complex64; OUTPUTS] {
+        let w2 = -we * we;
+        let zero = Complex64::new(0.0, 0.0);
+        // Bv u per free DOF.
+        let mut rhs = [zero; 2];
+        for (i, r) in rhs.iter_mut().enumerate().take(self.nf) {
+            for k in 0..3 {
+                let (xt, xr) = (rao[k], rao[3 + k]);
+                let ra = w2 * self.bv[0][k][i];
+                let re = self.bv[1][k][i] + w2 * self.bv[3][k][i];
+                let im = we * self.bv[2][k][i];
+                r.re += ra * xt.re + re * xr.re - im * xr.im;
+                r.im += ra * xt.im + re * xr.im + im * xr.re;
+            }
+        }
+        let z = |i: usize, j: usize| {
+            Complex64::new(
+                if i == j { w2 } else { 0.0 } - self.k[i][j],
+                -we * self.cd[i][j],
+            )
+        };
+        let mut x = [zero; 2];
+        match self.nf {
+            1 => x[0] = rhs[0] / z(0, 0),
+            2 => {
+                let (z00, z01, z10, z11) = (z(0, 0), z(0, 1), z(1, 0), z(1, 1));
+                let inv = (z00 * z11 - z01 * z10).inv();
+                x[0] = (rhs[0] * z11 - z01 * rhs[1]) * inv;
+                x[1] = (z00 * rhs[1] - z10 * rhs[0]) * inv;
+            }
+            _ => {}
+        }
+        let (mut yre, mut yim) = ([0.0; OUTPUTS], [0.0; OUTPUTS]);
+        for k in 0..3 {
+            let (xt, xr) = (rao[k], rao[3 + k]);
+            let (da, d0, d1, d2) = (&self.d[0][k], &self.d[1][k], &self.d[2][k], &self.d[3][k]);
+            for r in 0..OUTPUTS {
+                let ra = w2 * da[r];
+                let re = d0[r] + w2 * d2[r];
+                let im = we * d1[r];
+                yre[r] += ra * xt.re + re * xr.re - im * xr.im;
+                yim[r] += ra * xt.im + re * xr.im + im * xr.re;
+            }
+        }
+        for j in 0..self.nf {
+            // (cq + i we cv) x_j
+            let (xj, cq, cv) = (x[j], &self.cq[j], &self.cv[j]);
+            for r in 0..OUTPUTS {
+                let im = we * cv[r];
+                yre[r] += cq[r] * xj.re - im * xj.im;
+                yim[r] += cq[r] * xj.im + im * xj.re;
+            }
+        }
+        std::array::from_fn(|r| Complex64::new(yre[r], yim[r]))
+    }
 }

@@ -20,11 +20,11 @@ fn cfg(path: &Path, message: impl Into<String>) -> Error {
     Error::config(path, message)
 }
 
-/// Resolve `[[persons]]` (default: the seed's Table 1 block); pendulum
-/// persons need the time-domain method.
+/// Resolve `[[persons]]` (default: the seed's Table 1 block). A pendulum
+/// person is simulated by the time-domain method and linearised by the
+/// spectral one.
 pub fn resolve_persons(
     raw: &[toml::Table],
-    method: Method,
     path: &Path,
     defaults: &mut Defaults,
 ) -> Result<Vec<Person>> {
@@ -62,15 +62,6 @@ pub fn resolve_persons(
         }
         let spec = resolve_person(&s, path, &field, defaults)?;
         if spec.model.is_dynamic() {
-            if !method.time() {
-                return Err(cfg(
-                    path,
-                    format!(
-                        "{field}.model = \"pendulum\" is a dynamic model: set method = \"time\" \
-                         (or \"both\", where the spectral columns are those of its rigid body)"
-                    ),
-                ));
-            }
             if spec.on_fall == Some(FallAction::Stop) {
                 return Err(cfg(
                     path,

@@ -214,6 +214,10 @@ pub struct Study {
     pub loads_given: bool,
     /// Integration step of the dynamic models (pendulum persons, loads), s.
     pub dynamics_dt: f64,
+    /// When a pendulum person's spectral (linearised) rates are reported:
+    /// over one record, the largest probability of leaving the linear
+    /// regime and the largest RMS angle.
+    pub linear_validity: crate::models::pendulum_linear::ValidityLimits,
     /// Rate method.
     pub method: Method,
     /// Spectral transfer functions.
@@ -329,6 +333,20 @@ impl Study {
             load: ld.map(|l| l.at(station)),
             link: ld.map(|l| l.link.config),
             ..CoupledConfig::default()
+        }
+    }
+
+    /// The pendulum of `person` at `station` alone (no link), or `None`
+    /// when the person is not a pendulum: what the spectral method
+    /// linearises.
+    pub fn pendulum_config(
+        &self,
+        station: &StationFrame,
+        person: usize,
+    ) -> Option<crate::models::pendulum::PendulumConfig> {
+        match person_config(&self.persons[person].spec, *station, None) {
+            crate::models::coupled::PersonConfig::Pendulum(c) => Some(c),
+            _ => None,
         }
     }
 

@@ -175,6 +175,16 @@ pub struct RawDynamics {
     /// Integration step of the dynamic models (RK4), s (default 0.05).
     #[serde(default)]
     pub dt: Option<f64>,
+    /// Spectral method of a pendulum person: largest probability, over one
+    /// record (`seaway.record_s`), of leaving the linear regime (torque
+    /// saturation, a joint stop, a fall) for which its linear rates are
+    /// reported (default 0.01).
+    #[serde(default)]
+    pub linear_validity_probability: Option<f64>,
+    /// Spectral method of a pendulum person: largest RMS joint or total
+    /// angle for which the first-order expansion is trusted, rad (default 0.1).
+    #[serde(default)]
+    pub linear_max_rms_angle_rad: Option<f64>,
 }
 
 /// `[[footprints]]`.

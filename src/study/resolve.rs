@@ -5,12 +5,13 @@
 
 use super::crew::{resolve_footprints, resolve_loads, resolve_persons, resolve_stations};
 use super::rao::resolve_rao;
-use super::raw::{RawHeadings, RawStudy};
+use super::raw::{RawDynamics, RawHeadings, RawStudy};
 use super::rules::{resolve_criteria, resolve_weights};
 use super::sea::resolve_sea;
 use super::{Method, SpectralModel, Study};
 use crate::error::{Error, Result};
 use crate::models::coupled::CoupledRun;
+use crate::models::pendulum_linear::{PendulumLinear, ValidityLimits};
 use crate::spec::{Defaults, KNOT};
 use std::path::{Path, PathBuf};
 
@@ -178,7 +179,7 @@ pub fn resolve(
         ));
     }
     let sea = resolve_sea(&raw.seaway, path, base, &mut defaults)?;
-    let persons = resolve_persons(&raw.persons, method, path, &mut defaults)?;
+    let persons = resolve_persons(&raw.persons, path, &mut defaults)?;
     let (loads, loads_given) = resolve_loads(&raw.loads, method, path, &mut defaults)?;
     let dynamics_dt = defaults.or(
         raw.dynamics.as_ref().and_then(|d| d.dt),
@@ -203,6 +204,13 @@ pub fn resolve(
             ),
         ));
     }
+    let linear_validity = resolve_linear_validity(
+        raw.dynamics.as_ref(),
+        method.spectral() && persons.iter().any(|p| p.spec.model.is_dynamic()),
+        sea.record_s,
+        path,
+        &mut defaults,
+    )?;
     let stations = resolve_stations(&raw.stations, &persons, &loads, path)?;
     let footprints = resolve_footprints(&raw.footprints, path)?;
     let (criteria, mii_limit_per_min) = resolve_criteria(
@@ -285,6 +293,7 @@ pub fn resolve(
         loads,
         loads_given,
         dynamics_dt,
+        linear_validity,
         method,
         spectral_model,
         seed,
@@ -303,6 +312,60 @@ pub fn resolve(
     };
     check_dynamic_cases(&study, path)?;
     Ok(study)
+}
+
+/// The validity limits of a pendulum person's spectral (linearised) rates:
+/// `[dynamics] linear_validity_probability` and `linear_max_rms_angle_rad`,
+/// over one record of `record_s` s. Defaults are recorded only when a
+/// pendulum person is rated spectrally (`used`).
+fn resolve_linear_validity(
+    raw: Option<&RawDynamics>,
+    used: bool,
+    record_s: f64,
+    path: &Path,
+    defaults: &mut Defaults,
+) -> Result<ValidityLimits> {
+    let d = ValidityLimits::default();
+    let pick = |v: Option<f64>, name: &str, default: f64, defaults: &mut Defaults| match v {
+        Some(v) => v,
+        None if used => defaults.or(None, name, default),
+        None => default,
+    };
+    let probability = pick(
+        raw.and_then(|r| r.linear_validity_probability),
+        "dynamics.linear_validity_probability",
+        d.probability,
+        defaults,
+    );
+    if !(probability > 0.0 && probability < 1.0) {
+        return Err(cfg(
+            path,
+            format!(
+                "dynamics.linear_validity_probability = {probability}: expected a probability \
+                 strictly between 0 and 1"
+            ),
+        ));
+    }
+    let max_rms_angle = pick(
+        raw.and_then(|r| r.linear_max_rms_angle_rad),
+        "dynamics.linear_max_rms_angle_rad",
+        d.max_rms_angle,
+        defaults,
+    );
+    if !(max_rms_angle.is_finite() && max_rms_angle > 0.0 && max_rms_angle <= 0.5) {
+        return Err(cfg(
+            path,
+            format!(
+                "dynamics.linear_max_rms_angle_rad = {max_rms_angle}: expected 0 < angle <= 0.5 \
+                 rad (the first-order expansion is meaningless beyond)"
+            ),
+        ));
+    }
+    Ok(ValidityLimits {
+        duration: record_s,
+        probability,
+        max_rms_angle,
+    })
 }
 
 /// Build every dynamic (station, person, load) combination once over a
@@ -326,6 +389,22 @@ fn check_dynamic_cases(study: &Study, path: &Path) -> Result<()> {
                 );
                 let c = study.coupled_config(&st.frame, p, l, study.dynamics_dt);
                 CoupledRun::new(&c, &still).map_err(|e| cfg(path, format!("{what}: {e}")))?;
+                // The spectral method rates a pendulum person alone through
+                // its linearisation: refuse one that has none.
+                if study.method.spectral()
+                    && lc.load.is_none()
+                    && let Some(pc) = study.pendulum_config(&st.frame, p)
+                {
+                    PendulumLinear::new(&pc).map_err(|e| {
+                        cfg(
+                            path,
+                            format!(
+                                "{what}: the spectral method needs the pendulum linearised about \
+                                 its equilibrium: {e} (use method = \"time\")"
+                            ),
+                        )
+                    })?;
+                }
             }
         }
     }

@@ -19,16 +19,16 @@ pub mod time;
 use crate::error::{Error, Result};
 use crate::models::graham::GrahamBatch;
 use crate::models::pendulum_batch::PendulumBatch;
+use crate::models::pendulum_linear::{PendulumLinear, Validity};
 use crate::study::Study;
 use criteria::events::{EventLog, Mode};
-use criteria::indices::IndexScale;
-use criteria::rate::{SpectralConfig, spectral_mii_rates};
 use criteria::sets::{CaseStatistics, Evaluation, ShipContext};
 use matrix::{CaseKey, Condition};
 use rayon::prelude::*;
 use shipmotion::response::EncounterGrid;
 use shipmotion::synthesis::{MotionBuffers, SynthesisWorkspace, Synthesizer};
 use spectral::{LinearStation, ShipMoments, point_statistics};
+pub use spectral::{SLIDE_SCREEN_PER_MIN, spectral_rates};
 
 /// Encounter-frequency spacing of the spectral method's wave components,
 /// rad/s (fine enough that roll resonance peaks are resolved).
@@ -58,6 +58,19 @@ pub struct MethodRates {
     pub events: Option<u64>,
 }
 
+impl MethodRates {
+    /// From the spectral method's rates (the total is the sum of the modes'
+    /// rates: an upper bound, as episodes of several modes may coincide).
+    pub fn spectral(rates: &criteria::rate::SpectralRates) -> Self {
+        Self {
+            by_mode: Mode::ALL.map(|m| rates.get(m)),
+            total: rates.total_upper_bound,
+            ci95: None,
+            events: None,
+        }
+    }
+}
+
 /// Everything computed for one case.
 #[derive(Clone, Debug, Default)]
 pub struct CaseResult {
@@ -75,6 +88,10 @@ pub struct CaseResult {
     pub longitudinal_acc_rms: f64,
     /// Criteria verdicts.
     pub evaluation: Evaluation,
+    /// Whether a pendulum person's linearisation holds in this condition
+    /// (spectral method; `None` for other cases). When it does not, the
+    /// spectral rates are left out.
+    pub linear_validity: Option<Validity>,
     /// Why the case failed, when it did.
     pub error: Option<String>,
 }
@@ -146,6 +163,8 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         spectral_grid(study, c.speed)?,
     )?;
     let moments = ShipMoments::from_components(comps.components(), g);
+    // Each pendulum pair's linearisation, built when first needed.
+    let mut linear: Vec<Option<Result<PendulumLinear>>> = pairs.iter().map(|_| None).collect();
     for (i, k) in cases.iter().enumerate() {
         let person = &study.persons[k.person].spec;
         let fp = study.footprints[k.footprint].polygon.as_ref();
@@ -173,6 +192,31 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         if study.loads[k.load].load.is_some() {
             // A load acts through its link, a nonlinear dynamic coupling:
             // time domain only (the spectral columns stay empty).
+        } else if study.method.spectral() && person.model.is_dynamic() {
+            let lin = linear[of_case[i]].get_or_insert_with(|| {
+                let cfg = study
+                    .pendulum_config(&st.frame, k.person)
+                    .expect("a dynamic person is a pendulum");
+                PendulumLinear::new(&cfg)
+            });
+            match lin {
+                Ok(lin) => {
+                    let (rates, validity) = spectral::pendulum_rates(
+                        lin,
+                        comps.components(),
+                        person.thresholds,
+                        fp,
+                        &study.linear_validity,
+                    );
+                    r.linear_validity = Some(validity);
+                    match rates {
+                        Ok(Some(rates)) => r.spectral = Some(MethodRates::spectral(&rates)),
+                        Ok(None) => {}
+                        Err(e) => r.error = Some(format!("spectral rates: {e}")),
+                    }
+                }
+                Err(e) => r.error = Some(format!("pendulum linearisation: {e}")),
+            }
         } else if study.method.spectral()
             && study.spectral_model == crate::study::SpectralModel::GrahamLfe
         {
@@ -185,15 +229,7 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
             let rm = lin.reaction_moments(&moments);
             let rates = spectral_rates(&rm, person.thresholds, fp);
             match rates {
-                Ok(rates) => {
-                    let by_mode = Mode::ALL.map(|m| rates.get(m));
-                    r.spectral = Some(MethodRates {
-                        by_mode,
-                        total: rates.total_upper_bound,
-                        ci95: None,
-                        events: None,
-                    });
-                }
+                Ok(rates) => r.spectral = Some(MethodRates::spectral(&rates)),
                 Err(e) => r.error = Some(format!("spectral rates: {e}")),
             }
         }
@@ -218,6 +254,16 @@ fn try_condition(study: &Study, c: &Condition, cases: &[CaseKey]) -> Result<Vec<
         ) {
             Ok(ev) => r.evaluation = ev,
             Err(e) => r.error = Some(format!("criteria: {e}")),
+        }
+        // Rated by a linearisation that does not hold here: the case is not
+        // operable on the strength of a rate that means nothing.
+        if r.time.is_none()
+            && let Some(v) = &r.linear_validity
+            && !v.valid
+        {
+            r.evaluation
+                .verdicts
+                .push(spectral::validity_verdict(v, &study.linear_validity));
         }
     }
     Ok(out)
@@ -388,63 +434,6 @@ fn time_method(
 /// several batches for rayon to spread over the threads, besides the
 /// conditions themselves running in parallel).
 const DYNAMIC_BATCH: usize = 8;
-
-/// Slide rates (per minute) below which the cheap half-plane estimate of
-/// the friction circle is kept instead of the exact outcrossing rate.
-pub const SLIDE_SCREEN_PER_MIN: f64 = 1e-6;
-
-/// Spectral MII rates of a case. The exact friction-circle outcrossing
-/// (64-gon, [`criteria::rate::SlideMethod::Circle`]) costs most of the
-/// time, so it is computed only when the half-plane estimate of a
-/// circumscribed 16-gon ([`criteria::rate::SlideMethod::HalfPlanes`]) says
-/// the slide rate can matter (at least [`SLIDE_SCREEN_PER_MIN`]); far in the
-/// tail both are governed by the tangent line at the most likely exit point
-/// and agree, and such rates are far below any criterion.
-pub fn spectral_rates(
-    rm: &criteria::rate::ReactionMoments,
-    thresholds: criteria::thresholds::Thresholds,
-    footprint: Option<&criteria::footprint::Footprint>,
-) -> criteria::Result<criteria::rate::SpectralRates> {
-    let cfg = SpectralConfig {
-        thresholds,
-        scale: IndexScale::raw(),
-        footprint,
-        slide_method: criteria::rate::SlideMethod::HalfPlanes { edges: 16 },
-        ..SpectralConfig::default()
-    };
-    let screened = spectral_mii_rates(rm, &cfg)?;
-    if screened.slide < SLIDE_SCREEN_PER_MIN {
-        return Ok(screened);
-    }
-    let exact = SpectralConfig {
-        slide_method: criteria::rate::SlideMethod::default(),
-        ..cfg
-    };
-    // Only the slide rate changes from the screened result: start from it.
-    let mut rates = screened;
-    // The friction circle |F_h| = mu Fz shrinks when Fz dips: at an exit
-    // through the side n of the circle the slide vector moves with
-    // (F_h' - mu n Fz') / Fz0, not F_h' / Fz0. Exits happen mostly about the
-    // major axis n* of the horizontal force, so the circle rate is taken as
-    // the mean of the two half-circles' rates with F_h' -/+ mu n* Fz'.
-    let (a, b, c) = (rm.m0[(0, 0)], rm.m0[(0, 1)], rm.m0[(1, 1)]);
-    let phi = 0.5 * (2.0 * b).atan2(a - c);
-    let n = [phi.cos(), phi.sin()];
-    let mut half = 0.0;
-    for sign in [1.0, -1.0] {
-        let mut t = nalgebra::Matrix6::<f64>::identity();
-        t[(0, 2)] = -sign * thresholds.slide * n[0];
-        t[(1, 2)] = -sign * thresholds.slide * n[1];
-        let mut shifted = *rm;
-        shifted.m0 = t * rm.m0 * t.transpose();
-        shifted.m1 = t * rm.m1 * t.transpose();
-        shifted.m2 = t * rm.m2 * t.transpose();
-        half += 0.5 * spectral_mii_rates(&shifted, &exact)?.slide;
-    }
-    rates.total_upper_bound += half - rates.slide;
-    rates.slide = half;
-    Ok(rates)
-}
 
 /// Spectral MII rates from Graham's force estimators per unit mass at the
 /// station (the published preset, docs/references.md): tipping in the frontal

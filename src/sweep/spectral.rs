@@ -27,8 +27,12 @@
 //! products, independent of the number of wave components.
 
 use crate::models::graham::GrahamBatch;
+use crate::models::pendulum_linear::{PendulumLinear, Validity, ValidityLimits};
+use criteria::indices::IndexScale;
 use criteria::indices::Reaction;
 use criteria::rate::ReactionMoments;
+use criteria::rate::{SpectralConfig, spectral_mii_rates};
+use criteria::sets::Verdict;
 use nalgebra::{Matrix6, SMatrix, SVector};
 use shipmotion::frames::MoVec;
 use shipmotion::rao::Complex64;
@@ -229,6 +233,143 @@ pub fn point_statistics(m: &ShipMoments, p: [f64; 3]) -> PointStatistics {
         lateral_acc_rms: rms(&row(1)),
         longitudinal_acc_rms: rms(&row(0)),
         vertical_acc_omega: if vz0 > 0.0 { (vz2 / vz0).sqrt() } else { 0.0 },
+    }
+}
+
+/// Slide rates (per minute) below which the cheap half-plane estimate of
+/// the friction circle is kept instead of the exact outcrossing rate.
+pub const SLIDE_SCREEN_PER_MIN: f64 = 1e-6;
+
+/// Spectral MII rates of a case. The exact friction-circle outcrossing
+/// (64-gon, [`criteria::rate::SlideMethod::Circle`]) costs most of the
+/// time, so it is computed only when the half-plane estimate of a
+/// circumscribed 16-gon ([`criteria::rate::SlideMethod::HalfPlanes`]) says
+/// the slide rate can matter (at least [`SLIDE_SCREEN_PER_MIN`]); far in the
+/// tail both are governed by the tangent line at the most likely exit point
+/// and agree, and such rates are far below any criterion.
+pub fn spectral_rates(
+    rm: &criteria::rate::ReactionMoments,
+    thresholds: criteria::thresholds::Thresholds,
+    footprint: Option<&criteria::footprint::Footprint>,
+) -> criteria::Result<criteria::rate::SpectralRates> {
+    let cfg = SpectralConfig {
+        thresholds,
+        scale: IndexScale::raw(),
+        footprint,
+        slide_method: criteria::rate::SlideMethod::HalfPlanes { edges: 16 },
+        ..SpectralConfig::default()
+    };
+    let screened = spectral_mii_rates(rm, &cfg)?;
+    if screened.slide < SLIDE_SCREEN_PER_MIN {
+        return Ok(screened);
+    }
+    let exact = SpectralConfig {
+        slide_method: criteria::rate::SlideMethod::default(),
+        ..cfg
+    };
+    // Only the slide rate changes from the screened result: start from it.
+    let mut rates = screened;
+    // The friction circle |F_h| = mu Fz shrinks when Fz dips: at an exit
+    // through the side n of the circle the slide vector moves with
+    // (F_h' - mu n Fz') / Fz0, not F_h' / Fz0. Exits happen mostly about the
+    // major axis n* of the horizontal force, so the circle rate is taken as
+    // the mean of the two half-circles' rates with F_h' -/+ mu n* Fz'.
+    let (a, b, c) = (rm.m0[(0, 0)], rm.m0[(0, 1)], rm.m0[(1, 1)]);
+    let phi = 0.5 * (2.0 * b).atan2(a - c);
+    let n = [phi.cos(), phi.sin()];
+    let mut half = 0.0;
+    for sign in [1.0, -1.0] {
+        let mut t = nalgebra::Matrix6::<f64>::identity();
+        t[(0, 2)] = -sign * thresholds.slide * n[0];
+        t[(1, 2)] = -sign * thresholds.slide * n[1];
+        let mut shifted = *rm;
+        shifted.m0 = t * rm.m0 * t.transpose();
+        shifted.m1 = t * rm.m1 * t.transpose();
+        shifted.m2 = t * rm.m2 * t.transpose();
+        half += 0.5 * spectral_mii_rates(&shifted, &exact)?.slide;
+    }
+    rates.total_upper_bound += half - rates.slide;
+    rates.slide = half;
+    Ok(rates)
+}
+
+/// Spectral MII rates of a pendulum person alone at a station in one
+/// condition, from its linearisation `lin` over the condition's wave
+/// components: the deck reaction's spectral moments through the same
+/// functionals as the block's ([`spectral_rates`]), and the probabilities
+/// that the record leaves the linear regime ([`PendulumLinear::validity`]
+/// against `limits`). The rates are `None` when the linearisation does not
+/// hold: they would mean nothing.
+pub fn pendulum_rates(
+    lin: &PendulumLinear,
+    components: &[WaveComponent],
+    thresholds: criteria::thresholds::Thresholds,
+    footprint: Option<&criteria::footprint::Footprint>,
+    limits: &ValidityLimits,
+) -> (
+    criteria::Result<Option<criteria::rate::SpectralRates>>,
+    Validity,
+) {
+    let (rm, js) = lin.moments(components);
+    let validity = lin.validity(&js, limits);
+    if !validity.valid {
+        return (Ok(None), validity);
+    }
+    (
+        spectral_rates(&rm, thresholds, footprint).map(Some),
+        validity,
+    )
+}
+
+/// The reasons a linearisation does not hold, joined by `+`
+/// (`torque_saturation`, `joint_limit`, `fall`, `large_angles`), or `ok`:
+/// the `spectral_validity` column of `cases.csv`.
+pub fn validity_label(v: &Validity, limits: &ValidityLimits) -> String {
+    let p = limits.probability;
+    let mut why = Vec::new();
+    if v.saturation.iter().any(|&s| s > p) {
+        why.push("torque_saturation");
+    }
+    if v.joint_limit.iter().any(|&s| s > p) {
+        why.push("joint_limit");
+    }
+    if v.fall > p {
+        why.push("fall");
+    }
+    if v.large_angles {
+        why.push("large_angles");
+    }
+    if why.is_empty() {
+        "ok".into()
+    } else {
+        why.join("+")
+    }
+}
+
+/// The largest probability, over one record, of leaving the linear regime
+/// (saturation, joint limit, fall): the `spectral_p_nonlinear` column.
+pub fn nonlinear_probability(v: &Validity) -> f64 {
+    v.saturation
+        .iter()
+        .chain(&v.joint_limit)
+        .fold(v.fall, |a, &b| a.max(b))
+}
+
+/// The verdict that makes a case rated only by a linearisation that does
+/// not hold fail: criterion `pendulum_linear_validity`, the probability of
+/// leaving the linear regime against its limit (or, when only the angles
+/// are too large, a ratio just above 1, since the RMS bound is not a
+/// probability).
+pub fn validity_verdict(v: &Validity, limits: &ValidityLimits) -> Verdict {
+    let p = nonlinear_probability(v);
+    let ratio = (p / limits.probability).max(if v.large_angles { 1.0 + 1e-9 } else { 0.0 });
+    Verdict {
+        criterion: "pendulum_linear_validity".into(),
+        value: p,
+        limit: limits.probability,
+        unit: "probability".into(),
+        ratio,
+        pass: false,
     }
 }
 

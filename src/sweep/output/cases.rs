@@ -30,6 +30,8 @@ pub fn case_schema() -> Result<TableSchema> {
     cols.extend([
         ColumnSpec::nullable("mii_per_min_total", F64),
         ColumnSpec::nullable("spectral_mii_per_min_total", F64),
+        ColumnSpec::nullable("spectral_validity", Str),
+        ColumnSpec::nullable("spectral_p_nonlinear", F64),
         ColumnSpec::nullable("time_mii_per_min_total", F64),
         ColumnSpec::nullable("time_mii_ci95_low", F64),
         ColumnSpec::nullable("time_mii_ci95_high", F64),
@@ -92,9 +94,17 @@ pub(crate) fn append_case(out: &mut CsvAppender, study: &Study, r: &CaseResult) 
         (r.spectral.as_ref(), r.time.as_ref())
     };
     let ci = time.and_then(|t| t.ci95);
+    let validity = match (&r.linear_validity, failed) {
+        (Some(v), false) => Some(v),
+        _ => None,
+    };
+    let validity_label =
+        validity.map(|v| crate::sweep::spectral::validity_label(v, &study.linear_validity));
     row.extend([
         opt(primary.map(|p| p.total)),
         opt(spectral.map(|s| s.total)),
+        validity_label.as_deref().map_or(Value::Null, Value::Str),
+        opt(validity.map(crate::sweep::spectral::nonlinear_probability)),
         opt(time.map(|s| s.total)),
         opt(ci.map(|c| c.0)),
         opt(ci.map(|c| c.1)),
