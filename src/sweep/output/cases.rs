@@ -30,6 +30,8 @@ pub fn case_schema() -> Result<TableSchema> {
     cols.extend([
         ColumnSpec::nullable("mii_per_min_total", F64),
         ColumnSpec::nullable("spectral_mii_per_min_total", F64),
+        ColumnSpec::nullable("spectral_validity", Str),
+        ColumnSpec::nullable("spectral_p_nonlinear", F64),
         ColumnSpec::nullable("time_mii_per_min_total", F64),
         ColumnSpec::nullable("time_mii_ci95_low", F64),
         ColumnSpec::nullable("time_mii_ci95_high", F64),
@@ -102,9 +104,17 @@ pub(crate) fn case_cells(study: &Study, r: &CaseResult) -> Result<Vec<Cell>> {
         (r.spectral.as_ref(), r.time.as_ref())
     };
     let ci = time.and_then(|t| t.ci95);
+    let validity = match (&r.linear_validity, failed) {
+        (Some(v), false) => Some(v),
+        _ => None,
+    };
+    let validity_label =
+        validity.map(|v| crate::sweep::spectral::validity_label(v, &study.linear_validity));
     row.extend([
         cell(primary.map(|p| p.total)),
         cell(spectral.map(|s| s.total)),
+        validity_label.map_or(Cell::Null, Cell::Str),
+        cell(validity.map(crate::sweep::spectral::nonlinear_probability)),
         cell(time.map(|s| s.total)),
         cell(ci.map(|c| c.0)),
         cell(ci.map(|c| c.1)),
