@@ -92,7 +92,7 @@ const REPORT_ROWS: usize = 2000;
 /// Each condition's results are lowered to a [`ConditionRecord`] and
 /// checkpointed (files of about [`CHECKPOINT_CASES`] cases in the staging
 /// folder, each written whole and renamed), and a whole run hands them to
-/// the output [`Pipeline`]. With `opts.resume` the checkpoints of an
+/// the one output pipeline (`pipeline.rs`). With `opts.resume` the checkpoints of an
 /// interrupted run of the same study and shard are taken over: their
 /// records are replayed through the pipeline and only the other conditions
 /// run, so the outputs are the bytes of an uninterrupted run. A shard
