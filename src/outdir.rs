@@ -290,6 +290,8 @@ impl OutputDir {
         for f in &new {
             let p = self.target.join(f);
             if p.exists() && !old_set.contains(f.as_str()) {
+                // A refused run leaves nothing: not even its checkpoints.
+                let _ = std::fs::remove_file(self.staging.join(RESUME_MARKER));
                 return Err(Error::config(
                     &p,
                     "exists and was not written by mii (not in the folder's .mii-manifest.json): \
