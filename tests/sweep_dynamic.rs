@@ -233,11 +233,13 @@ fn a_locked_pendulum_counts_what_the_graham_block_counts() {
         "no falls for a block"
     );
     assert_eq!(rate(&h, locked, "mii_per_min_fall"), Some(0.0));
-    // The spectral side of a pendulum person is its rigid body: the block's.
-    assert_eq!(
-        rate(&h, locked, "spectral_mii_per_min_total"),
-        rate(&h, block, "spectral_mii_per_min_total")
+    // The spectral side of a pendulum person is its linearisation; with both
+    // DOFs locked that is the block's linear map (to rounding).
+    let (sl, sb) = (
+        rate(&h, locked, "spectral_mii_per_min_total").expect("a spectral rate"),
+        rate(&h, block, "spectral_mii_per_min_total").expect("a spectral rate"),
     );
+    approx::assert_relative_eq!(sl, sb, max_relative = 1e-9, epsilon = 1e-12);
 }
 
 /// A slung load 2.5 m above the deck beside the person (its `[load]`
@@ -360,11 +362,18 @@ fn assert_refused(rest: &str, method: &str, needles: &[&str]) {
 }
 
 #[test]
-fn refuses_a_pendulum_with_the_spectral_method_only() {
+fn refuses_a_pendulum_without_a_linearisation_with_the_spectral_method() {
+    // The centre of mass 0.3 m off the joint needs 230 N m at equilibrium,
+    // beyond torque limits of 100 N m.
+    let pendulum = PENDULUM.replace(
+        "torque_limits = [400.0, 400.0]",
+        "torque_limits = [100.0, 100.0]",
+    );
+    assert!(pendulum.contains("[100.0, 100.0]"), "{pendulum}");
     assert_refused(
-        &format!("[[persons]]\nname = \"crew\"\n{PENDULUM}\n"),
+        &format!("[[persons]]\nname = \"crew\"\n{pendulum}\ncg = [0.3, 0.0, 0.9]\n"),
         "spectral",
-        &["persons[crew]", "pendulum", "method = \"time\""],
+        &["persons[crew]", "torque limits", "method = \"time\""],
     );
 }
 

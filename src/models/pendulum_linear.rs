@@ -163,9 +163,12 @@ pub struct ValidityLimits {
     /// Largest acceptable probability that the record crosses a torque
     /// limit, a joint limit or the fall inclination. Default 0.01.
     pub probability: f64,
-    /// Largest RMS joint or total angle for which the first-order expansion
-    /// is trusted, rad. Default 0.1 (the neglected second-order terms are then
-    /// a few percent of the first-order ones at three standard deviations).
+    /// Largest RMS joint angle (of a free DOF, relative to the deck) for
+    /// which the first-order expansion is trusted, rad. Default 0.1 (the
+    /// neglected second-order terms are then a few percent of the
+    /// first-order ones at three standard deviations). The ship's angles are
+    /// not bounded here: the block's spectral method is first order in them
+    /// too, and a locked pendulum is the block.
     pub max_rms_angle: f64,
 }
 
@@ -189,7 +192,7 @@ pub struct Validity {
     /// Of the inclination exceeding the fall angle (conservative: either
     /// total angle beyond `fall_inclination / sqrt 2`).
     pub fall: f64,
-    /// True when an RMS joint or total angle exceeds `max_rms_angle`.
+    /// True when the RMS angle of a free joint exceeds `max_rms_angle`.
     pub large_angles: bool,
     /// True when every probability is within the limit and the angles are
     /// small: the linear rate is meaningful.
@@ -567,7 +570,6 @@ impl PendulumLinear {
         let mut v = Validity::default();
         let mut rms_max: f64 = 0.0;
         for k in 0..2 {
-            rms_max = rms_max.max(js.total_m0[k].max(0.0).sqrt());
             if self.locked[k] {
                 continue;
             }

@@ -61,16 +61,14 @@ pub fn resolve_persons(
             ));
         }
         let spec = resolve_person(&s, path, &field, defaults)?;
-        if spec.model.is_dynamic() {
-            if spec.on_fall == Some(FallAction::Stop) {
-                return Err(cfg(
-                    path,
-                    format!(
-                        "{field}.on_fall = \"stop\": in a sweep a fall never ends the run (a rate \
-                         needs the whole record) and falls are counted as MIIs; remove on_fall"
-                    ),
-                ));
-            }
+        if spec.model.is_dynamic() && spec.on_fall == Some(FallAction::Stop) {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}.on_fall = \"stop\": in a sweep a fall never ends the run (a rate \
+                     needs the whole record) and falls are counted as MIIs; remove on_fall"
+                ),
+            ));
         }
         persons.push(Person { name, spec });
     }

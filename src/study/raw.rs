@@ -181,8 +181,9 @@ pub struct RawDynamics {
     /// reported (default 0.01).
     #[serde(default)]
     pub linear_validity_probability: Option<f64>,
-    /// Spectral method of a pendulum person: largest RMS joint or total
-    /// angle for which the first-order expansion is trusted, rad (default 0.1).
+    /// Spectral method of a pendulum person: largest RMS joint angle (a free
+    /// DOF's, relative to the deck) for which the first-order expansion is
+    /// trusted, rad (default 0.1).
     #[serde(default)]
     pub linear_max_rms_angle_rad: Option<f64>,
 }

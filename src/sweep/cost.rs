@@ -22,10 +22,23 @@ pub mod constants {
     /// (`sweep_time_parts/whole_condition_1t`: 19.4-21.5 ms for 20 cases
     /// of 18 000 samples).
     pub const TIME_CASE_SAMPLE_S: f64 = 5.0e-8;
-    /// Time domain, per dynamic case (pendulum person) and RK4 step with
-    /// the ship states and the station transfer (`pendulum_step` bench), s.
-    pub const DYNAMIC_STEP_S: f64 = 1.1e-6;
-    /// The same with a slung load and its link, s.
+    /// Spectral method, per pendulum case and wave component: the
+    /// linearised response and its moments (`pendulum_spectral` bench,
+    /// `pendulum_moments_1_station`: 95 us for 475 components), s.
+    pub const SPECTRAL_PENDULUM_COMPONENT_S: f64 = 2.0e-7;
+    /// Spectral method, per pendulum case: the linearisation and the
+    /// validity check (`pendulum_spectral/pendulum_linearise`), s.
+    pub const SPECTRAL_PENDULUM_CASE_S: f64 = 1.0e-5;
+    /// Fraction of a condition's spectral encounter-frequency bins that
+    /// carry a wave component (the others lie beyond the wave band at the
+    /// condition's heading: 475 of 1 012 bins at 15 kn, beam seas).
+    pub const SPECTRAL_COMPONENT_FRACTION: f64 = 0.5;
+    /// Time domain, per pendulum person without a load and RK4 step, the
+    /// cases of a condition stepped together in batches (`pendulum_batch`
+    /// bench, tabulated record at 0.05 s), s.
+    pub const DYNAMIC_BATCHED_STEP_S: f64 = 3.3e-7;
+    /// Time domain, per dynamic case with a load (its link and the person)
+    /// and RK4 step, one case at a time (`pendulum_step` bench), s.
     pub const DYNAMIC_LOAD_STEP_S: f64 = 3.3e-6;
     /// Per case, outside the pool's parallel work: CSV row, operability
     /// fold, Parquet conversion, s.
@@ -70,6 +83,21 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
     let mut per_condition = 0.0;
     if study.method.spectral() {
         per_condition += SPECTRAL_CONDITION_S + SPECTRAL_CASE_S * n_cases;
+        let pendulum_cases = cases
+            .iter()
+            .filter(|k| study.persons[k.person].spec.model.is_dynamic())
+            .filter(|k| study.loads[k.load].load.is_none())
+            .count() as f64;
+        if pendulum_cases > 0.0 {
+            // Components per condition, averaged over the speeds.
+            let bins: f64 = (0..study.speeds.len())
+                .map(|v| super::spectral_grid(study, v).map_or(0.0, |g| g.max_bin() as f64))
+                .sum::<f64>()
+                / study.speeds.len().max(1) as f64;
+            per_condition += pendulum_cases
+                * (SPECTRAL_PENDULUM_CASE_S
+                    + SPECTRAL_PENDULUM_COMPONENT_S * SPECTRAL_COMPONENT_FRACTION * bins);
+        }
     }
     if study.method.time() {
         let steps = (study.record_s / study.dynamics_dt).round().max(1.0);
@@ -81,7 +109,7 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
                 } else if study.loads[k.load].load.is_some() {
                     DYNAMIC_LOAD_STEP_S * steps
                 } else {
-                    DYNAMIC_STEP_S * steps
+                    DYNAMIC_BATCHED_STEP_S * steps
                 }
             })
             .sum();
