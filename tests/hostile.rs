@@ -932,6 +932,121 @@ fn hostile_files() {
 }
 
 // ---------------------------------------------------------------------------
+// Trials files (`mii calibrate`): the issue's bad inputs, each named by
+// file, line and field.
+
+/// A trials file: one station, one run from `motion.txt` (0 .. 3 s) and
+/// `events.csv`.
+const TRIALS: &str = r#"title = "hostile trials"
+fit = ["tip_frontal"]
+[person]
+model = "graham"
+[[stations]]
+name = "deck"
+position = [10.0, 4.0, 3.0]
+beta_deg = 0.0
+[[runs]]
+name = "run-01"
+motion = { file = "motion.txt" }
+events = "events.csv"
+"#;
+
+/// A valid study with a single person (a comparison needs two).
+const ONE_PERSON_STUDY: &str = r#"title = "one person"
+headings_deg = { from = 0.0, to = 90.0, step = 90.0 }
+method = "spectral"
+[ship]
+rao = "builtin:frigate"
+lpp = 124.5
+speeds_kn = [0.0]
+[seaway]
+area = "north-atlantic"
+sea_states = [5]
+[[stations]]
+name = "deck"
+position = [0.0, 0.0, 5.0]
+[[persons]]
+name = "default"
+model = "graham"
+[criteria]
+set = "stanag4154"
+"#;
+
+/// The same run measured by a motion sensor (`mru.csv`).
+fn trials_mru() -> String {
+    edit(
+        TRIALS,
+        r#"motion = { file = "motion.txt" }"#,
+        r#"motion = { mru = "mru.csv", position = [0.0, 0.0, 0.0] }"#,
+    )
+}
+
+/// A motion-sensor CSV: `n` samples at 0.1 s (the sample `skip`, if any,
+/// left out: a gap), a slow roll, at rest otherwise.
+fn mru_file(n: usize, skip: Option<usize>) -> String {
+    let mut s = String::from(
+        "t,roll_deg,pitch_deg,yaw_deg,p_deg_s,q_deg_s,r_deg_s,fx_m_s2,fy_m_s2,fz_m_s2\n",
+    );
+    for i in (0..n).filter(|i| Some(*i) != skip) {
+        let t = i as f64 * 0.1;
+        let roll = 3.0 * (0.6 * t).sin();
+        let p = 1.8 * (0.6 * t).cos();
+        s.push_str(&format!(
+            "{t},{roll},0,0,{p},0,0,0,{},{}\n",
+            9.80665 * roll.to_radians().sin(),
+            9.80665 * roll.to_radians().cos()
+        ));
+    }
+    s
+}
+
+/// `mii calibrate trials.toml --out out` with a good motion file.
+fn trials(name: &str, text: &str, events: &str, expect: Expect) -> Row {
+    Row::new(
+        name,
+        Bin::Mii,
+        &["calibrate", "trials.toml", "--out", "out"],
+        expect,
+    )
+    .file("trials.toml", text)
+    .file("motion.txt", good_motion())
+    .file("events.csv", events)
+    .out("out")
+}
+
+// One row per line: the table reads as a table.
+#[rustfmt::skip]
+#[test]
+fn hostile_trials_inputs() {
+    let ev = "t,station,kind\n1.0,deck,unknown\n";
+    let rows = vec![
+        trials("events_outside_record", TRIALS, "t,station,kind\n1.0,deck,unknown\n4.5,deck,slide\n", fail(&["events.csv:3:", "t", "outside the record"])),
+        trials("events_before_record", TRIALS, "t,station,kind\n-0.5,deck,unknown\n", fail(&["events.csv:2:", "outside the record"])),
+        trials("events_unknown_station", TRIALS, "t,station,kind\n1.0,galley,unknown\n", fail(&["events.csv:2:", "station", "galley", "deck"])),
+        trials("events_unknown_kind", TRIALS, "t,station,kind\n1.0,deck,stumble\n", fail(&["events.csv:2:", "kind", "stumble"])),
+        trials("events_unsorted", TRIALS, "t,station,kind\n2.0,deck,unknown\n1.0,deck,unknown\n", fail(&["events.csv:3:", "t", "sorted"])),
+        trials("events_bad_header", TRIALS, "time,station,kind\n1.0,deck,unknown\n", fail(&["events.csv:1", "t,station,kind"])),
+        trials("events_not_a_number", TRIALS, "t,station,kind\nsoon,deck,unknown\n", fail(&["events.csv:2:", "t", "soon"])),
+        trials("events_file_missing", &edit(TRIALS, "events.csv", "absent.csv"), ev, fail(&["absent.csv", "runs[run-01].events"])),
+        // An empty log is valid data: a one-sided bound, exit 0.
+        trials("events_empty_log", TRIALS, "t,station,kind\n", ok(&[])),
+        trials("mru_gap", &trials_mru(), ev, fail(&["mru.csv:", "t", "gap"])).file("mru.csv", mru_file(40, Some(20))),
+        trials("mru_wrong_header", &trials_mru(), ev, fail(&["mru.csv:1", "header", "fz_m_s2"])).file("mru.csv", mru_file(40, None).replacen("fz_m_s2", "fz", 1)),
+        trials("mru_not_a_number", &trials_mru(), ev, fail(&["mru.csv:4:", "roll_deg"])).file("mru.csv", mru_file(40, None).replacen("\n0.2,", "\n0.2,x", 1)),
+        trials("mru_missing_position", &edit(&trials_mru(), ", position = [0.0, 0.0, 0.0]", ""), ev, fail(&["trials.toml", "runs[0].motion", "position"])).file("mru.csv", mru_file(40, None)),
+        trials("fit_unknown_mode", &edit(TRIALS, r#"fit = ["tip_frontal"]"#, r#"fit = ["stumble"]"#), ev, fail(&["trials.toml", "fit", "stumble"])),
+        trials("fit_empty", &edit(TRIALS, r#"fit = ["tip_frontal"]"#, "fit = []"), ev, fail(&["trials.toml", "fit"])),
+        trials("station_twice", &edit(TRIALS, "[[runs]]", "[[stations]]\nname = \"deck\"\nposition = [0.0, 0.0, 0.0]\nbeta_deg = 0.0\n[[runs]]"), ev, fail(&["trials.toml", "stations[1].name", "twice"])),
+        trials("filter_cutoff_negative", &edit(TRIALS, "[[stations]]", "[filter]\norder = 4\ncutoff_hz = -1.0\n[[stations]]"), ev, fail(&["trials.toml", "filter", "cutoff"])),
+        trials("filter_above_nyquist", &format!("{}\n[filter]\norder = 4\ncutoff_hz = 9.0\n", trials_mru()), ev, fail(&["mru.csv", "Nyquist"])).file("mru.csv", mru_file(40, None)),
+        trials("unknown_field", &format!("{TRIALS}colour = \"red\"\n"), ev, fail(&["trials.toml", "colour"])),
+        Row::new("study_with_one_person", Bin::Mii, &["calibrate", "trials.toml", "--out", "out", "--study", "study.toml"], fail(&["study.toml", "at least two"]))
+            .file("trials.toml", TRIALS).file("motion.txt", good_motion()).file("events.csv", ev).file("study.toml", ONE_PERSON_STUDY).out("out"),
+    ];
+    run_table("trials", rows);
+}
+
+// ---------------------------------------------------------------------------
 // Study fields (`mii-sweep`).
 
 // One row per line: the table reads as a table.

@@ -13,6 +13,8 @@
 //!   [`Table::write_parquet`];
 //! - one [`PolarPlot`] per station and criterion, written as PNG and SVG;
 //! - a [`TimeSeriesPlot`] for `mii run` records;
+//! - an [`XyPlot`] (lines with reference lines: profile likelihoods) and an
+//!   [`EventTimeline`] (event ticks per lane) for `mii calibrate`;
 //! - `report.html`, a self-contained [`ReportPage`].
 //!
 //! Invariants: no output holds NaN or infinity (a missing number is a null
@@ -79,7 +81,9 @@ pub mod render;
 pub mod stream;
 mod svg_record;
 pub mod table;
+pub mod timeline;
 pub mod timeseries;
+pub mod xy;
 
 pub use atomic::{
     AtomicFile, Durability, write_atomic, write_bytes_atomic, write_bytes_atomic_with,
@@ -93,4 +97,6 @@ pub use stream::{CSV_CHUNK_ROWS, CsvAppender, csv_to_parquet};
 pub use table::{
     Column, ColumnKind, ColumnSpec, ColumnValues, Table, TableBuilder, TableSchema, Value,
 };
+pub use timeline::{EventTimeline, Lane};
 pub use timeseries::{Series, TimeSeriesPlot};
+pub use xy::{RefLine, XyLine, XyPlot};

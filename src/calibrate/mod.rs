@@ -2,9 +2,15 @@
 //! observations (the trials file is described in docs/formats.md, "Trials
 //! file (`mii calibrate`)"). Reading and resolving the trials file, the
 //! index series of every run and station, the fit
-//! ([`criteria::calibration::Trials::calibrate`]) and the output files.
+//! ([`criteria::calibration::Trials::calibrate`]) and the output files:
+//! calibration.json, calibration.csv, tuned-person.toml, the plots
+//! ([`figures`]), report.html ([`report`]) and, with `--study`, the
+//! operability of each person of a study ([`compare`]).
 
+pub mod compare;
+pub mod figures;
 pub mod raw;
+pub mod report;
 
 use crate::error::{Error, Result};
 use crate::models::graham::GrahamBlock;
@@ -13,6 +19,7 @@ use crate::spec::person::{PersonModel, resolve_person};
 use crate::spec::{Defaults, explain_toml_error, finite, read_input};
 use criteria::calibration::{
     Calibration, CalibrationSpec, Interval, StationIndices, TrialRun, Trials, parse_events,
+    widen_for_index_error,
 };
 use criteria::events::Mode;
 use criteria::indices::{IndexScale, Indices};
@@ -33,6 +40,8 @@ const MODES: [Mode; 4] = [Mode::Slide, Mode::TipFrontal, Mode::TipSagittal, Mode
 pub struct TrialsFile {
     /// The file read.
     pub path: PathBuf,
+    /// Its text (shown in report.html).
+    pub text: String,
     /// Its title.
     pub title: Option<String>,
     /// The thresholds to tune.
@@ -210,6 +219,7 @@ pub fn load(path: &Path) -> Result<TrialsFile> {
     }
     Ok(TrialsFile {
         path: path.to_path_buf(),
+        text,
         title: raw.title,
         fit,
         block,
@@ -253,8 +263,20 @@ fn station_indices(
     Ok(s)
 }
 
-/// The ship states of a run, and the filter that ran (if any).
-fn run_states(tf: &TrialsFile, motion: &RunMotion) -> Result<(Vec<(f64, ShipState)>, Value)> {
+/// A run's ship states, the filter that ran (if any) and, for a filtered
+/// motion sensor, the states of its noise twin
+/// ([`shipmotion::motion::mru::MruRecord::noise_twin`]).
+type RunStates = (Vec<(f64, ShipState)>, Value, Option<Vec<(f64, ShipState)>>);
+
+/// The seed of run `k`'s noise twin (fixed: the same inputs give the same
+/// outputs).
+fn twin_seed(k: usize) -> u64 {
+    0x6d69_6963_616c_0000 + k as u64
+}
+
+/// The ship states of run `k`, the filter that ran and the noise twin's
+/// states (see [`RunStates`]).
+fn run_states(tf: &TrialsFile, k: usize, motion: &RunMotion) -> Result<RunStates> {
     match motion {
         RunMotion::File(p) => {
             let record = read_motion_file(p, AngleUnits::Rad, AngleSequence::Xyz)?;
@@ -265,16 +287,60 @@ fn run_states(tf: &TrialsFile, motion: &RunMotion) -> Result<(Vec<(f64, ShipStat
                 .iter()
                 .map(|s| (s.t, ShipState::from_sample(&source.sample(s.t), seq)))
                 .collect();
-            Ok((states, Value::Null))
+            Ok((states, Value::Null, None))
         }
         RunMotion::Mru { path, position } => {
             let rec = read_mru_file(path)?;
+            let at = ShVec::from_array(*position);
             let m = rec
-                .rebuild(ShVec::from_array(*position), tf.filter)
+                .rebuild(at, tf.filter)
                 .map_err(|e| Error::config(path, e.to_string()))?;
+            let twin = match tf.filter {
+                Some(spec) => {
+                    let t = rec
+                        .noise_twin(spec, twin_seed(k))
+                        .and_then(|r| r.rebuild(at, Some(spec)))
+                        .map_err(|e| Error::config(path, e.to_string()))?;
+                    Some(rec.t.iter().copied().zip(t.ship).collect())
+                }
+                None => None,
+            };
             let states = rec.t.iter().copied().zip(m.ship).collect();
-            Ok((states, m.filter.map_or(Value::Null, Value::String)))
+            Ok((states, m.filter.map_or(Value::Null, Value::String), twin))
         }
+    }
+}
+
+/// Sums of squared differences between the index series of a run and of
+/// its noise twin, and their count, per mode (order of [`MODES`]).
+#[derive(Debug, Default, Clone, Copy)]
+struct IndexNoise {
+    sum_sq: [f64; 4],
+    count: usize,
+}
+
+impl IndexNoise {
+    fn add(&mut self, a: &StationIndices, b: &StationIndices) {
+        let pairs = [
+            (&a.slide, &b.slide),
+            (&a.tip_frontal, &b.tip_frontal),
+            (&a.tip_sagittal, &b.tip_sagittal),
+            (&a.yaw, &b.yaw),
+        ];
+        for (k, (x, y)) in pairs.iter().enumerate() {
+            self.sum_sq[k] += x
+                .iter()
+                .zip(y.iter())
+                .map(|(p, q)| (p - q) * (p - q))
+                .sum::<f64>();
+        }
+        self.count += a.t.len();
+    }
+
+    /// Root-mean-square difference of mode `m`, `None` without a twin.
+    fn sd(&self, m: Mode) -> Option<f64> {
+        let k = MODES.iter().position(|x| *x == m)?;
+        (self.count > 0).then(|| (self.sum_sq[k] / self.count as f64).sqrt())
     }
 }
 
@@ -283,13 +349,22 @@ fn interval_json(i: &Interval) -> Value {
 }
 
 /// Calibrate the trials in `path`, writing into `out` (default: the
-/// folder `calibration` beside the trials file).
-pub fn calibrate(path: &Path, out: Option<&Path>, force: bool) -> Result<Outcome> {
+/// folder `calibration` beside the trials file); with `study`, also run
+/// that study (its persons side by side) into `out/study` and add each
+/// person's operability to calibration.json (`comparison`), to
+/// comparison.csv and to report.html.
+pub fn calibrate(
+    path: &Path,
+    out: Option<&Path>,
+    force: bool,
+    study: Option<&Path>,
+) -> Result<Outcome> {
     let tf = load(path)?;
     let mut runs = Vec::new();
     let mut filters = Vec::new();
-    for (name, motion, events_path) in &tf.runs {
-        let (states, filter) = run_states(&tf, motion)
+    let mut noise = IndexNoise::default();
+    for (k, (name, motion, events_path)) in tf.runs.iter().enumerate() {
+        let (states, filter, twin) = run_states(&tf, k, motion)
             .map_err(|e| Error::config(path, format!("runs[{name}].motion: {e}")))?;
         filters.push(json!({"run": name, "filter": filter}));
         let text = read_input(events_path)
@@ -301,6 +376,11 @@ pub fn calibrate(path: &Path, out: Option<&Path>, force: bool) -> Result<Outcome
             .iter()
             .map(|(n, f)| station_indices(n, &tf.block, f, &states))
             .collect::<Result<Vec<_>>>()?;
+        if let Some(twin) = &twin {
+            for ((n, f), s) in tf.stations.iter().zip(&stations) {
+                noise.add(s, &station_indices(n, &tf.block, f, twin)?);
+            }
+        }
         runs.push(TrialRun {
             name: name.clone(),
             events_path: label,
@@ -310,15 +390,50 @@ pub fn calibrate(path: &Path, out: Option<&Path>, force: bool) -> Result<Outcome
     }
     let trials = Trials::new(runs)?;
     let cal = trials.calibrate(&CalibrationSpec::new(tf.fit.clone(), tf.thresholds))?;
+    let index_sd: Vec<(Mode, f64)> = MODES
+        .iter()
+        .filter_map(|m| noise.sd(*m).map(|s| (*m, s)))
+        .collect();
     let published = IndexScale::over_height(tf.cg_height)
         .and_then(|over| Thresholds::graham().rescaled(over, IndexScale::raw()))?;
-    let summary = summary_json(&tf, &trials, &cal, &published, filters);
+    let mut summary = summary_json(&tf, &trials, &cal, &published, filters, &index_sd);
+    let tuned_units = trials.unit_episodes(&cal.tuned);
+    let default_units = trials.unit_episodes(&tf.thresholds);
+    let figs = figures::figures(
+        &cal,
+        &tf.thresholds,
+        &published,
+        &tuned_units,
+        &default_units,
+    )?;
+    let tables = report::tables(&summary, &cal)?;
     let target = match out {
         Some(o) => o.to_path_buf(),
         None => path.parent().unwrap_or(Path::new(".")).join("calibration"),
     };
     let dir = OutputDir::create(&target, force)?;
+    let comparison = match study {
+        Some(s) => {
+            let rows = compare::run_comparison(s, &dir.file("study"))?;
+            summary["comparison"] = compare::comparison_json(s, &rows);
+            let table = compare::comparison_table(&rows)?;
+            table.write_csv(&dir.file("comparison.csv"))?;
+            Some((table, s.display().to_string()))
+        }
+        None => None,
+    };
     write_json(&dir.file("calibration.json"), &summary)?;
+    let written = figures::write_figures(&figs, dir.path())?;
+    report::write_report(
+        &report::Page {
+            summary: &summary,
+            trials_text: &tf.text,
+            figures: &written,
+            comparison: comparison.as_ref().map(|(t, s)| (t, s.as_str())),
+        },
+        &tables,
+        &dir.file("report.html"),
+    )?;
     let mut csv = csv_stream(
         &dir.file("calibration.csv"),
         [
@@ -356,17 +471,41 @@ pub fn calibrate(path: &Path, out: Option<&Path>, force: bool) -> Result<Outcome
     Ok(Outcome { output, summary })
 }
 
+/// calibration.json. `index_sd`: per mode, the index error estimated from
+/// the motion sensors' noise twins (empty without a filtered sensor); the
+/// fitted thresholds' intervals are widened for it
+/// ([`criteria::calibration::widen_for_index_error`]), the likelihood's own
+/// interval kept beside them.
 fn summary_json(
     tf: &TrialsFile,
     trials: &Trials,
     cal: &Calibration,
     published: &Thresholds,
     filters: Vec<Value>,
+    index_sd: &[(Mode, f64)],
 ) -> Value {
     let mut thresholds = serde_json::Map::new();
+    let mut notes = cal.notes.clone();
+    if !index_sd.is_empty() {
+        notes.push(
+            "motion sensors: each fitted threshold's ci95 is the profile-likelihood interval \
+             (likelihood_ci95) widened for the index error the sensor noise leaves after \
+             filtering (index_error_sd: rms difference from a second, synthetic measurement \
+             with the noise estimated from what the filter removed), half-widths added in \
+             quadrature"
+                .to_string(),
+        );
+    }
     for m in MODES {
         let fitted = cal.fitted.iter().find(|f| f.mode == m);
-        let (lo, hi) = fitted.map_or((None, None), |f| (Some(f.ci95_low), f.ci95_high));
+        let sd = index_sd.iter().find(|x| x.0 == m).map(|x| x.1);
+        let (lo, hi) = fitted.map_or((None, None), |f| match sd {
+            Some(sd) => {
+                let (l, h) = widen_for_index_error(f.estimate, f.ci95_low, f.ci95_high, sd);
+                (Some(l), h)
+            }
+            None => (Some(f.ci95_low), f.ci95_high),
+        });
         thresholds.insert(
             mode_name(m).to_string(),
             json!({
@@ -374,6 +513,8 @@ fn summary_json(
                 "estimate": threshold_of(&cal.tuned, m),
                 "ci95_low": lo,
                 "ci95_high": hi,
+                "likelihood_ci95": fitted.map(|f| json!({"low": f.ci95_low, "high": f.ci95_high})),
+                "index_error_sd": sd,
                 "default": threshold_of(&tf.thresholds, m),
                 "published": {
                     "value": threshold_of(published, m),
@@ -425,7 +566,7 @@ fn summary_json(
             "statement": cal.goodness_of_fit.statement,
         },
         "filter": filters,
-        "notes": cal.notes,
+        "notes": notes,
         "runs": rows,
     })
 }

@@ -106,6 +106,10 @@ pub struct CalibrateArgs {
     /// Print calibration.json on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Also run this study (e.g. the default, published and tuned persons
+    /// side by side) into OUT/study and report each person's operability.
+    #[arg(long, value_name = "STUDY")]
+    pub study: Option<PathBuf>,
 }
 
 /// `mii motion`.

@@ -53,11 +53,25 @@ fn write_case(out: &std::path::Path, text: &str) -> Result<ExitCode> {
 }
 
 fn calibrate(a: CalibrateArgs) -> Result<ExitCode> {
-    let outcome = crate::calibrate::calibrate(&a.trials, a.out.as_deref(), a.force)?;
+    let outcome =
+        crate::calibrate::calibrate(&a.trials, a.out.as_deref(), a.force, a.study.as_deref())?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
     }
     if !a.quiet {
+        for p in outcome.summary["comparison"]["persons"]
+            .as_array()
+            .into_iter()
+            .flatten()
+        {
+            eprintln!(
+                "{}: operability index {}",
+                p["person"].as_str().unwrap_or("?"),
+                p["operability_index_percent"]
+                    .as_f64()
+                    .map_or("n/a".into(), |v| format!("{v:.1} %"))
+            );
+        }
         eprintln!("wrote {}", outcome.output.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -122,6 +122,40 @@ pub struct Interval {
     pub ci95_high: f64,
 }
 
+/// The profile log-likelihood of one nuisance parameter, for plots: the
+/// other nuisance parameters re-maximised, the thresholds held at their
+/// estimates (as for the intervals of [`Interval`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NuisanceProfile {
+    /// `detection_probability`, `timing_sd_s`, `false_events_per_min` or
+    /// `label_probability` (the keys of calibration.json).
+    pub parameter: &'static str,
+    /// Unit of the values (`""`, `s`, `1/min`).
+    pub unit: &'static str,
+    /// The maximum-likelihood value (in `unit`).
+    pub estimate: f64,
+    /// The log-likelihood at the estimate (the profile's maximum).
+    pub log_likelihood_max: f64,
+    /// `(value in unit, log-likelihood)`, ascending in value, spanning the
+    /// 95% interval and some way beyond.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Model episodes and logged events of one run and station, for timelines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnitEpisodes {
+    /// Run name.
+    pub run: String,
+    /// Station name.
+    pub station: String,
+    /// The record's first and last sample times, s.
+    pub span: (f64, f64),
+    /// Episode starts per mode (order of [`INDEX_MODES`]), s, ascending.
+    pub starts: [Vec<f64>; 4],
+    /// The logged events: time, s, and kind.
+    pub events: Vec<(f64, EventKind)>,
+}
+
 /// Observed against expected counts for one run, station and kind.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CountRow {
@@ -170,6 +204,9 @@ pub struct Calibration {
     pub false_events_per_min: Interval,
     /// Probability `q` that a logged MII carries its mode (else `unknown`).
     pub label_probability: Interval,
+    /// Profile log-likelihoods of the estimable nuisance parameters (empty
+    /// for an empty event log), for plots.
+    pub nuisance_profiles: Vec<NuisanceProfile>,
     /// Maximised log-likelihood (times and labels).
     pub log_likelihood: f64,
     /// Events in all logs.
@@ -376,6 +413,28 @@ impl Trials {
             }
         }
         out
+    }
+
+    /// Model episodes (at `thresholds`) and logged events per run and
+    /// station, in the order of the runs and their stations.
+    pub fn unit_episodes(&self, thresholds: &Thresholds) -> Vec<UnitEpisodes> {
+        let eps = self.problem.episodes(&thresholds_array(thresholds));
+        self.problem
+            .units
+            .iter()
+            .zip(eps)
+            .map(|(u, starts)| UnitEpisodes {
+                run: self.runs[u.run].clone(),
+                station: self.stations[u.run][u.station].clone(),
+                span: (u.t0, u.t1),
+                starts,
+                events: u
+                    .events
+                    .iter()
+                    .map(|&(t, slot)| (t, EventKind::ALL[slot]))
+                    .collect(),
+            })
+            .collect()
     }
 
     /// Largest `|index|` of mode slot `m` over every series.
@@ -656,6 +715,7 @@ impl Trials {
             ci95_low: f64::NAN,
             ci95_high: f64::NAN,
         };
+        let mut profiles_out = Vec::new();
         let detection = if !last {
             unset
         } else if any_episode {
@@ -670,7 +730,14 @@ impl Trials {
                 )
                 .ll
             };
-            let (lo, hi) = interval(f, nu.ll, nu.p, 0.0, 1.0, false);
+            let (lo, hi) = interval(&f, nu.ll, nu.p, 0.0, 1.0, false);
+            profiles_out.push(NuisanceProfile {
+                parameter: "detection_probability",
+                unit: "",
+                estimate: nu.p,
+                log_likelihood_max: nu.ll,
+                points: sample_profile(&f, nu.p, (lo, hi), (0.0, 1.0), false, 1.0),
+            });
             Interval {
                 estimate: Some(nu.p),
                 ci95_low: lo,
@@ -702,7 +769,14 @@ impl Trials {
                 )
                 .ll
             };
-            let (lo, hi) = interval(f, nu.ll, nu.sigma, SIGMA_MIN, SIGMA_MAX, true);
+            let (lo, hi) = interval(&f, nu.ll, nu.sigma, SIGMA_MIN, SIGMA_MAX, true);
+            profiles_out.push(NuisanceProfile {
+                parameter: "timing_sd_s",
+                unit: "s",
+                estimate: nu.sigma,
+                log_likelihood_max: nu.ll,
+                points: sample_profile(&f, nu.sigma, (lo, hi), (SIGMA_MIN, SIGMA_MAX), true, 1.0),
+            });
             Interval {
                 estimate: Some(nu.sigma),
                 ci95_low: lo,
@@ -730,7 +804,14 @@ impl Trials {
                 .ll
             };
             let top = (nu.lambda0 * 4.0).max(20.0 / pr.total_time);
-            let (lo, hi) = interval(f, nu.ll, nu.lambda0, 0.0, top, false);
+            let (lo, hi) = interval(&f, nu.ll, nu.lambda0, 0.0, top, false);
+            profiles_out.push(NuisanceProfile {
+                parameter: "false_events_per_min",
+                unit: "1/min",
+                estimate: nu.lambda0 * 60.0,
+                log_likelihood_max: nu.ll,
+                points: sample_profile(&f, nu.lambda0, (lo, hi), (0.0, f64::INFINITY), false, 60.0),
+            });
             Interval {
                 estimate: Some(nu.lambda0 * 60.0),
                 ci95_low: lo * 60.0,
@@ -744,6 +825,16 @@ impl Trials {
             .sum();
         let n_lab = pr.n_events - n_unknown;
         let (q, q_lo, q_hi, ll_q) = label_fit(n_lab, n_unknown);
+        if last {
+            let f = |v: f64| label_log_likelihood(n_lab, n_unknown, v);
+            profiles_out.push(NuisanceProfile {
+                parameter: "label_probability",
+                unit: "",
+                estimate: q,
+                log_likelihood_max: ll_q,
+                points: sample_profile(&f, q, (q_lo, q_hi), (0.0, 1.0), false, 1.0),
+            });
+        }
         let tuned = thresholds_from(&th);
         let counts = self.count_rows(&eps, &masses, nu, q);
         let goodness_of_fit = goodness(&counts, slots.len() + 4);
@@ -758,6 +849,7 @@ impl Trials {
                 ci95_low: q_lo,
                 ci95_high: q_hi,
             },
+            nuisance_profiles: profiles_out,
             log_likelihood: ll_max + ll_q,
             events: pr.n_events,
             observed_minutes: pr.total_time / 60.0,
@@ -938,6 +1030,7 @@ impl Trials {
                 ci95_low: 0.0,
                 ci95_high: 1.0,
             },
+            nuisance_profiles: Vec::new(),
             log_likelihood: 0.0,
             events: 0,
             observed_minutes: minutes,
@@ -957,6 +1050,26 @@ impl Trials {
             ],
         }
     }
+}
+
+/// The 95% interval of a threshold widened for an error of standard
+/// deviation `index_sd` (index units) in the index series themselves (e.g.
+/// sensor noise through the rebuilt station kinematics), which the
+/// likelihood treats as exact: an index error `e` at the peaks that decide
+/// the threshold moves the estimate by about `-e`, so each half-width `w`
+/// becomes `sqrt(w^2 + (1.96 index_sd)^2)` (independent errors added in
+/// quadrature). The low end stays at or above 0; an open upper end (a
+/// one-sided bound) stays open. Returns `(low, high)`.
+pub fn widen_for_index_error(
+    estimate: f64,
+    low: f64,
+    high: Option<f64>,
+    index_sd: f64,
+) -> (f64, Option<f64>) {
+    let z = 1.959_963_984_540_054 * index_sd.max(0.0);
+    let lo = estimate - (estimate - low).max(0.0).hypot(z);
+    let hi = high.map(|h| estimate + (h - estimate).max(0.0).hypot(z));
+    (lo.max(0.0), hi)
 }
 
 /// Index of the grid point nearest `v`.
@@ -1011,7 +1124,7 @@ fn threshold_fit(mode: Mode, grid: &Grid, prof: &[f64], ll_max: f64) -> Threshol
 /// where `2 (ll_max - f(v)) = 3.84`, by bisection on each side (on log `v`
 /// when `log_scale`). An end where the drop is not reached is the bound.
 fn interval(
-    f: impl Fn(f64) -> f64,
+    f: &impl Fn(f64) -> f64,
     ll_max: f64,
     x: f64,
     lo: f64,
@@ -1045,15 +1158,59 @@ fn interval(
     (l, h)
 }
 
+/// Points of a profile `f` for plots: 41 values from below the interval
+/// `ci = (lo, hi)` to above it (half its width again on each side, or a
+/// factor 1.5 on a log scale), clipped to `bounds`, with the estimate `x`
+/// itself; values reported multiplied by `scale` (e.g. 1/s to 1/min).
+fn sample_profile(
+    f: &impl Fn(f64) -> f64,
+    x: f64,
+    ci: (f64, f64),
+    bounds: (f64, f64),
+    log_scale: bool,
+    scale: f64,
+) -> Vec<(f64, f64)> {
+    let (lo, hi) = ci;
+    let (a, b) = if log_scale {
+        ((lo / 1.5).max(bounds.0), (hi * 1.5).min(bounds.1))
+    } else {
+        let w = 0.5 * (hi - lo).max(1e-9 * x.abs().max(1e-12));
+        ((lo - w).max(bounds.0), (hi + w).min(bounds.1))
+    };
+    let n = 40;
+    let mut v: Vec<f64> = (0..=n)
+        .map(|i| {
+            let u = i as f64 / n as f64;
+            if log_scale {
+                (a.ln() + (b.ln() - a.ln()) * u).exp()
+            } else {
+                a + (b - a) * u
+            }
+        })
+        .collect();
+    v.push(x);
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v.into_iter()
+        .map(|v| (v * scale, f(v)))
+        .filter(|(_, l)| l.is_finite())
+        .collect()
+}
+
+/// The label term of the log-likelihood, `n_lab ln q + n_unk ln(1 - q)`
+/// (a zero count contributes nothing).
+fn label_log_likelihood(n_lab: usize, n_unk: usize, q: f64) -> f64 {
+    let (a, b) = (n_lab as f64, n_unk as f64);
+    let la = if a > 0.0 { a * q.ln() } else { 0.0 };
+    let lb = if b > 0.0 { b * (1.0 - q).ln() } else { 0.0 };
+    la + lb
+}
+
 /// `q_hat = n_lab / n` with its 95% likelihood-ratio interval, and the
 /// label term of the log-likelihood at `q_hat`.
 fn label_fit(n_lab: usize, n_unk: usize) -> (f64, f64, f64, f64) {
     let (a, b) = (n_lab as f64, n_unk as f64);
-    let ll = |q: f64| {
-        let la = if a > 0.0 { a * q.ln() } else { 0.0 };
-        let lb = if b > 0.0 { b * (1.0 - q).ln() } else { 0.0 };
-        la + lb
-    };
+    let ll = |q: f64| label_log_likelihood(n_lab, n_unk, q);
     let q = a / (a + b);
     let m = ll(q);
     let solve = |mut inside: f64, mut outside: f64| {
@@ -1115,5 +1272,61 @@ fn chi_square_sf(dof: i64, x: f64) -> f64 {
         1.0
     } else {
         gamma_ur(0.5 * dof as f64, 0.5 * x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn index_error_widens_each_half_in_quadrature() {
+        // Half-widths 0.3 and 0.4 with 1.96 sd = 0.4: 0.5 and 0.4 sqrt(2).
+        let sd = 0.4 / 1.959_963_984_540_054;
+        let (lo, hi) = widen_for_index_error(10.0, 9.7, Some(10.4), sd);
+        assert_relative_eq!(lo, 9.5, epsilon = 1e-12);
+        assert_relative_eq!(hi.unwrap(), 10.0 + 0.4 * 2f64.sqrt(), epsilon = 1e-12);
+        // No index error: unchanged; a one-sided bound stays open; the low
+        // end never goes below zero.
+        let (lo, hi) = widen_for_index_error(1.0, 0.8, Some(1.1), 0.0);
+        assert_relative_eq!(lo, 0.8, epsilon = 1e-15);
+        assert_relative_eq!(hi.unwrap(), 1.1, epsilon = 1e-15);
+        assert_eq!(widen_for_index_error(1.0, 0.8, None, 0.1).1, None);
+        assert_relative_eq!(widen_for_index_error(0.1, 0.05, None, 1.0).0, 0.0);
+    }
+
+    #[test]
+    fn sampled_profiles_span_the_interval_and_hold_the_estimate() {
+        // A quadratic log-likelihood with its maximum at 2 and curvature 4:
+        // the 95% interval is 2 -+ sqrt(2 * 1.92 / 4).
+        let f = |v: f64| -2.0 * (v - 2.0) * (v - 2.0);
+        let (lo, hi) = interval(&f, 0.0, 2.0, 0.0, 10.0, false);
+        let h = (2.0 * HALF_CHI2_95 / 4.0).sqrt();
+        assert_relative_eq!(lo, 2.0 - h, epsilon = 1e-7);
+        assert_relative_eq!(hi, 2.0 + h, epsilon = 1e-7);
+        let pts = sample_profile(&f, 2.0, (lo, hi), (0.0, 10.0), false, 60.0);
+        assert!(pts.windows(2).all(|w| w[0].0 < w[1].0));
+        assert_relative_eq!(pts[0].0, 60.0 * (lo - h), epsilon = 1e-9);
+        assert_relative_eq!(pts[pts.len() - 1].0, 60.0 * (hi + h), epsilon = 1e-9);
+        assert!(
+            pts.iter()
+                .any(|p| (p.0 - 120.0).abs() < 1e-12 && p.1.abs() < 1e-15)
+        );
+        // The label term: n_lab ln q + n_unk ln(1 - q), maximal at n_lab / n.
+        assert_relative_eq!(
+            label_log_likelihood(3, 1, 0.75),
+            3.0 * 0.75f64.ln() + 0.25f64.ln(),
+            epsilon = 1e-14
+        );
+        let (q, qlo, qhi, m) = label_fit(30, 10);
+        assert_relative_eq!(q, 0.75, epsilon = 1e-15);
+        for e in [qlo, qhi] {
+            assert_relative_eq!(
+                m - label_log_likelihood(30, 10, e),
+                HALF_CHI2_95,
+                epsilon = 1e-9
+            );
+        }
     }
 }

@@ -79,7 +79,7 @@ pub mod observed;
 
 pub use episodes::Crossings;
 pub use fit::{
-    Calibration, CalibrationSpec, CountRow, GoodnessOfFit, Interval, ProfilePoint, StationIndices,
-    ThresholdFit, TrialRun, Trials,
+    Calibration, CalibrationSpec, CountRow, GoodnessOfFit, Interval, NuisanceProfile, ProfilePoint,
+    StationIndices, ThresholdFit, TrialRun, Trials, UnitEpisodes, widen_for_index_error,
 };
 pub use observed::{EVENTS_HEADER, EventKind, INDEX_MODES, ObservedEvent, parse_events};

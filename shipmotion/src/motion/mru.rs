@@ -292,6 +292,99 @@ impl MruRecord {
         median_step(&self.t)
     }
 
+    /// The nine channels in SI units, in the order of the file: roll,
+    /// pitch, yaw (rad, each unwrapped: jumps of more than pi removed),
+    /// `p, q, r` (rad/s), `fx, fy, fz` (m/s^2).
+    pub fn channels(&self) -> Vec<Vec<f64>> {
+        let mut ch: Vec<Vec<f64>> = vec![
+            unwrap(&self.angles.iter().map(|a| a.roll).collect::<Vec<_>>()),
+            unwrap(&self.angles.iter().map(|a| a.pitch).collect::<Vec<_>>()),
+            unwrap(&self.angles.iter().map(|a| a.yaw).collect::<Vec<_>>()),
+        ];
+        for k in 0..3 {
+            ch.push(self.rates.iter().map(|w| w.raw()[k]).collect());
+        }
+        for k in 0..3 {
+            ch.push(self.specific_force.iter().map(|f| f.raw()[k]).collect());
+        }
+        ch
+    }
+
+    /// A record with the times `t` and the nine channels `ch` (the order
+    /// and units of [`MruRecord::channels`]).
+    pub fn from_channels(t: Vec<f64>, ch: &[Vec<f64>]) -> Result<Self> {
+        if ch.len() != 9 || ch.iter().any(|c| c.len() != t.len()) {
+            return Err(Error::Invalid(format!(
+                "a motion-sensor record needs nine channels of {} samples",
+                t.len()
+            )));
+        }
+        let n = t.len();
+        Ok(Self {
+            t,
+            angles: (0..n)
+                .map(|i| Euler::new(ch[0][i], ch[1][i], ch[2][i]))
+                .collect(),
+            rates: (0..n)
+                .map(|i| ShVec::new(ch[3][i], ch[4][i], ch[5][i]))
+                .collect(),
+            specific_force: (0..n)
+                .map(|i| ShVec::new(ch[6][i], ch[7][i], ch[8][i]))
+                .collect(),
+        })
+    }
+
+    /// The white-noise standard deviation of each channel (order and
+    /// units of [`MruRecord::channels`]) estimated from what `spec`'s
+    /// zero-phase filter removes: `sd^2 = mean((x - F x)^2) / (1 - rho)`,
+    /// with `rho = sum_k h_k^2` the share of white-noise power the filter
+    /// passes (`h`: its two-pass impulse response). Motion above the
+    /// cutoff counts as noise, so the estimate errs high.
+    pub fn noise_sd(&self, spec: FilterSpec) -> Result<[f64; 9]> {
+        let fs = 1.0 / self.median_step();
+        let f = Butterworth::low_pass(spec.order, spec.cutoff_hz, fs)?;
+        let rho = passed_power(&f, fs, spec.cutoff_hz)?;
+        let mut sd = [0.0; 9];
+        for (k, c) in self.channels().iter().enumerate() {
+            let y = f.filtfilt(c)?;
+            let ms = c
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                / c.len() as f64;
+            sd[k] = (ms / (1.0 - rho).max(0.5)).sqrt();
+        }
+        Ok(sd)
+    }
+
+    /// A second, synthetic measurement of the same motion: every channel
+    /// filtered by `spec` plus fresh white noise of the channel's
+    /// [`MruRecord::noise_sd`] (normal deviates from ChaCha20 seeded with
+    /// `seed`, Box-Muller). Rebuilt with the same filter, its station
+    /// kinematics differ from this record's by one more draw of the noise:
+    /// the spread of that difference estimates the error the noise puts
+    /// on anything computed from the rebuilt motion.
+    pub fn noise_twin(&self, spec: FilterSpec, seed: u64) -> Result<Self> {
+        use rand::{Rng, SeedableRng};
+        let fs = 1.0 / self.median_step();
+        let f = Butterworth::low_pass(spec.order, spec.cutoff_hz, fs)?;
+        let sd = self.noise_sd(spec)?;
+        let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(seed);
+        let scale = 1.0 / (1u64 << 53) as f64;
+        let mut normal = move || {
+            let u1 = ((rng.next_u64() >> 11) as f64 + 0.5) * scale;
+            let u2 = (rng.next_u64() >> 11) as f64 * scale;
+            (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        };
+        let mut ch = Vec::with_capacity(9);
+        for (k, c) in self.channels().iter().enumerate() {
+            let y = f.filtfilt(c)?;
+            ch.push(y.iter().map(|v| v + sd[k] * normal()).collect::<Vec<f64>>());
+        }
+        Self::from_channels(self.t.clone(), &ch)
+    }
+
     /// Rebuild the ship's rigid-body motion from a sensor at
     /// `sensor_position` (SH components from G, m), optionally filtering the
     /// channels first (see the module docs). Errors when the filter's
@@ -316,17 +409,7 @@ impl MruRecord {
             )));
         }
         let sample_rate_hz = 1.0 / self.median_step();
-        let mut ch: Vec<Vec<f64>> = vec![
-            unwrap(&self.angles.iter().map(|a| a.roll).collect::<Vec<_>>()),
-            unwrap(&self.angles.iter().map(|a| a.pitch).collect::<Vec<_>>()),
-            unwrap(&self.angles.iter().map(|a| a.yaw).collect::<Vec<_>>()),
-        ];
-        for k in 0..3 {
-            ch.push(self.rates.iter().map(|w| w.raw()[k]).collect());
-        }
-        for k in 0..3 {
-            ch.push(self.specific_force.iter().map(|f| f.raw()[k]).collect());
-        }
+        let mut ch = self.channels();
         let described = match filter {
             Some(spec) => {
                 let f = Butterworth::low_pass(spec.order, spec.cutoff_hz, sample_rate_hz)?;
@@ -407,10 +490,84 @@ impl MruRecord {
     }
 }
 
+/// The share of white-noise power `f`'s zero-phase filtering passes:
+/// `sum_k h_k^2` of its response to a unit impulse in the middle of a
+/// record long enough for the response to die out (40 cutoff periods on
+/// each side, at least 2000 samples).
+fn passed_power(f: &Butterworth, fs: f64, cutoff_hz: f64) -> Result<f64> {
+    let half = ((40.0 * fs / cutoff_hz).ceil() as usize).clamp(1000, 1_000_000);
+    let mut x = vec![0.0; 2 * half + 1];
+    x[half] = 1.0;
+    Ok(f.filtfilt(&x)?.iter().map(|h| h * h).sum())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// White noise through the filter: the passed share `rho` against the
+    /// analogue Butterworth's `(2/fs) int_0^inf (1 + (f/fc)^(2n))^-2 df`
+    /// (the bilinear transform's warping is negligible at fc = fs/40), and
+    /// the noise estimate of a record of pure white noise against its
+    /// standard deviation.
+    #[test]
+    fn noise_estimate_recovers_white_noise() {
+        let (fs, fc, order) = (20.0, 0.5, 4);
+        let f = Butterworth::low_pass(order, fc, fs).unwrap();
+        let rho = passed_power(&f, fs, fc).unwrap();
+        // int_0^inf (1 + x^8)^-2 dx by the trapezoid rule on a fine grid.
+        let (dx, mut integral) = (1e-4, 0.0);
+        for i in 0..200_000 {
+            let x = (i as f64 + 0.5) * dx;
+            integral += dx / (1.0 + x.powi(8)).powi(2);
+        }
+        assert_relative_eq!(rho, 2.0 * fc * integral / fs, max_relative = 2e-3);
+        let n = 40_000;
+        let mut state = 7u64;
+        let mut normal = || {
+            let mut s = 0.0;
+            for _ in 0..12 {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                s += (state >> 11) as f64 / (1u64 << 53) as f64;
+            }
+            s - 6.0
+        };
+        let t: Vec<f64> = (0..n).map(|i| i as f64 / fs).collect();
+        let sds = [1e-3, 2e-3, 3e-3, 1e-2, 2e-2, 3e-2, 0.05, 0.1, 0.2];
+        let ch: Vec<Vec<f64>> = sds
+            .iter()
+            .enumerate()
+            .map(|(k, sd)| {
+                (0..n)
+                    .map(|_| sd * normal() + if k == 8 { STANDARD_GRAVITY } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let rec = MruRecord::from_channels(t, &ch).unwrap();
+        let spec = FilterSpec {
+            order,
+            cutoff_hz: fc,
+        };
+        let est = rec.noise_sd(spec).unwrap();
+        for (e, sd) in est.iter().zip(sds) {
+            assert_relative_eq!(*e, sd, max_relative = 0.03);
+        }
+        // The twin's channels differ from the filtered ones by that noise.
+        let twin = rec.noise_twin(spec, 3).unwrap();
+        let (a, b) = (rec.channels(), twin.channels());
+        let y = f.filtfilt(&a[5]).unwrap();
+        let rms = (b[5]
+            .iter()
+            .zip(&y)
+            .map(|(p, q)| (p - q) * (p - q))
+            .sum::<f64>()
+            / n as f64)
+            .sqrt();
+        assert_relative_eq!(rms, sds[5], max_relative = 0.05);
+    }
 
     fn file(rows: &[String]) -> String {
         let mut s = String::from(MRU_HEADER);

@@ -12,7 +12,7 @@ mod operability;
 mod polars;
 mod report;
 mod spill;
-mod summary;
+pub(crate) mod summary;
 
 pub use cases::case_schema;
 use cases::*;
