@@ -25,6 +25,7 @@ use criteria::events::Mode;
 use criteria::indices::{IndexScale, Indices};
 use criteria::thresholds::Thresholds;
 use raw::RawTrials;
+use rayon::prelude::*;
 use serde_json::{Value, json};
 use shipmotion::frames::ShVec;
 use shipmotion::kinematics::{AngleSequence, ShipState, StationFrame};
@@ -337,6 +338,13 @@ impl IndexNoise {
         self.count += a.t.len();
     }
 
+    fn merge(&mut self, o: &IndexNoise) {
+        for k in 0..4 {
+            self.sum_sq[k] += o.sum_sq[k];
+        }
+        self.count += o.count;
+    }
+
     /// Root-mean-square difference of mode `m`, `None` without a twin.
     fn sd(&self, m: Mode) -> Option<f64> {
         let k = MODES.iter().position(|x| *x == m)?;
@@ -360,33 +368,47 @@ pub fn calibrate(
     study: Option<&Path>,
 ) -> Result<Outcome> {
     let tf = load(path)?;
+    // Runs in parallel (each reads its files and rebuilds its states);
+    // collected in file order, so the outputs do not depend on threads.
+    let per_run: Vec<Result<(TrialRun, Value, IndexNoise)>> = tf
+        .runs
+        .par_iter()
+        .enumerate()
+        .map(|(k, (name, motion, events_path))| {
+            let (states, filter, twin) = run_states(&tf, k, motion)
+                .map_err(|e| Error::config(path, format!("runs[{name}].motion: {e}")))?;
+            let text = read_input(events_path)
+                .map_err(|e| Error::config(path, format!("runs[{name}].events: {e}")))?;
+            let label = events_path.display().to_string();
+            let events = parse_events(&text, &label)?;
+            let stations = tf
+                .stations
+                .iter()
+                .map(|(n, f)| station_indices(n, &tf.block, f, &states))
+                .collect::<Result<Vec<_>>>()?;
+            let mut noise = IndexNoise::default();
+            if let Some(twin) = &twin {
+                for ((n, f), s) in tf.stations.iter().zip(&stations) {
+                    noise.add(s, &station_indices(n, &tf.block, f, twin)?);
+                }
+            }
+            let run = TrialRun {
+                name: name.clone(),
+                events_path: label,
+                events,
+                stations,
+            };
+            Ok((run, json!({"run": name, "filter": filter}), noise))
+        })
+        .collect();
     let mut runs = Vec::new();
     let mut filters = Vec::new();
     let mut noise = IndexNoise::default();
-    for (k, (name, motion, events_path)) in tf.runs.iter().enumerate() {
-        let (states, filter, twin) = run_states(&tf, k, motion)
-            .map_err(|e| Error::config(path, format!("runs[{name}].motion: {e}")))?;
-        filters.push(json!({"run": name, "filter": filter}));
-        let text = read_input(events_path)
-            .map_err(|e| Error::config(path, format!("runs[{name}].events: {e}")))?;
-        let label = events_path.display().to_string();
-        let events = parse_events(&text, &label)?;
-        let stations = tf
-            .stations
-            .iter()
-            .map(|(n, f)| station_indices(n, &tf.block, f, &states))
-            .collect::<Result<Vec<_>>>()?;
-        if let Some(twin) = &twin {
-            for ((n, f), s) in tf.stations.iter().zip(&stations) {
-                noise.add(s, &station_indices(n, &tf.block, f, twin)?);
-            }
-        }
-        runs.push(TrialRun {
-            name: name.clone(),
-            events_path: label,
-            events,
-            stations,
-        });
+    for r in per_run {
+        let (run, filter, n) = r?;
+        runs.push(run);
+        filters.push(filter);
+        noise.merge(&n);
     }
     let trials = Trials::new(runs)?;
     let cal = trials.calibrate(&CalibrationSpec::new(tf.fit.clone(), tf.thresholds))?;

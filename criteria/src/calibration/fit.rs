@@ -6,6 +6,7 @@ use super::observed::{EventKind, INDEX_MODES, ObservedEvent, index_mode_position
 use crate::error::{Error, Result};
 use crate::events::Mode;
 use crate::thresholds::Thresholds;
+use rayon::prelude::*;
 use serde::Serialize;
 use statrs::function::gamma::gamma_ur;
 
@@ -664,8 +665,15 @@ impl Trials {
         for _round in 0..4 {
             profiles.clear();
             let mut moved = false;
-            for j in 0..slots.len() {
-                let (prof, best_other) = self.profile(j, slots, grids, (&idx, &eps, nu), last);
+            // The profiles are independent: computed in parallel, then
+            // taken in order (the first that finds a higher maximum moves
+            // the estimate, as a sequential loop would; same results for
+            // any number of threads).
+            let all: Vec<(Vec<f64>, Vec<Vec<usize>>)> = (0..slots.len())
+                .into_par_iter()
+                .map(|j| self.profile(j, slots, grids, (&idx, &eps, nu), last))
+                .collect();
+            for (prof, best_other) in all {
                 let ib = argmax_lowest(&prof);
                 if prof[ib] > nu.ll + 1e-7 * (1.0 + nu.ll.abs()) {
                     idx = best_other[ib].clone();
@@ -686,6 +694,7 @@ impl Trials {
         if profiles.len() != slots.len() {
             // The last round moved: recompute the profiles at the final point.
             profiles = (0..slots.len())
+                .into_par_iter()
                 .map(|j| self.profile(j, slots, grids, (&idx, &eps, nu), last).0)
                 .collect();
         }
@@ -1307,8 +1316,10 @@ mod tests {
         assert_relative_eq!(hi, 2.0 + h, epsilon = 1e-7);
         let pts = sample_profile(&f, 2.0, (lo, hi), (0.0, 10.0), false, 60.0);
         assert!(pts.windows(2).all(|w| w[0].0 < w[1].0));
-        assert_relative_eq!(pts[0].0, 60.0 * (lo - h), epsilon = 1e-9);
-        assert_relative_eq!(pts[pts.len() - 1].0, 60.0 * (hi + h), epsilon = 1e-9);
+        // Half the interval's width again on each side.
+        let w = 0.5 * (hi - lo);
+        assert_relative_eq!(pts[0].0, 60.0 * (lo - w), epsilon = 1e-9);
+        assert_relative_eq!(pts[pts.len() - 1].0, 60.0 * (hi + w), epsilon = 1e-9);
         assert!(
             pts.iter()
                 .any(|p| (p.0 - 120.0).abs() < 1e-12 && p.1.abs() < 1e-15)
