@@ -434,8 +434,25 @@ fn calibrate_reports_an_empty_log_as_a_one_sided_bound() {
     assert!(!html.contains("NaN"));
 }
 
-/// A small spectral study: the built-in frigate, two headings, one sea
-/// state, one station; persons appended by the test.
+/// A criteria set with the MII rate alone (1 per minute), so that the
+/// persons' thresholds decide the operability.
+const MII_ONLY: &str = r#"[set]
+name = "mii-only"
+source = "calibrate_cli test"
+confirmed = false
+
+[[criteria]]
+name = "mii_rate"
+quantity = "mii_rate"
+location = "any"
+statistic = "rate"
+limit = 1.0
+unit = "per_min"
+"#;
+
+/// A small spectral study: the built-in frigate, two headings, two speeds,
+/// four sea states, one station, the MII rate alone as criterion; persons
+/// appended by the test.
 const STUDY: &str = r#"title = "default against tuned thresholds"
 headings_deg = { from = 0.0, to = 90.0, step = 90.0 }
 method = "spectral"
@@ -445,12 +462,12 @@ lpp = 124.5
 speeds_kn = [0.0, 15.0]
 [seaway]
 area = "north-atlantic"
-sea_states = [5, 6]
+sea_states = [4, 5, 6, 7]
 [[stations]]
 name = "bridge"
 position = [22.0, 0.0, 14.0]
 [criteria]
-set = "stanag4154"
+set = "mii-only.toml"
 [[persons]]
 name = "default"
 model = "graham"
@@ -486,6 +503,7 @@ fn calibrate_study_compares_default_and_tuned_persons() {
     // The analyst pastes tuned-person.toml into the study.
     let tuned = std::fs::read_to_string(first.join("tuned-person.toml")).unwrap();
     write(dir, "study.toml", &format!("{STUDY}\n{tuned}"));
+    write(dir, "mii-only.toml", MII_ONLY);
     let out = dir.join("out");
     let o = mii(&[
         "calibrate",
