@@ -19,7 +19,10 @@
 //! peak near the threshold is informative), so index errors from a noisy
 //! sensor can put the truth just outside them (here tip_sagittal: estimate
 //! 0.0992, interval 0.0985 to 0.0994, truth 0.1000). The printed output
-//! shows the figures.
+//! shows the figures. `mii calibrate` widens the intervals for that index
+//! error (estimated from a noise twin of each sensor record; see
+//! docs/calibration.md), and its end-to-end test on these trials
+//! (`tests/calibrate_cli.rs`, `..._poor_motion_sensors`) asserts coverage.
 
 use criteria::calibration::{CalibrationSpec, StationIndices, TrialRun, Trials, parse_events};
 use criteria::events::Mode;
