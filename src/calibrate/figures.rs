@@ -199,7 +199,7 @@ pub fn figures(
                 colour: Rgb(214, 39, 40),
             });
         }
-        if lanes.is_empty() || !(span.0 < span.1) {
+        if lanes.is_empty() || span.0.partial_cmp(&span.1) != Some(std::cmp::Ordering::Less) {
             continue;
         }
         out.timelines.push(Figure {
