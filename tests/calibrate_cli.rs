@@ -573,3 +573,18 @@ fn calibrate_refuses_an_unknown_station_naming_file_and_line() {
     assert!(err.contains("galley"), "{err}");
     assert!(!out.exists());
 }
+
+/// The shipped comparison study loads and holds the default and a tuned
+/// person side by side.
+#[test]
+fn the_example_comparison_study_loads() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/calibration-study.toml");
+    let study = mii::study::Study::load(&p).unwrap();
+    let names: Vec<&str> = study.persons.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["table1-default", "tuned-trials"]);
+    let (d, t) = (
+        &study.persons[0].spec.thresholds,
+        &study.persons[1].spec.thresholds,
+    );
+    assert!(t.tip_frontal < d.tip_frontal && t.tip_sagittal < d.tip_sagittal);
+}

@@ -50,6 +50,30 @@ pub fn relative_profile(points: &[(f64, f64)], ll_max: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The range of thresholds worth drawing in a profile given as
+/// `(x, log L - log L_max)` ascending in `x`: where it is above
+/// [`PROFILE_CLIP`], widened by half that width on each side (by 1% of
+/// `|x|`, at least 1e-9, when that is a single point), within the
+/// profile's span. `None` for an empty profile.
+pub fn profile_window(rel: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let (first, last) = (rel.first()?.0, rel.last()?.0);
+    let above: Vec<f64> = rel
+        .iter()
+        .filter(|p| p.1 > PROFILE_CLIP)
+        .map(|p| p.0)
+        .collect();
+    let (a, b) = match (above.first(), above.last()) {
+        (Some(a), Some(b)) => (*a, *b),
+        _ => return Some((first, last)),
+    };
+    let w = if b > a {
+        0.5 * (b - a)
+    } else {
+        (0.01 * a.abs()).max(1e-9)
+    };
+    Some(((a - w).max(first), (b + w).min(last)))
+}
+
 /// A name usable in a file name: ASCII letters, digits, `-` and `_` kept,
 /// anything else `_`.
 pub fn file_safe(name: &str) -> String {
@@ -113,30 +137,47 @@ pub fn figures(
             continue;
         }
         let name = f.mode.name();
-        let marks = vec![
-            RefLine {
-                label: format!("estimate {:.4}", f.estimate),
-                value: f.estimate,
-            },
-            RefLine {
-                label: format!("default {:.4}", super::threshold_of(default, f.mode)),
-                value: super::threshold_of(default, f.mode),
-            },
-            RefLine {
-                label: format!("published {:.4}", super::threshold_of(published, f.mode)),
-                value: super::threshold_of(published, f.mode),
-            },
-        ];
+        let rel = relative_profile(&pts, ll_max);
+        let Some((a, b)) = profile_window(&rel) else {
+            continue;
+        };
+        let shown: Vec<(f64, f64)> = rel
+            .iter()
+            .copied()
+            .filter(|p| p.0 >= a && p.0 <= b)
+            .collect();
+        let shown = if shown.len() >= 2 { shown } else { rel };
+        let (x0, x1) = (shown[0].0, shown[shown.len() - 1].0);
+        let mut marks = Vec::new();
+        let mut off = Vec::new();
+        for (what, v) in [
+            ("estimate", f.estimate),
+            ("default", super::threshold_of(default, f.mode)),
+            ("published", super::threshold_of(published, f.mode)),
+        ] {
+            let label = format!("{what} {v:.4}");
+            if v >= x0 && v <= x1 {
+                marks.push(RefLine { label, value: v });
+            } else {
+                off.push(label);
+            }
+        }
+        let off = if off.is_empty() {
+            String::new()
+        } else {
+            format!("; outside the plotted range: {}", off.join(", "))
+        };
         out.profiles.push(Figure {
             caption: format!(
                 "Profile likelihood of the {name} threshold (other fitted thresholds and the \
-                 nuisance parameters re-maximised); values below the dashed 95% cut are excluded"
+                 nuisance parameters re-maximised), where it is above {PROFILE_CLIP}; values \
+                 below the 95% cut line are excluded{off}"
             ),
             stem: format!("plots/profile_{name}"),
             plot: profile_plot(
                 format!("{name} threshold"),
                 format!("{name} threshold (raw index)"),
-                relative_profile(&pts, ll_max),
+                shown,
                 marks,
             )?,
         });
@@ -252,5 +293,35 @@ mod tests {
         assert_relative_eq!(p[2].1, 0.0, epsilon = 1e-12);
         assert_relative_eq!(HALF_CHI2_95, 1.920_729_410_347_062, epsilon = 1e-12);
         assert_eq!(file_safe("run 01/a.b"), "run_01_a_b");
+    }
+
+    #[test]
+    fn the_window_holds_the_unclipped_part_with_margins() {
+        // Above the clip from 0.4 to 0.6: widened by 0.1 each side.
+        let rel: Vec<(f64, f64)> = (0..=10)
+            .map(|i| {
+                let x = 0.1 * i as f64;
+                (
+                    x,
+                    if (0.35..0.65).contains(&x) {
+                        -1.0
+                    } else {
+                        -20.0
+                    },
+                )
+            })
+            .collect();
+        let (a, b) = profile_window(&rel).unwrap();
+        assert_relative_eq!(a, 0.3, epsilon = 1e-12);
+        assert_relative_eq!(b, 0.7, epsilon = 1e-12);
+        // A single point above the clip: 1% of its value each side; never
+        // beyond the profile's span.
+        let (a, b) = profile_window(&[(1.0, -20.0), (2.0, 0.0), (3.0, -20.0)]).unwrap();
+        assert_relative_eq!(a, 1.98, epsilon = 1e-12);
+        assert_relative_eq!(b, 2.02, epsilon = 1e-12);
+        let (a, b) = profile_window(&[(1.0, 0.0), (3.0, -20.0)]).unwrap();
+        assert_relative_eq!(a, 1.0, epsilon = 1e-12);
+        assert_relative_eq!(b, 1.01, epsilon = 1e-12);
+        assert_eq!(profile_window(&[]), None);
     }
 }
