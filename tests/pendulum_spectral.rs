@@ -5,7 +5,9 @@
 //! intervals over more than a hundred (case, mode) pairs; and the validity
 //! flags say where the linearisation stops holding.
 
-use criteria::events::{Mode, RateEstimate};
+mod rates_support;
+
+use criteria::events::Mode;
 use mii::study::{SeaCondition, Study};
 use mii::sweep::matrix::{Condition, cases_of};
 use mii::sweep::{conditions, evaluate_condition};
@@ -63,65 +65,26 @@ fn spectral_pendulum_rates_agree_with_counts_in_linear_seas() {
     s.persons[p].spec.thresholds.tip_sagittal = 0.006;
     s.persons[p].spec.thresholds.yaw = 0.0004;
     let cases: Vec<_> = cases_of(&s).into_iter().filter(|k| k.person == p).collect();
-    let (mut tested, mut inside, mut pooled_count, mut pooled_expected) = (0, 0, 0.0, 0.0);
+    let mut tally = rates_support::Agreement::default();
     let minutes = s.record_s * f64::from(s.seeds) / 60.0;
     // As the block's test: beam to head seas at every speed, following and
     // quartering seas at zero speed only.
-    for (heading, speed) in [
-        (0, 0),
-        (3, 0),
-        (6, 0),
-        (6, 2),
-        (6, 4),
-        (9, 0),
-        (9, 2),
-        (9, 4),
-        (12, 0),
-        (12, 2),
-        (12, 4),
-    ] {
+    for (heading, speed) in rates_support::LINEAR_CONDITIONS {
         let c = condition_at(&s, 0, heading, speed);
         for r in evaluate_condition(&s, &c, &cases) {
             assert!(r.error.is_none(), "{:?}", r.error);
             let v = r.linear_validity.expect("a pendulum case has a validity");
             assert!(v.valid, "the small sea is linear: {v:?}");
-            let (sp, tm) = (r.spectral.as_ref().unwrap(), r.time.as_ref().unwrap());
+            let tm = r.time.as_ref().unwrap();
             assert_eq!(
                 tm.by_mode[Mode::ALL.iter().position(|m| *m == Mode::Fall).unwrap()],
                 Some(0.0),
                 "no falls in a linear sea"
             );
-            for (m, mode) in Mode::ALL.iter().enumerate() {
-                if matches!(mode, Mode::Footprint | Mode::LiftOff | Mode::Fall) {
-                    continue;
-                }
-                let (Some(rs), Some(rt)) = (sp.by_mode[m], tm.by_mode[m]) else {
-                    continue;
-                };
-                if !(0.05..=20.0).contains(&rs) {
-                    continue;
-                }
-                let count = (rt * minutes).round() as u64;
-                let ci = RateEstimate::from_count_with(count, minutes * 60.0, 0.99).unwrap();
-                tested += 1;
-                inside += usize::from(ci.interval_contains(rs));
-                pooled_count += count as f64;
-                pooled_expected += rs * minutes;
-            }
+            tally.add(&r, minutes, 0.05..=20.0);
         }
     }
-    eprintln!(
-        "{inside}/{tested} inside; pooled count {pooled_count} vs expected {pooled_expected:.1}"
-    );
-    assert!(tested >= 100, "only {tested} (case, mode) pairs in range");
-    assert!(
-        inside as f64 >= 0.95 * tested as f64,
-        "{inside}/{tested} inside the 99% intervals"
-    );
-    assert!(
-        (pooled_count / pooled_expected - 1.0).abs() < 0.05,
-        "pooled {pooled_count} vs {pooled_expected}"
-    );
+    tally.check(100, 0.95, 0.05);
 }
 
 /// In the study's roughest seas the linearisation is flagged (saturation,

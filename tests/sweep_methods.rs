@@ -3,7 +3,8 @@
 //! equal the spectral moments, and counted MII rates agree with the spectral
 //! rates within their confidence intervals, over a range of rates.
 
-use criteria::events::{Mode, RateEstimate};
+mod rates_support;
+
 use mii::models::graham::GrahamBatch;
 use mii::study::{Method, SeaCondition, Study};
 use mii::sweep::matrix::{Condition, cases_of};
@@ -107,65 +108,18 @@ fn spectral_and_time_rates_agree_in_linear_seas() {
         p.spec.thresholds.yaw = 0.0004;
     }
     let cases = cases_of(&s);
-    let (mut tested, mut inside, mut pooled_count, mut pooled_expected) = (0, 0, 0.0, 0.0);
-    // Beam to head seas at every speed, and following and quartering seas at
-    // zero speed. Following seas at speed are left out: encounter periods
-    // grow long, a record holds few independent cycles, and all twenty
-    // stations of a condition share its records, so their counts move
-    // together far beyond a Poisson interval (seen: every station of
-    // 45 deg / 25 kn 15-20% low on one pair of records).
-    let conditions = [
-        (0, 0),
-        (3, 0),
-        (6, 0),
-        (6, 2),
-        (6, 4),
-        (9, 0),
-        (9, 2),
-        (9, 4),
-        (12, 0),
-        (12, 2),
-        (12, 4),
-    ];
-    for (heading, speed) in conditions {
+    let mut tally = rates_support::Agreement::default();
+    for (heading, speed) in rates_support::LINEAR_CONDITIONS {
         {
             let c = condition_at(&s, 0, heading, speed);
             for r in evaluate_condition(&s, &c, &cases) {
                 assert!(r.error.is_none(), "{:?}", r.error);
-                let (sp, tm) = (r.spectral.as_ref().unwrap(), r.time.as_ref().unwrap());
                 let minutes = s.record_s * f64::from(s.seeds) / 60.0;
-                for (m, mode) in Mode::ALL.iter().enumerate() {
-                    if *mode == Mode::Footprint || *mode == Mode::LiftOff {
-                        continue;
-                    }
-                    let (Some(rs), Some(rt)) = (sp.by_mode[m], tm.by_mode[m]) else {
-                        continue;
-                    };
-                    if !(0.05..=20.0).contains(&rs) {
-                        continue;
-                    }
-                    let count = (rt * minutes).round() as u64;
-                    let ci = RateEstimate::from_count_with(count, minutes * 60.0, 0.99).unwrap();
-                    tested += 1;
-                    inside += usize::from(ci.interval_contains(rs));
-                    pooled_count += count as f64;
-                    pooled_expected += rs * minutes;
-                }
+                tally.add(&r, minutes, 0.05..=20.0);
             }
         }
     }
-    eprintln!(
-        "{inside}/{tested} inside; pooled count {pooled_count} vs expected {pooled_expected:.1}"
-    );
-    assert!(tested >= 100, "only {tested} (case, mode) pairs in range");
-    assert!(
-        inside as f64 >= 0.95 * tested as f64,
-        "{inside}/{tested} inside the 99% intervals"
-    );
-    assert!(
-        (pooled_count / pooled_expected - 1.0).abs() < 0.03,
-        "pooled {pooled_count} vs {pooled_expected}"
-    );
+    tally.check(100, 0.95, 0.03);
 }
 
 /// Graham's published estimators as a preset: in head seas on the
