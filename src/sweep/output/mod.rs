@@ -15,7 +15,7 @@ mod polars;
 mod record;
 mod report;
 mod spill;
-mod summary;
+pub(crate) mod summary;
 
 pub use cases::case_schema;
 use cases::*;
