@@ -278,12 +278,193 @@ pub fn resolve_rao(
             ),
         )),
         toml::Value::Table(t) => resolve_rao_table(t, speeds_kn, path, base),
+        toml::Value::Array(items) => per_speed(items, speeds_kn, path, base),
         other => Err(cfg(
             path,
             format!(
-                "ship.rao: expected a string or a table, got {}",
+                "ship.rao: expected a string, a table or a list of tables with speed_kn, got {}",
                 other.type_str()
             ),
         )),
     }
+}
+
+/// `[ship] rao = [ { file, format, ..., speed_kn }, ... ]`: one RAO set per
+/// ship speed (e.g. a forward-speed panel or strip code run at each speed).
+/// The sets must share their wave frequencies and headings; the study's
+/// speeds must lie within the sets' speeds (no extrapolation), and at a
+/// speed between two sets the complex RAOs are interpolated linearly in
+/// speed, value by value. Returns one set per study speed and a label that
+/// names the sets' speeds.
+fn per_speed(
+    items: &[toml::Value],
+    speeds_kn: &[f64],
+    path: &Path,
+    base: &Path,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    if items.is_empty() {
+        return Err(cfg(
+            path,
+            "ship.rao = []: expected at least one { file, format, speed_kn } table",
+        ));
+    }
+    let mut sets: Vec<(f64, Arc<RaoSet>)> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let field = format!("ship.rao[{i}]");
+        let toml::Value::Table(t) = item else {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}: expected a table {{ file, format, speed_kn }}, got {}",
+                    item.type_str()
+                ),
+            ));
+        };
+        let speed = match num(t, "speed_kn", path)? {
+            Some(v) if v.is_finite() && (0.0..=60.0).contains(&v) => v,
+            Some(v) => {
+                return Err(cfg(
+                    path,
+                    format!("{field}.speed_kn = {v}: expected a ship speed in 0 ..= 60 kn"),
+                ));
+            }
+            None => {
+                return Err(cfg(
+                    path,
+                    format!("{field}: expected speed_kn, the ship speed these RAOs are for (kn)"),
+                ));
+            }
+        };
+        if t.contains_key("particulars") {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}: the closed-form estimate is speed-dependent already: give \
+                     rao = {{ particulars = {{ ... }} }} alone"
+                ),
+            ));
+        }
+        if let Some((prev, _)) = sets.last()
+            && speed <= *prev
+        {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}.speed_kn = {speed}: the sets must be listed by strictly increasing \
+                     speed (the previous one is for {prev} kn)"
+                ),
+            ));
+        }
+        let mut t = t.clone();
+        t.remove("speed_kn");
+        let (mut one, _) = resolve_rao_table(&t, &[speed], path, base)
+            .map_err(|e| cfg(path, format!("{field}: {}", strip_study(&e, path))))?;
+        let set = one.remove(0);
+        if let Some((s0, first)) = sets.first() {
+            if set.omegas() != first.omegas() {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "{field} ({speed} kn): its wave frequencies differ from those of the set \
+                         for {s0} kn ({} against {} values, {:?} .. {:?} rad/s against \
+                         {:?} .. {:?}); per-speed sets must share one frequency grid",
+                        set.omegas().len(),
+                        first.omegas().len(),
+                        set.omegas().first(),
+                        set.omegas().last(),
+                        first.omegas().first(),
+                        first.omegas().last()
+                    ),
+                ));
+            }
+            if set.headings() != first.headings() {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "{field} ({speed} kn): its wave headings differ from those of the set \
+                         for {s0} kn ({:?} against {:?} deg); per-speed sets must share one \
+                         heading grid",
+                        set.headings()
+                            .iter()
+                            .map(|h| h.to_degrees())
+                            .collect::<Vec<_>>(),
+                        first
+                            .headings()
+                            .iter()
+                            .map(|h| h.to_degrees())
+                            .collect::<Vec<_>>()
+                    ),
+                ));
+            }
+        }
+        sets.push((speed, set));
+    }
+    let (lo, hi) = (sets[0].0, sets[sets.len() - 1].0);
+    let mut out = Vec::with_capacity(speeds_kn.len());
+    for &v in speeds_kn {
+        if v < lo || v > hi {
+            return Err(cfg(
+                path,
+                format!(
+                    "ship.speeds_kn: {v} kn is outside the speeds of the RAO sets ({lo} to {hi} \
+                     kn); RAOs are not extrapolated in speed: add a set for that speed or remove it"
+                ),
+            ));
+        }
+        let j = sets.partition_point(|(s, _)| *s < v);
+        if sets[j].0 == v {
+            out.push(sets[j].1.clone());
+            continue;
+        }
+        let ((va, a), (vb, b)) = (&sets[j - 1], &sets[j]);
+        out.push(Arc::new(
+            interpolate_in_speed(a, b, (v - va) / (vb - va), *va, *vb, v)
+                .map_err(|e| cfg(path, format!("ship.rao at {v} kn: {e}")))?,
+        ));
+    }
+    let label = format!(
+        "{} RAO sets at {} kn, linear in speed between them ({})",
+        sets.len(),
+        sets.iter()
+            .map(|(s, _)| format!("{s}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        sets[0].1.fidelity().label()
+    );
+    Ok((out, label))
+}
+
+/// An error's message without the study-file prefix (re-wrapped with the
+/// list entry's field).
+fn strip_study(e: &Error, path: &Path) -> String {
+    let m = e.to_string();
+    let prefix = format!("{}: ", path.display());
+    m.strip_prefix(&prefix).map_or(m.clone(), str::to_string)
+}
+
+/// `(1 - f) a + f b`, value by value, of two sets on the same grid (`f` in
+/// `(0, 1)`: the speed `v` between `va` and `vb` kn).
+fn interpolate_in_speed(
+    a: &RaoSet,
+    b: &RaoSet,
+    f: f64,
+    va: f64,
+    vb: f64,
+    v: f64,
+) -> std::result::Result<RaoSet, shipmotion::Error> {
+    let nw = a.omegas().len();
+    let mut values = Vec::with_capacity(a.headings().len() * nw);
+    for ih in 0..a.headings().len() {
+        for iw in 0..nw {
+            let (x, y) = (a.value(ih, iw), b.value(ih, iw));
+            values.push(std::array::from_fn(|k| x[k] * (1.0 - f) + y[k] * f));
+        }
+    }
+    let mut prov = a.provenance().clone();
+    prov.source = format!(
+        "{v} kn: linear in speed between {va} kn ({}) and {vb} kn ({}), weight {f:.6} on the latter",
+        a.provenance().source,
+        b.provenance().source
+    );
+    RaoSet::new(a.omegas().to_vec(), a.headings().to_vec(), values, prov)
 }

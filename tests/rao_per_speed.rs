@@ -1,0 +1,156 @@
+//! `[ship] rao = [ { file, format, speed_kn }, ... ]`: one RAO set per ship
+//! speed, complex RAOs linear in speed between them, no extrapolation, and
+//! clear refusals of lists the interpolation cannot use.
+
+use approx::assert_relative_eq;
+use mii::study::Study;
+use shipmotion::rao::{Complex64, RaoSet};
+use std::path::Path;
+
+/// The built-in frigate's RAOs times `k` (a complex factor), on its grid.
+fn scaled(k: Complex64, keep_headings: usize) -> RaoSet {
+    let a = RaoSet::builtin_frigate();
+    let nh = keep_headings.min(a.headings().len());
+    let nw = a.omegas().len();
+    let mut values = Vec::new();
+    for ih in 0..nh {
+        for iw in 0..nw {
+            values.push(a.value(ih, iw).map(|v| v * k));
+        }
+    }
+    RaoSet::new(
+        a.omegas().to_vec(),
+        a.headings()[..nh].to_vec(),
+        values,
+        a.provenance().clone(),
+    )
+    .unwrap()
+}
+
+/// The default study with `[ship] rao` and `speeds_kn` replaced, written
+/// beside RAO files `a.csv` (the frigate) and `b.csv` (the frigate times
+/// `1.5 - 0.5i`) in `dir`.
+fn study_text(dir: &Path, rao: &str, speeds: &str) -> std::path::PathBuf {
+    let a = scaled(Complex64::new(1.0, 0.0), usize::MAX);
+    shipmotion::rao::csv::write_csv(dir.join("a.csv"), &a).unwrap();
+    let b = scaled(Complex64::new(1.5, -0.5), usize::MAX);
+    shipmotion::rao::csv::write_csv(dir.join("b.csv"), &b).unwrap();
+    let text = mii::study::DEFAULT_STUDY
+        .replace("rao = \"builtin:frigate\"", &format!("rao = {rao}"))
+        .replace(
+            "speeds_kn = [0.0, 10.0, 15.0, 20.0, 25.0]",
+            &format!("speeds_kn = {speeds}"),
+        );
+    assert!(text.contains(rao) && text.contains(speeds));
+    let p = dir.join("study.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const TWO: &str = "[ { file = \"a.csv\", speed_kn = 0.0 }, { file = \"b.csv\", speed_kn = 20.0 } ]";
+
+#[test]
+fn raos_are_linear_in_speed_between_the_sets() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = Study::load(&study_text(dir.path(), TWO, "[0.0, 5.0, 20.0]")).unwrap();
+    let a = RaoSet::builtin_frigate();
+    // At 5 kn: 3/4 of a + 1/4 of b = a (1 + 0.25 (0.5 - 0.5i)).
+    let k5 = Complex64::new(1.125, -0.125);
+    for (speed, k) in [
+        (0, Complex64::new(1.0, 0.0)),
+        (1, k5),
+        (2, Complex64::new(1.5, -0.5)),
+    ] {
+        let set = s.rao(speed);
+        // The CSV round trip prints frequencies and values to ~1e-10.
+        assert_eq!(set.omegas().len(), a.omegas().len());
+        for (x, y) in set.omegas().iter().zip(a.omegas()) {
+            assert_relative_eq!(*x, *y, max_relative = 1e-9);
+        }
+        for ih in 0..a.headings().len() {
+            for iw in 0..a.omegas().len() {
+                let (x, y) = (set.value(ih, iw), a.value(ih, iw));
+                for d in 0..6 {
+                    let want = y[d] * k;
+                    let tol = 1e-9 * (1.0 + want.norm());
+                    assert_relative_eq!(x[d].re, want.re, epsilon = tol);
+                    assert_relative_eq!(x[d].im, want.im, epsilon = tol);
+                }
+            }
+        }
+    }
+    assert!(
+        s.rao(1)
+            .provenance()
+            .source
+            .contains("linear in speed between 0 kn")
+    );
+    assert!(
+        s.rao_label.contains("2 RAO sets at 0, 20 kn"),
+        "{}",
+        s.rao_label
+    );
+}
+
+fn refused(rao: &str, speeds: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let e = Study::load(&study_text(dir.path(), rao, speeds))
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("study.toml"), "{e}");
+    for n in needles {
+        assert!(e.contains(n), "{n:?} in {e}");
+    }
+}
+
+#[test]
+fn speeds_outside_the_sets_are_refused_not_extrapolated() {
+    refused(
+        TWO,
+        "[0.0, 25.0]",
+        &["25 kn is outside", "0 to 20 kn", "not extrapolated"],
+    );
+}
+
+#[test]
+fn bad_lists_are_refused_naming_the_entry() {
+    refused(
+        "[ { file = \"b.csv\", speed_kn = 20.0 }, { file = \"a.csv\", speed_kn = 0.0 } ]",
+        "[0.0]",
+        &["ship.rao[1].speed_kn = 0", "strictly increasing"],
+    );
+    refused(
+        "[ { file = \"a.csv\" } ]",
+        "[0.0]",
+        &["ship.rao[0]", "speed_kn"],
+    );
+    refused("[]", "[0.0]", &["ship.rao = []"]);
+    refused(
+        "[ \"a.csv\" ]",
+        "[0.0]",
+        &["ship.rao[0]", "expected a table"],
+    );
+    refused(
+        "[ { file = \"missing.csv\", speed_kn = 0.0 } ]",
+        "[0.0]",
+        &["ship.rao[0]", "missing.csv"],
+    );
+    refused(
+        "[ { particulars = { lpp = 100.0 }, speed_kn = 0.0 } ]",
+        "[0.0]",
+        &["ship.rao[0]", "particulars"],
+    );
+}
+
+#[test]
+fn sets_on_different_heading_grids_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = study_text(dir.path(), TWO, "[0.0, 20.0]");
+    let c = scaled(Complex64::new(1.0, 0.0), 3);
+    shipmotion::rao::csv::write_csv(dir.path().join("b.csv"), &c).unwrap();
+    let e = Study::load(&p).expect_err("refused").to_string();
+    assert!(
+        e.contains("ship.rao[1] (20 kn)") && e.contains("headings differ"),
+        "{e}"
+    );
+}
