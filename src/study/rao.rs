@@ -411,8 +411,9 @@ fn per_speed(
                 ),
             ));
         }
+        // The first set at or above v: at v exactly when not above it.
         let j = sets.partition_point(|(s, _)| *s < v);
-        if sets[j].0 == v {
+        if sets[j].0 <= v {
             out.push(sets[j].1.clone());
             continue;
         }
