@@ -154,3 +154,66 @@ fn sets_on_different_heading_grids_are_refused() {
         "{e}"
     );
 }
+
+/// `format = "wamit"`: a WAMIT run's `.1/.3/.hst` (here Capytaine 3.0's
+/// export of a 12 m box), solved in the study with its mass properties and
+/// 5% of critical roll damping, gives the RAOs that the same Capytaine
+/// dataset rebuilt with that damping gives (`format = "capytaine"`), to the
+/// export's 7 printed digits; a missing field is refused by name.
+#[test]
+fn wamit_coefficient_files_are_solved_in_a_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("shipmotion/tests/data/capytaine_box");
+    for f in ["box.1", "box.3", "box.hst", "box.nc"] {
+        std::fs::copy(data.join(f), dir.path().join(f)).unwrap();
+    }
+    let with = |rao: &str| {
+        let text =
+            mii::study::DEFAULT_STUDY.replace("rao = \"builtin:frigate\"", &format!("rao = {rao}"));
+        let p = dir.path().join("study.toml");
+        std::fs::write(&p, text).unwrap();
+        Study::load(&p)
+    };
+    let body = "mass_kg = 147600.0, cg = [0.0, 0.0, -0.3], radii_of_gyration = [2.1, 3.0, 3.0], \
+                roll_damping = 0.05, rho = 1025.0, g = 9.81";
+    let w = with(&format!(
+        "{{ file = \"box\", format = \"wamit\", dialect = \"capytaine3\", {body} }}"
+    ))
+    .unwrap();
+    let c = with("{ file = \"box.nc\", format = \"capytaine\", roll_damping = 0.05 }").unwrap();
+    let (a, b) = (w.rao(0), c.rao(0));
+    assert_eq!(a.headings().len(), b.headings().len());
+    let mut scale = [0.0f64; 6];
+    for ih in 0..b.headings().len() {
+        for iw in 0..b.omegas().len() {
+            for d in 0..6 {
+                scale[d] = scale[d].max(b.value(ih, iw)[d].norm());
+            }
+        }
+    }
+    for ih in 0..b.headings().len() {
+        for iw in 0..b.omegas().len() {
+            let (x, y) = (a.value(ih, iw), b.value(ih, iw));
+            for d in 0..6 {
+                assert!(
+                    (x[d] - y[d]).norm() <= 2e-5 * scale[d] + 1e-12,
+                    "dof {d} heading {ih} omega {iw}: {} vs {}",
+                    x[d],
+                    y[d]
+                );
+            }
+        }
+    }
+    assert!(w.rao_label.contains("roll damping 0.05"), "{}", w.rao_label);
+    let e = with("{ file = \"box\", format = \"wamit\", mass_kg = 147600.0, cg = [0.0, 0.0, -0.3], radii_of_gyration = [2.1, 3.0, 3.0] }")
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.contains("ship.rao.roll_damping") && e.contains("fraction of critical"),
+        "{e}"
+    );
+    let e = with("{ file = \"nothere\", format = \"wamit\", mass_kg = 1.0, cg = [0.0, 0.0, 0.0], radii_of_gyration = [1.0, 1.0, 1.0], roll_damping = 0.05 }")
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("nothere.1"), "{e}");
+}

@@ -161,6 +161,11 @@ fn resolve_rao_table(
             "convention",
             "roll_damping",
             "raos",
+            "mass_kg",
+            "radii_of_gyration",
+            "dialect",
+            "rho",
+            "g",
         ]
         .contains(&k.as_str())
         {
@@ -168,7 +173,7 @@ fn resolve_rao_table(
                 path,
                 format!(
                     "ship.rao.{k}: unknown field; expected file, format, length_scale, cg, \
-                     convention, roll_damping, raos"
+                     convention, roll_damping, raos, mass_kg, radii_of_gyration, dialect, rho, g"
                 ),
             ));
         }
@@ -213,13 +218,33 @@ fn resolve_rao_table(
             ),
         ));
     }
-    if format != "capytaine" && (t.contains_key("roll_damping") || t.contains_key("raos")) {
+    if format != "capytaine" && t.contains_key("raos") {
+        return Err(cfg(
+            path,
+            format!("ship.rao: raos applies to format = \"capytaine\", not {format:?}"),
+        ));
+    }
+    if format != "capytaine" && format != "wamit" && t.contains_key("roll_damping") {
         return Err(cfg(
             path,
             format!(
-                "ship.rao: roll_damping and raos apply to format = \"capytaine\", not {format:?}"
+                "ship.rao: roll_damping applies to format = \"capytaine\" or \"wamit\", not \
+                 {format:?}"
             ),
         ));
+    }
+    if format != "wamit" {
+        for k in ["mass_kg", "radii_of_gyration", "dialect", "rho", "g"] {
+            if t.contains_key(k) {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "ship.rao.{k} applies to format = \"wamit\" (coefficient files solved \
+                         for the RAOs), not {format:?}"
+                    ),
+                ));
+            }
+        }
     }
     let set = match format.as_str() {
         "wamit4" => {
@@ -237,6 +262,15 @@ fn resolve_rao_table(
             shipmotion::rao::wamit::read_4(&file, &opts, cg).map_err(|e| file_err(path, e))?
         }
         "csv" => shipmotion::rao::csv::read_csv(&file).map_err(|e| file_err(path, e))?,
+        "wamit" => {
+            let (set, used) = wamit_solved(t, &file, path)?;
+            let label = format!(
+                "{} (wamit .1/.3/.hst solved: {used}; {})",
+                file.display(),
+                set.fidelity().label()
+            );
+            return Ok((vec![Arc::new(set)], label));
+        }
         "capytaine" => {
             let choice = capytaine_choice(t, path)?;
             shipmotion::rao::capytaine::CapytaineDataset::open(&file)
@@ -247,7 +281,8 @@ fn resolve_rao_table(
             return Err(cfg(
                 path,
                 format!(
-                    "ship.rao.format = {other:?}: expected \"wamit4\", \"csv\" or \"capytaine\""
+                    "ship.rao.format = {other:?}: expected \"wamit4\", \"wamit\", \"csv\" or \
+                     \"capytaine\""
                 ),
             ));
         }
@@ -468,4 +503,101 @@ fn interpolate_in_speed(
         b.provenance().source
     );
     RaoSet::new(a.omegas().to_vec(), a.headings().to_vec(), values, prov)
+}
+
+/// `format = "wamit"`: a WAMIT run's coefficient files `FILE.1` (added mass
+/// and damping), `FILE.3` (excitation) and `FILE.hst` (hydrostatics), with
+/// `file` the common stem, solved for the RAOs at G with the ship's mass
+/// properties (`mass_kg`, `cg`: G in WAMIT body coordinates, m;
+/// `radii_of_gyration` about G, m) and an explicit `roll_damping`
+/// (fraction of critical: a potential-flow run has no viscous roll damping,
+/// and the choice sets roll at resonance). `length_scale` (WAMIT's ULEN,
+/// default 1 m), `rho` (default 1025 kg/m^3), `g` (default 9.81 m/s^2, the
+/// hydrodynamic importers' default)
+/// and `dialect` (`"wamit"`, default, or `"capytaine3"` for Capytaine
+/// 3.0's WAMIT export) say how to read them. Returns the set and the values
+/// used (defaults included), for the study's RAO label.
+fn wamit_solved(t: &toml::Table, stem: &Path, path: &Path) -> Result<(RaoSet, String)> {
+    use shipmotion::rao::equations::{MassProperties, RollDamping, SolveOptions, solve_raos};
+    use shipmotion::rao::wamit::{WamitCoefficientFiles, WamitDialect, read_coefficients};
+    let need = |k: &str, what: &str| -> Result<toml::Value> {
+        t.get(k).cloned().ok_or_else(|| {
+            cfg(
+                path,
+                format!("ship.rao.{k}: format = \"wamit\" needs {what}"),
+            )
+        })
+    };
+    let mass = num(t, "mass_kg", path)?.ok_or_else(|| {
+        cfg(
+            path,
+            "ship.rao.mass_kg: format = \"wamit\" needs the ship's mass, kg",
+        )
+    })?;
+    let vec3 = |k: &str, what: &str| -> Result<[f64; 3]> {
+        need(k, what)?
+            .try_into::<[f64; 3]>()
+            .map_err(|e| cfg(path, format!("ship.rao.{k}: expected [x, y, z] in m: {e}")))
+    };
+    let cg = vec3("cg", "G in WAMIT body coordinates, [x, y, z] m")?;
+    let radii = vec3(
+        "radii_of_gyration",
+        "the radii of gyration about G, [kxx, kyy, kzz] m",
+    )?;
+    let zeta = num(t, "roll_damping", path)?.ok_or_else(|| {
+        cfg(
+            path,
+            "ship.rao.roll_damping: format = \"wamit\" needs the roll damping added to the \
+             potential-flow run, as a fraction of critical (e.g. 0.05)",
+        )
+    })?;
+    if !(zeta.is_finite() && (0.0..1.0).contains(&zeta)) {
+        return Err(cfg(
+            path,
+            format!("ship.rao.roll_damping = {zeta}: expected a fraction of critical in 0 ..< 1"),
+        ));
+    }
+    let dialect = match t.get("dialect").map(|v| v.as_str()) {
+        None | Some(Some("wamit")) => WamitDialect::Wamit,
+        Some(Some("capytaine3")) => WamitDialect::Capytaine3,
+        Some(other) => {
+            return Err(cfg(
+                path,
+                format!(
+                    "ship.rao.dialect = {other:?}: expected \"wamit\" or \"capytaine3\" \
+                     (Capytaine 3.0's WAMIT export)"
+                ),
+            ));
+        }
+    };
+    let d = shipmotion::rao::wamit::WamitOptions::default();
+    let opts = shipmotion::rao::wamit::WamitOptions {
+        length_scale: num(t, "length_scale", path)?.unwrap_or(d.length_scale),
+        rho: num(t, "rho", path)?.unwrap_or(d.rho),
+        g: num(t, "g", path)?.unwrap_or(d.g),
+        dialect,
+        ..d
+    };
+    // `file` is the stem; a path to one of the three files names it too.
+    let stem = match stem.extension().and_then(|e| e.to_str()) {
+        Some("1" | "3" | "hst") => stem.with_extension(""),
+        _ => stem.to_path_buf(),
+    };
+    let files = WamitCoefficientFiles::from_stem(&stem);
+    let coeffs = read_coefficients(&files, &opts).map_err(|e| file_err(path, e))?;
+    let mp = MassProperties::from_radii(mass, cg, radii)
+        .map_err(|e| cfg(path, format!("ship.rao (mass properties): {e}")))?;
+    let solve = SolveOptions {
+        roll_damping: RollDamping::FractionOfCritical(zeta),
+        ..SolveOptions::default()
+    };
+    let raos = solve_raos(&coeffs, &mp, &solve)
+        .map_err(|e| file_err(path, e))?
+        .raos;
+    let used = format!(
+        "mass {mass} kg, G {cg:?} m, radii of gyration {radii:?} m, roll damping {zeta} of \
+         critical, rho {} kg/m^3, g {} m/s^2, ULEN {} m, dialect {:?}",
+        opts.rho, opts.g, opts.length_scale, opts.dialect
+    );
+    Ok((raos, used))
 }
