@@ -217,3 +217,42 @@ fn wamit_coefficient_files_are_solved_in_a_study() {
         .to_string();
     assert!(e.contains("nothere.1"), "{e}");
 }
+
+/// A toolkit CSV with a `speed_kn` column holds one set per speed: a study
+/// reads it as its per-speed RAOs, interpolated as a list of files is.
+#[test]
+fn a_csv_with_a_speed_column_is_a_per_speed_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = scaled(Complex64::new(1.0, 0.0), usize::MAX);
+    let b = scaled(Complex64::new(1.5, -0.5), usize::MAX);
+    let text = shipmotion::rao::csv::format_csv_by_speed(&[(0.0, &a), (20.0, &b)]);
+    assert!(text.contains("speed_kn,omega_rad_s,heading_deg"));
+    std::fs::write(dir.path().join("speeds.csv"), &text).unwrap();
+    let p = study_text(dir.path(), "{ file = \"speeds.csv\" }", "[0.0, 5.0, 20.0]");
+    let s = Study::load(&p).unwrap();
+    let listed = Study::load(&study_text(dir.path(), TWO, "[0.0, 5.0, 20.0]")).unwrap();
+    for v in 0..3 {
+        let (x, y) = (s.rao(v), listed.rao(v));
+        for ih in 0..x.headings().len() {
+            for iw in 0..x.omegas().len() {
+                for d in 0..6 {
+                    let (p, q) = (x.value(ih, iw)[d], y.value(ih, iw)[d]);
+                    assert!((p - q).norm() <= 1e-9 * (1.0 + q.norm()), "{p} vs {q}");
+                }
+            }
+        }
+    }
+    assert!(s.rao_label.contains("csv with speed_kn"), "{}", s.rao_label);
+    // One set expected where a single set is read.
+    let e = shipmotion::rao::csv::parse_csv(&text, "speeds.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("2 ship speeds"), "{e}");
+    // Speeds beyond the file's are refused.
+    let p = study_text(dir.path(), "{ file = \"speeds.csv\" }", "[0.0, 25.0]");
+    let e = Study::load(&p).unwrap_err().to_string();
+    assert!(
+        e.contains("25 kn is outside") && e.contains("ship.rao.file"),
+        "{e}"
+    );
+}

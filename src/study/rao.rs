@@ -261,7 +261,23 @@ fn resolve_rao_table(
             };
             shipmotion::rao::wamit::read_4(&file, &opts, cg).map_err(|e| file_err(path, e))?
         }
-        "csv" => shipmotion::rao::csv::read_csv(&file).map_err(|e| file_err(path, e))?,
+        "csv" => {
+            let mut sets =
+                shipmotion::rao::csv::read_csv_by_speed(&file).map_err(|e| file_err(path, e))?;
+            if sets.len() > 1 || sets[0].0.is_some() {
+                // A speed_kn column: the file's sets per speed.
+                let sets: Vec<(f64, Arc<RaoSet>)> = sets
+                    .into_iter()
+                    .map(|(v, s)| (v.unwrap_or(0.0), Arc::new(s)))
+                    .collect();
+                let (out, label) = by_speed(&sets, speeds_kn, path, "ship.rao.file")?;
+                return Ok((
+                    out,
+                    format!("{} (csv with speed_kn: {label})", file.display()),
+                ));
+            }
+            sets.remove(0).1
+        }
         "wamit" => {
             let (set, used) = wamit_solved(t, &file, path)?;
             let label = format!(
@@ -434,6 +450,31 @@ fn per_speed(
         }
         sets.push((speed, set));
     }
+    by_speed(&sets, speeds_kn, path, "ship.rao")
+}
+
+/// One set per study speed from sets at increasing ship speeds (`sets`,
+/// kn) on one grid: the set at a study speed, or the two about it
+/// interpolated linearly in speed; a study speed outside the sets' speeds
+/// is refused. `field` names the input in messages.
+fn by_speed(
+    sets: &[(f64, Arc<RaoSet>)],
+    speeds_kn: &[f64],
+    path: &Path,
+    field: &str,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    for w in sets.windows(2) {
+        let ((va, a), (vb, b)) = (&w[0], &w[1]);
+        if a.omegas() != b.omegas() || a.headings() != b.headings() {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}: the sets at {va} and {vb} kn have different frequency or heading \
+                     grids; per-speed sets must share one grid"
+                ),
+            ));
+        }
+    }
     let (lo, hi) = (sets[0].0, sets[sets.len() - 1].0);
     let mut out = Vec::with_capacity(speeds_kn.len());
     for &v in speeds_kn {
@@ -442,7 +483,8 @@ fn per_speed(
                 path,
                 format!(
                     "ship.speeds_kn: {v} kn is outside the speeds of the RAO sets ({lo} to {hi} \
-                     kn); RAOs are not extrapolated in speed: add a set for that speed or remove it"
+                     kn) of {field}; RAOs are not extrapolated in speed: add a set for that speed \
+                     or remove it"
                 ),
             ));
         }

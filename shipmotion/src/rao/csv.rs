@@ -89,8 +89,41 @@ pub fn read_csv(path: impl AsRef<Path>) -> Result<RaoSet> {
     parse_csv(&text, path)
 }
 
-/// Parse CSV RAO text; `label` names it in errors.
+/// Parse CSV RAO text; `label` names it in errors. A file with a
+/// `speed_kn` column must hold one speed only here (see
+/// [`parse_csv_by_speed`]).
 pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
+    let path = label.into();
+    let mut sets = parse_csv_by_speed(text, &path)?;
+    if sets.len() > 1 {
+        return Err(Error::Invalid(format!(
+            "{}: the file holds RAOs at {} ship speeds ({}) kn in its speed_kn column; one set \
+             was expected here (a study takes them all as its per-speed RAOs)",
+            path.display(),
+            sets.len(),
+            sets.iter()
+                .map(|(v, _)| v.map_or("-".into(), |v| format!("{v}")))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    Ok(sets.remove(0).1)
+}
+
+/// [`read_csv`] of a file that may hold several ship speeds (a `speed_kn`
+/// column): one set per speed, by increasing speed (`None`: no such
+/// column, one set). Each speed's rows must form a full grid.
+pub fn read_csv_by_speed(path: impl AsRef<Path>) -> Result<Vec<(Option<f64>, RaoSet)>> {
+    let path = path.as_ref();
+    let text = crate::io::read_text(path)?;
+    parse_csv_by_speed(&text, path)
+}
+
+/// [`parse_csv`] of text that may hold several ship speeds (module docs).
+pub fn parse_csv_by_speed(
+    text: &str,
+    label: impl Into<PathBuf>,
+) -> Result<Vec<(Option<f64>, RaoSet)>> {
     let path = label.into();
     let mut source = None;
     let mut convention_text = None;
@@ -177,6 +210,7 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
     };
     let hcol =
         col("heading_deg").ok_or_else(|| Error::parse(&path, hline, "no heading_deg column"))?;
+    let scol = col("speed_kn");
     let mut dof_cols = Vec::with_capacity(6);
     for d in Dof::ALL {
         let units: &[(&str, f64)] = if d.is_rotation() {
@@ -268,6 +302,20 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
         };
         let h = num(hcol)?;
         let mu_deg = if from_bow { 180.0 - h } else { h };
+        let speed = match scol {
+            Some(c) => {
+                let v = num(c)?;
+                if !(0.0..=60.0).contains(&v) {
+                    return Err(Error::parse(
+                        &path,
+                        *ln,
+                        format!("speed_kn = {v}: expected a ship speed in 0 ..= 60 kn"),
+                    ));
+                }
+                Some(v)
+            }
+            None => None,
+        };
         let mut v = [Complex64::new(0.0, 0.0); 6];
         for (j, dc) in dof_cols.iter().enumerate() {
             let c = match *dc {
@@ -286,8 +334,64 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
             };
             v[j] = if lag { c.conj() } else { c };
         }
-        entries.push((*ln, omega, mu_deg, v));
+        entries.push((*ln, speed, omega, mu_deg, v));
     }
+    let mut speeds: Vec<Option<f64>> = entries.iter().map(|e| e.1).collect();
+    speeds.sort_by(|a, b| a.unwrap_or(0.0).total_cmp(&b.unwrap_or(0.0)));
+    speeds.dedup();
+    let provenance = |speed: Option<f64>| {
+        let fidelity_note = if fidelity.is_none() {
+            " (fidelity not stated: taken as panel code)"
+        } else {
+            ""
+        };
+        RaoProvenance {
+            fidelity: fidelity.unwrap_or(Fidelity::PanelCode),
+            source: format!(
+                "CSV file {}{}{}{fidelity_note}",
+                path.display(),
+                speed.map(|v| format!(" at {v} kn")).unwrap_or_default(),
+                source
+                    .as_ref()
+                    .map(|s| format!(": {s}"))
+                    .unwrap_or_default()
+            ),
+            convention: format!(
+                "mii CSV: heading {}, phase {}{}",
+                if from_bow {
+                    "from-bow-to-starboard (mu = 180 - h)"
+                } else {
+                    "travel-from-x"
+                },
+                if lag { "lag (conjugated)" } else { "lead" },
+                convention_text
+                    .as_ref()
+                    .map(|s| format!("; {s}"))
+                    .unwrap_or_default()
+            ),
+        }
+    };
+    speeds
+        .into_iter()
+        .map(|speed| {
+            let rows: Vec<_> = entries
+                .iter()
+                .filter(|e| e.1 == speed)
+                .map(|e| (e.0, e.2, e.3, e.4))
+                .collect();
+            let set = grid_set(&rows, &path, hline, provenance(speed))?;
+            Ok((speed, set))
+        })
+        .collect()
+}
+
+/// One speed's rows `(line, omega, heading_deg, values)` as a full grid.
+fn grid_set(
+    entries: &[(usize, f64, f64, [Complex64; 6])],
+    path: &Path,
+    hline: usize,
+    provenance: RaoProvenance,
+) -> Result<RaoSet> {
     // Grid.
     let mut omegas: Vec<f64> = entries.iter().map(|e| e.1).collect();
     omegas.sort_by(f64::total_cmp);
@@ -297,7 +401,7 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
     heads.dedup_by(|a, b| (*a - *b).abs() <= 1e-7);
     let (nw, nh) = (omegas.len(), heads.len());
     let mut grid: Vec<Option<[Complex64; 6]>> = vec![None; nw * nh];
-    for &(ln, w, h, v) in &entries {
+    for &(ln, w, h, v) in entries {
         let iw = omegas
             .iter()
             .position(|&x| (x - w).abs() <= 1e-9 * x)
@@ -308,7 +412,7 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
             .unwrap_or(0);
         if grid[ih * nw + iw].is_some() {
             return Err(Error::parse(
-                &path,
+                path,
                 ln,
                 format!("duplicate row for omega {w} rad/s, heading {h} deg"),
             ));
@@ -320,7 +424,7 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
         for iw in 0..nw {
             values.push(grid[ih * nw + iw].ok_or_else(|| {
                 Error::parse(
-                    &path,
+                    path,
                     hline,
                     format!(
                         "missing row for omega {} rad/s, heading {} deg (every frequency needs every heading)",
@@ -330,31 +434,6 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
             })?);
         }
     }
-    let fidelity_note = if fidelity.is_none() {
-        " (fidelity not stated: taken as panel code)"
-    } else {
-        ""
-    };
-    let provenance = RaoProvenance {
-        fidelity: fidelity.unwrap_or(Fidelity::PanelCode),
-        source: format!(
-            "CSV file {}{}{fidelity_note}",
-            path.display(),
-            source.map(|s| format!(": {s}")).unwrap_or_default()
-        ),
-        convention: format!(
-            "mii CSV: heading {}, phase {}{}",
-            if from_bow {
-                "from-bow-to-starboard (mu = 180 - h)"
-            } else {
-                "travel-from-x"
-            },
-            if lag { "lag (conjugated)" } else { "lead" },
-            convention_text
-                .map(|s| format!("; {s}"))
-                .unwrap_or_default()
-        ),
-    };
     RaoSet::new(
         omegas,
         heads.iter().map(|d| d.to_radians()).collect(),
@@ -366,7 +445,22 @@ pub fn parse_csv(text: &str, label: impl Into<PathBuf>) -> Result<RaoSet> {
 /// Format an RAO set as CSV (module docs): amplitude and phase, rotations in
 /// rad/m, toolkit conventions, rows by heading then frequency.
 pub fn format_csv(raos: &RaoSet) -> String {
-    let p = raos.provenance();
+    format_rows(raos, &[(None, raos)])
+}
+
+/// Format RAO sets at several ship speeds as one CSV file with a `speed_kn`
+/// column (rows by speed, then heading, then frequency); the metadata
+/// lines are those of the first set. What [`read_csv_by_speed`] reads back.
+pub fn format_csv_by_speed(sets: &[(f64, &RaoSet)]) -> String {
+    let rows: Vec<(Option<f64>, &RaoSet)> = sets.iter().map(|(v, r)| (Some(*v), *r)).collect();
+    match rows.first() {
+        Some((_, first)) => format_rows(first, &rows),
+        None => String::new(),
+    }
+}
+
+fn format_rows(meta: &RaoSet, sets: &[(Option<f64>, &RaoSet)]) -> String {
+    let p = meta.provenance();
     let clean = |s: &str| s.replace(['\n', '\r'], " ");
     let mut s = String::new();
     let _ = writeln!(s, "{MAGIC}");
@@ -379,26 +473,36 @@ pub fn format_csv(raos: &RaoSet) -> String {
         "# convention: x_j(t) = Re{{A RAO_j exp(i we t)}}, crest at G at t = 0; converted from: {}",
         clean(&p.convention)
     );
-    let mut head = String::from("omega_rad_s,heading_deg");
+    let with_speed = sets.iter().any(|(v, _)| v.is_some());
+    let mut head = String::from(if with_speed {
+        "speed_kn,omega_rad_s,heading_deg"
+    } else {
+        "omega_rad_s,heading_deg"
+    });
     for d in Dof::ALL {
         let u = if d.is_rotation() { "rad_m" } else { "m_m" };
         let _ = write!(head, ",{0}_amp_{u},{0}_phase_deg", d.seakeeping_name());
     }
     let _ = writeln!(s, "{head}");
-    for (ih, h) in raos.headings().iter().enumerate() {
-        for (iw, w) in raos.omegas().iter().enumerate() {
-            let v = raos.value(ih, iw);
-            let _ = write!(s, "{w:.10e},{:.10e}", h.to_degrees());
-            for c in v {
-                let _ = write!(s, ",{:.10e},{:.10e}", c.norm(), c.arg().to_degrees());
+    for (speed, raos) in sets {
+        for (ih, h) in raos.headings().iter().enumerate() {
+            for (iw, w) in raos.omegas().iter().enumerate() {
+                let v = raos.value(ih, iw);
+                if let Some(v) = speed {
+                    let _ = write!(s, "{v},");
+                }
+                let _ = write!(s, "{w:.10e},{:.10e}", h.to_degrees());
+                for c in v {
+                    let _ = write!(s, ",{:.10e},{:.10e}", c.norm(), c.arg().to_degrees());
+                }
+                let _ = writeln!(s);
             }
-            let _ = writeln!(s);
         }
     }
     s
 }
 
-/// [`format_csv`] written to a file.
+/// Write [`format_csv`] of `raos` to `path`.
 pub fn write_csv(path: impl AsRef<Path>, raos: &RaoSet) -> Result<()> {
     let path = path.as_ref();
     std::fs::write(path, format_csv(raos)).map_err(|e| Error::io(path, e))
