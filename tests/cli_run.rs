@@ -327,6 +327,23 @@ fn run_every_example_case_writes_complete_finite_outputs() {
         );
         let footprint = output["stability"].get("footprint").is_some();
         let (_, rows, summary) = check_run_outputs(&dir, footprint);
+        // Every example case writes its report, with the plots inlined and
+        // the animation.
+        let html = std::fs::read_to_string(dir.join("report.html"))
+            .unwrap_or_else(|e| panic!("{}: report.html: {e}", case.display()));
+        for svg in ["ship_motion", "reactions", "indices"] {
+            assert!(
+                dir.join("plots").join(format!("{svg}.svg")).is_file(),
+                "{}: plots/{svg}.svg",
+                case.display()
+            );
+        }
+        assert!(
+            html.contains("<figure class=\"anim\""),
+            "{}",
+            case.display()
+        );
+        assert!(html.matches("<figure").count() >= 4, "{}", case.display());
         let duration = output["run"]["duration"].as_float().unwrap();
         let dt = output["run"]["dt"].as_float().unwrap();
         assert_eq!(rows.len(), (duration / dt).round() as usize + 1);

@@ -20,9 +20,23 @@
 //!   is reported beside it so calm states can be added explicitly as passes.
 //! - **Operability index** `sum_V sum_mu w_V w_mu PTO(V, mu)`, weights
 //!   non-negative and normalised to sum 1 (uniform by default).
-//! - **Limiting Hs** where a criterion's ratio is monotone in `Hs`: by
-//!   interpolation between the bracketing computed sea states, in the form in
-//!   which the ratio is exact for a fixed spectral shape ([`RatioModel`]).
+//! - **Limiting Hs** of one criterion ([`limiting_hs_interpolated`]): the
+//!   lowest `Hs` at which its ratio reaches 1, found between the two studied
+//!   sea states that bracket the first crossing (ratio `<= 1` below, `> 1`
+//!   above) by interpolation in the form in which the ratio is exact for a
+//!   fixed spectral shape ([`RatioModel`]). Never extrapolated: when every
+//!   studied sea state passes the limit is "above the highest studied"
+//!   ([`HsLimit::NotReached`]), when the calmest already fails it is "below
+//!   the lowest studied" ([`HsLimit::FailsFrom`]); neither is a number.
+//! - **Limiting Hs of a group** of criteria ([`limiting_hs_worst`]): the
+//!   lowest `Hs` at which the *worst* ratio `w(Hs) = max_c r_c(Hs)` reaches
+//!   1, each `r_c` interpolated between the studied sea states as above.
+//!   Since `w` first reaches 1 where the first of the `r_c` does, it is the
+//!   lowest of the criteria's limits, and the **limiting criterion at that
+//!   Hs** is the criterion whose limit it is (ties: the first given). Below
+//!   the lowest studied when any criterion fails at its calmest sea state
+//!   below every other criterion's limit; above the highest studied when no
+//!   criterion reaches its limit.
 
 use crate::error::{Error, Result};
 use crate::sets::{Evaluation, Quantity};
@@ -285,7 +299,9 @@ pub enum RatioModel {
     /// Plain linear in `Hs` between the bracketing points (no assumption).
     Linear,
     /// Ratio proportional to `Hs` (RMS or significant amplitude of a linear
-    /// response): `Hs_lim = Hs_i / ratio_i` from the point closest to the limit.
+    /// response): linear in `Hs` between the bracketing points, which is
+    /// exact for `ratio = k Hs` (and, unlike `Hs_i / ratio_i`, never goes
+    /// beyond the studied sea states).
     Proportional,
     /// A Rice rate `C exp(-K / Hs^2)`: `ln(ratio)` linear in `1/Hs^2`.
     RiceRate,
@@ -368,13 +384,7 @@ pub fn limiting_hs_interpolated(
     }
     let monotone = ratio.windows(2).all(|w| w[1] >= w[0]);
     let n = hs.len();
-    let limit = if model == RatioModel::Proportional {
-        // Closest point to the limit in log ratio.
-        let k = (0..n)
-            .min_by(|&a, &b| ratio[a].ln().abs().total_cmp(&ratio[b].ln().abs()))
-            .expect("non-empty");
-        HsLimit::Finite(hs[k] / ratio[k])
-    } else if ratio[0] > 1.0 {
+    let limit = if ratio[0] > 1.0 {
         HsLimit::FailsFrom { from: hs[0] }
     } else {
         match (0..n - 1).find(|&i| ratio[i] <= 1.0 && ratio[i + 1] > 1.0) {
@@ -382,19 +392,62 @@ pub fn limiting_hs_interpolated(
             Some(i) => {
                 let (h0, h1, r0, r1) = (hs[i], hs[i + 1], ratio[i], ratio[i + 1]);
                 HsLimit::Finite(match model {
-                    RatioModel::Linear => h0 + (1.0 - r0) * (h1 - h0) / (r1 - r0),
+                    RatioModel::Linear | RatioModel::Proportional => {
+                        h0 + (1.0 - r0) * (h1 - h0) / (r1 - r0)
+                    }
                     RatioModel::RiceRate => {
                         let (x0, x1) = (h0.powi(-2), h1.powi(-2));
                         let (y0, y1) = (r0.ln(), r1.ln());
                         let x = x0 + (0.0 - y0) * (x1 - x0) / (y1 - y0);
                         x.sqrt().recip()
                     }
-                    RatioModel::Proportional => unreachable!("handled above"),
                 })
             }
         }
     };
     Ok(HsLimitEstimate { limit, monotone })
+}
+
+/// The limiting `Hs` of a group of criteria on their worst ratio (see the
+/// module docs) and the index of the criterion that limits there:
+///
+/// - the lowest of the criteria's limits, `Finite(h)` at the first crossing
+///   or `FailsFrom { from }` at the calmest sea state (a `FailsFrom` at the
+///   same `Hs` as a finite limit wins: the group already fails there);
+/// - else `NotReached { up_to }` with the highest `up_to` and the criterion
+///   closest to its limit there is the caller's to name: the index is
+///   `None`.
+///
+/// `None` for an empty list.
+pub fn limiting_hs_worst(per_criterion: &[HsLimitEstimate]) -> Option<(HsLimit, Option<usize>)> {
+    let key = |l: &HsLimit| match *l {
+        HsLimit::FailsFrom { from } => Some((from, 0u8)),
+        HsLimit::Finite(h) => Some((h, 1u8)),
+        HsLimit::NotReached { .. } => None,
+    };
+    let best = per_criterion
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| key(&e.limit).map(|k| (k, i)))
+        .min_by(|a, b| {
+            a.0.0
+                .total_cmp(&b.0.0)
+                .then(a.0.1.cmp(&b.0.1))
+                .then(a.1.cmp(&b.1))
+        });
+    match best {
+        Some((_, i)) => Some((per_criterion[i].limit, Some(i))),
+        None => {
+            let up_to = per_criterion
+                .iter()
+                .filter_map(|e| match e.limit {
+                    HsLimit::NotReached { up_to } => Some(up_to),
+                    _ => None,
+                })
+                .max_by(f64::total_cmp)?;
+            Some((HsLimit::NotReached { up_to }, None))
+        }
+    }
 }
 
 /// The lowest finite limiting `Hs` over several criteria and its criterion:
@@ -608,6 +661,80 @@ mod tests {
             ),
         ];
         assert_eq!(lowest_limiting_hs(&list), Some(("b".to_string(), 2.5)));
+    }
+
+    #[test]
+    fn limiting_hs_is_never_extrapolated() {
+        let hs = [2.0, 3.0, 4.0];
+        // Proportional ratio Hs / 1.5: the limit 1.5 m is below the lowest
+        // studied sea state; Hs / 6 reaches 1 only at 6 m, above the highest.
+        // Hs_i / ratio_i would give 1.5 and 6 m: extrapolations.
+        let below: Vec<f64> = hs.iter().map(|h| h / 1.5).collect();
+        let above: Vec<f64> = hs.iter().map(|h| h / 6.0).collect();
+        for m in [
+            RatioModel::Proportional,
+            RatioModel::Linear,
+            RatioModel::RiceRate,
+        ] {
+            let e = limiting_hs_interpolated(&hs, &below, m).unwrap();
+            assert_eq!(e.limit, HsLimit::FailsFrom { from: 2.0 }, "{m:?}");
+            let e = limiting_hs_interpolated(&hs, &above, m).unwrap();
+            assert_eq!(e.limit, HsLimit::NotReached { up_to: 4.0 }, "{m:?}");
+        }
+        // Within the studied range: between the bracketing points, linear in
+        // Hs for a proportional ratio (exact for ratio = k Hs).
+        let r = [0.6, 0.9, 1.4];
+        let HsLimit::Finite(h) = limiting_hs_interpolated(&hs, &r, RatioModel::Proportional)
+            .unwrap()
+            .limit
+        else {
+            panic!()
+        };
+        assert_relative_eq!(h, 3.0 + 0.1 / 0.5, epsilon = 1e-12);
+        // A ratio of exactly 1 at a studied sea state limits there.
+        let HsLimit::Finite(h) =
+            limiting_hs_interpolated(&hs, &[0.5, 1.0, 1.5], RatioModel::Linear)
+                .unwrap()
+                .limit
+        else {
+            panic!()
+        };
+        assert_relative_eq!(h, 3.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn the_group_limit_is_the_first_crossing_of_the_worst_ratio() {
+        let hs = [1.0, 2.0, 3.0, 4.0];
+        let est = |r: &[f64], m| limiting_hs_interpolated(&hs, r, m).unwrap();
+        // a crosses at 2.5 m, b at 3.2 m (linear), c never.
+        let a = est(&[0.2, 0.5, 1.5, 2.0], RatioModel::Linear);
+        let b = est(&[0.1, 0.6, 0.96, 1.16], RatioModel::Linear);
+        let c = est(&[0.1, 0.2, 0.3, 0.4], RatioModel::Linear);
+        let (limit, who) = limiting_hs_worst(&[b, a, c]).unwrap();
+        assert_eq!(who, Some(1));
+        let HsLimit::Finite(h) = limit else { panic!() };
+        assert_relative_eq!(h, 2.5, epsilon = 1e-12);
+        // The worst ratio max(a, b) interpolated piecewise reaches 1 there:
+        // below 2.5 m both are under 1.
+        let lerp = |r: &[f64], x: f64| {
+            let i = ((x - 1.0).floor() as usize).min(2);
+            r[i] + (r[i + 1] - r[i]) * (x - hs[i])
+        };
+        for x in [1.0, 1.7, 2.4999] {
+            assert!(lerp(&[0.2, 0.5, 1.5, 2.0], x).max(lerp(&[0.1, 0.6, 0.96, 1.16], x)) < 1.0);
+        }
+        // Nothing reached: above the highest studied, no criterion named.
+        assert_eq!(
+            limiting_hs_worst(&[c, c]),
+            Some((HsLimit::NotReached { up_to: 4.0 }, None))
+        );
+        // One failing from the calmest wins over finite limits.
+        let f = est(&[1.2, 1.3, 1.4, 1.5], RatioModel::Linear);
+        assert_eq!(
+            limiting_hs_worst(&[a, c, f]),
+            Some((HsLimit::FailsFrom { from: 1.0 }, Some(2)))
+        );
+        assert_eq!(limiting_hs_worst(&[]), None);
     }
 
     #[test]

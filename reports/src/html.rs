@@ -2,9 +2,11 @@
 //! numbers, tables and plots.
 //!
 //! Self-contained means no external resource of any kind: styles are inline,
-//! SVG plots are inlined as markup, PNG images are `data:` URIs, there is no
-//! script, and a Content-Security-Policy (`default-src 'none'`) makes the
-//! browser refuse anything else. Every text given is HTML-escaped; figures
+//! SVG plots are inlined as markup, PNG images are `data:` URIs, and a
+//! Content-Security-Policy (`default-src 'none'`) makes the browser refuse
+//! anything else. A page has no script, except the one player of its
+//! animations ([`crate::animation::PLAYER`]) when it has any, which the
+//! policy allows by its hash and nothing else. Every text given is HTML-escaped; figures
 //! are checked to be plain images. The page holds no time stamp of its own,
 //! so the same inputs give the same bytes.
 //!
@@ -18,6 +20,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::animation::{Animation, PLAYER, player_hash};
 use crate::atomic::write_atomic;
 use crate::error::{Error, Result};
 use crate::polar::PolarPlot;
@@ -106,6 +109,8 @@ pub struct ReportPage {
     /// The markup after the last piece.
     body: String,
     figures: usize,
+    /// The page holds an animation (and so the player script).
+    animated: bool,
 }
 
 /// A finished part of a page's body.
@@ -160,6 +165,18 @@ pre{background:var(--band);border:1px solid var(--line);padding:10px 14px;overfl
 figure{margin:8px 0;flex:0 1 580px;max-width:100%}\
 figure svg,figure img{width:100%;height:auto;border:1px solid var(--line)}\
 figcaption{color:var(--muted);font-size:13.5px;margin-top:4px}\
+figure.anim{flex:1 1 900px;max-width:1000px}\
+.anim-title{font-weight:bold;margin:0 0 4px}\
+svg.anim-view{width:100%;height:auto;max-height:620px;border:1px solid var(--line);background:#fbfcfe}\
+svg.anim-view .alert{fill:#d62728;stroke:#d62728}\
+.anim-controls{display:flex;flex-wrap:wrap;align-items:center;gap:6px 14px;margin:6px 0;font-size:13.5px}\
+.anim-controls button{min-width:70px}\
+.anim-seek{flex:1 1 260px}\
+.anim-frame,.anim-time{font-variant-numeric:tabular-nums}\
+ul.anim-legend{list-style:none;margin:2px 0;padding:0;display:flex;flex-wrap:wrap;gap:4px 16px;font-size:13px}\
+ul.anim-legend .swatch{display:inline-block;width:14px;height:10px;margin-right:5px;border:1px solid #999}\
+details{margin:6px 0 14px}\
+details>summary{cursor:pointer;color:var(--accent);font-weight:bold;padding:3px 0}\
 footer{padding:12px 32px;color:var(--muted);font-size:12px;border-top:1px solid var(--line)}";
 
 /// Checks that an SVG document is a plain image: an `<svg` root, no script,
@@ -364,6 +381,23 @@ impl ReportPage {
         self
     }
 
+    /// Opens a collapsible block (`<details>`, closed) whose one-line
+    /// summary is `summary`; close it with [`end_details`](Self::end_details).
+    pub fn begin_details(&mut self, summary: &str) -> &mut Self {
+        let _ = writeln!(
+            self.body,
+            "<details><summary>{}</summary>",
+            escape_html(summary)
+        );
+        self
+    }
+
+    /// Closes a collapsible block.
+    pub fn end_details(&mut self) -> &mut Self {
+        self.body.push_str("</details>\n");
+        self
+    }
+
     /// Opens a row of figures (side by side when the window is wide enough);
     /// close it with [`end_figures`](Self::end_figures).
     pub fn begin_figures(&mut self) -> &mut Self {
@@ -429,6 +463,15 @@ impl ReportPage {
         self.figure_svg(caption, &svg)
     }
 
+    /// An animation (its SVG, controls and frames), played by the page's
+    /// one inline script.
+    pub fn animation(&mut self, caption: &str, animation: &Animation) -> &mut Self {
+        self.figures += 1;
+        self.animated = true;
+        self.body.push_str(&animation.markup(caption, self.figures));
+        self
+    }
+
     /// A time-series plot, inlined as SVG.
     pub fn time_series(&mut self, caption: &str, plot: &TimeSeriesPlot) -> Result<&mut Self> {
         let svg = plot.render_svg()?;
@@ -461,9 +504,15 @@ impl ReportPage {
         let mut head = String::with_capacity(8192);
         let title = escape_html(&self.title);
         head.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-        head.push_str(
-            "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; \
-             style-src 'unsafe-inline'; img-src data:\">\n",
+        let script_src = if self.animated {
+            format!(" script-src {};", player_hash())
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            head,
+            "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none';{script_src} \
+             style-src 'unsafe-inline'; img-src data:\">"
         );
         head.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
         let _ = writeln!(head, "<title>{title}</title>");
@@ -505,6 +554,10 @@ impl ReportPage {
             }
         }
         w.write_all(self.body.as_bytes()).map_err(io)?;
+        if self.animated {
+            w.write_all(format!("<script>{PLAYER}</script>\n").as_bytes())
+                .map_err(io)?;
+        }
         let foot = format!(
             "</main>\n<footer>Generated by mii (reports {}).</footer>\n</body>\n</html>\n",
             env!("CARGO_PKG_VERSION")
@@ -583,6 +636,50 @@ mod tests {
         assert!(html.contains("<td class=\"null\">—</td>"));
         assert!(html.contains("<dt>a&lt;b</dt><dd>c&amp;d</dd>"));
         assert!(html.contains("<a href=\"#sec-2\">Operability</a>"));
+    }
+
+    #[test]
+    fn an_animated_page_allows_exactly_its_player() {
+        use crate::animation::{AnimShape, Animation, ShapeKind};
+        use crate::render::Rgb;
+        let still = ReportPage::new("p").render().unwrap();
+        assert!(!still.contains("<script"));
+        assert!(still.contains("content=\"default-src 'none'; style-src"));
+        let a = Animation::new(
+            "deck",
+            vec![0.0, 1.0],
+            vec![AnimShape {
+                label: "deck".into(),
+                kind: ShapeKind::Line,
+                colour: Rgb(0, 0, 0),
+                frames: vec![vec![(0.0, 0.0), (1.0, 0.0)], vec![(0.0, 0.1), (1.0, -0.1)]],
+                alert: vec![],
+            }],
+        )
+        .unwrap();
+        let mut page = ReportPage::new("p");
+        page.animation("first", &a).animation("second", &a);
+        let html = page.render().unwrap();
+        // One player for both, allowed by its hash and nothing else.
+        assert_eq!(
+            html.matches(&format!("<script>{PLAYER}</script>")).count(),
+            1
+        );
+        assert_eq!(
+            html.matches("<script").count(),
+            3,
+            "the player and two data blocks"
+        );
+        assert_eq!(
+            html.matches("<script type=\"application/json\" class=\"anim-data\">")
+                .count(),
+            2
+        );
+        assert!(html.contains(&format!(
+            "content=\"default-src 'none'; script-src {}; style-src",
+            player_hash()
+        )));
+        assert!(html.contains("Figure 2. second"));
     }
 
     #[test]

@@ -12,7 +12,9 @@
 //!   with a [`TableBuilder`]) and written with [`Table::write_csv`] /
 //!   [`Table::write_parquet`];
 //! - one [`PolarPlot`] per station and criterion, written as PNG and SVG;
-//! - a [`TimeSeriesPlot`] for `mii run` records;
+//! - for `mii run` records: a [`TimeSeriesPlot`] (panels of lines with
+//!   threshold levels and shaded events), an [`XyPlot`] (the centre of
+//!   pressure in the footprint) and an [`Animation`] of the deck;
 //! - `report.html`, a self-contained [`ReportPage`].
 //!
 //! Invariants: no output holds NaN or infinity (a missing number is a null
@@ -68,8 +70,10 @@
 //! # }
 //! ```
 
+pub mod animation;
 pub mod atomic;
 pub mod csv_stream;
+pub mod digest;
 pub mod error;
 pub mod html;
 pub mod polar;
@@ -80,7 +84,9 @@ pub mod stream;
 mod svg_record;
 pub mod table;
 pub mod timeseries;
+pub mod xy;
 
+pub use animation::{AnimShape, Animation, ShapeKind};
 pub use atomic::{
     AtomicFile, Durability, write_atomic, write_bytes_atomic, write_bytes_atomic_with,
 };
@@ -89,8 +95,9 @@ pub use error::{Error, Result};
 pub use html::{ReportPage, SummaryItem};
 pub use polar::{Category, Colormap, PolarLayout, PolarPlot, PolarSpec, PolarValues, Sector};
 pub use render::Rgb;
-pub use stream::{CSV_CHUNK_ROWS, CsvAppender, csv_to_parquet};
+pub use stream::{CSV_CHUNK_ROWS, CsvAppender, csv_to_parquet, csv_to_parquet_with_metadata};
 pub use table::{
     Column, ColumnKind, ColumnSpec, ColumnValues, Table, TableBuilder, TableSchema, Value,
 };
-pub use timeseries::{Series, TimeSeriesPlot};
+pub use timeseries::{Level, Line, MinMaxDecimator, Panel, Series, TimeSeriesPlot};
+pub use xy::{Outline, PointSet, XyPlot};

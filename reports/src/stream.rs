@@ -191,6 +191,18 @@ fn check_chunk(
 /// resident set of the whole process): 77 MB for 0.1 M rows, 81-85 MB for
 /// 1 M rows (0.5 GB of CSV), 86 MB for 2 M rows (1 GB of CSV).
 pub fn csv_to_parquet(csv_path: &Path, parquet_path: &Path, schema: &TableSchema) -> Result<u64> {
+    csv_to_parquet_with_metadata(csv_path, parquet_path, schema, &[])
+}
+
+/// [`csv_to_parquet`], with `metadata` as the Parquet file's key/value
+/// metadata (e.g. the columns' units and the study's hash), in the order
+/// given.
+pub fn csv_to_parquet_with_metadata(
+    csv_path: &Path,
+    parquet_path: &Path,
+    schema: &TableSchema,
+    metadata: &[(String, String)],
+) -> Result<u64> {
     check_csv_header(csv_path, schema)?;
     let file = File::open(csv_path).map_err(|source| Error::Io {
         action: "open",
@@ -204,7 +216,10 @@ pub fn csv_to_parquet(csv_path: &Path, parquet_path: &Path, schema: &TableSchema
     let pschema = Arc::new(schema.to_polars());
     let mut out = AtomicFile::create(parquet_path)?;
     let polars_err = |context: String| move |source| Error::Polars { context, source };
+    let kv = (!metadata.is_empty())
+        .then(|| polars::io::parquet::write::KeyValueMetadata::from_static(metadata.to_vec()));
     let mut writer = parquet_writer(out.writer())
+        .with_key_value_metadata(kv)
         .batched(&pschema)
         .map_err(polars_err(format!(
             "writing Parquet `{}`",
@@ -287,6 +302,44 @@ pub fn csv_to_parquet(csv_path: &Path, parquet_path: &Path, schema: &TableSchema
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn parquet_metadata_is_written_in_order() {
+        use crate::table::{ColumnKind, ColumnSpec};
+        use polars::prelude::ParquetReader;
+        use polars::prelude::SerReader;
+        let dir = tempfile::tempdir().unwrap();
+        let csv = dir.path().join("t.csv");
+        std::fs::write(&csv, "hs_m,name\n1.5,a\n").unwrap();
+        let schema = TableSchema::new(vec![
+            ColumnSpec::new("hs_m", ColumnKind::F64),
+            ColumnSpec::new("name", ColumnKind::Str),
+        ])
+        .unwrap();
+        let pq = dir.path().join("t.parquet");
+        let meta = vec![
+            ("units".to_string(), "{\"hs_m\":\"m\"}".to_string()),
+            ("study_sha256".to_string(), "abc".to_string()),
+        ];
+        assert_eq!(
+            csv_to_parquet_with_metadata(&csv, &pq, &schema, &meta).unwrap(),
+            1
+        );
+        let mut r = ParquetReader::new(File::open(&pq).unwrap());
+        let kv = r
+            .get_metadata()
+            .unwrap()
+            .key_value_metadata()
+            .clone()
+            .unwrap();
+        let got: Vec<(String, Option<String>)> = kv.into_iter().map(|k| (k.key, k.value)).collect();
+        for (k, v) in &meta {
+            assert!(
+                got.contains(&(k.clone(), Some(v.clone()))),
+                "{k} in {got:?}"
+            );
+        }
+    }
 
     #[test]
     fn records_with_quoted_line_breaks_are_read_whole() {

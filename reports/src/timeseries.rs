@@ -11,7 +11,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::{
     ChartBuilder, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoFont, LineSeries,
-    PathElement,
+    PathElement, Rectangle, SeriesLabelPosition,
 };
 use plotters::style::{Color, RGBColor, ShapeStyle, WHITE};
 
@@ -31,17 +31,83 @@ pub struct Series {
     pub values: Vec<f64>,
 }
 
+/// One line of a [`Panel`]: `(t, y)` points (`t` in s, strictly
+/// increasing; `y` in the panel's unit), all finite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line {
+    /// Legend text, e.g. `"Fy"`.
+    pub label: String,
+    /// The points; reduced for drawing as [`decimate_min_max`] does.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// A horizontal reference level of a [`Panel`], e.g. an MII threshold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Level {
+    /// Legend text, e.g. `"threshold 0.25"`.
+    pub label: String,
+    /// The level, in the panel's unit (finite).
+    pub value: f64,
+}
+
+/// One panel of a [`TimeSeriesPlot`]: a y axis with its quantity and unit,
+/// one or more lines, reference levels, and shaded time bands (e.g. the
+/// MII events of the index drawn).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// The quantity, e.g. `"deck reaction force"`.
+    pub name: String,
+    /// Its unit, e.g. `"N"`; may be empty (dimensionless).
+    pub unit: String,
+    /// The lines (1 to [`MAX_LINES`]).
+    pub lines: Vec<Line>,
+    /// Horizontal reference levels.
+    pub levels: Vec<Level>,
+    /// Shaded time intervals `(start, end)`, s (finite, `start <= end`);
+    /// sorted, and merged where they overlap or lie closer than a pixel,
+    /// when the plot is built, so any number of them draws quickly.
+    pub bands: Vec<(f64, f64)>,
+    /// Legend text of the bands.
+    pub band_label: String,
+}
+
+impl Panel {
+    /// A panel of lines, without levels or shading.
+    pub fn new(name: impl Into<String>, unit: impl Into<String>, lines: Vec<Line>) -> Self {
+        Self {
+            name: name.into(),
+            unit: unit.into(),
+            lines,
+            levels: vec![],
+            bands: vec![],
+            band_label: String::new(),
+        }
+    }
+
+    /// The y-axis label: `name (unit)`, or the name alone.
+    pub fn axis_label(&self) -> String {
+        if self.unit.is_empty() {
+            self.name.clone()
+        } else {
+            format!("{} ({})", self.name, self.unit)
+        }
+    }
+}
+
 /// A validated time-series plot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeSeriesPlot {
     title: String,
-    t_s: Vec<f64>,
-    series: Vec<Series>,
+    t_range: (f64, f64),
+    panels: Vec<Panel>,
     size_px: (u32, u32),
 }
 
 /// At most this many panels in one plot.
 pub const MAX_SERIES: usize = 12;
+
+/// At most this many lines in one panel.
+pub const MAX_LINES: usize = 6;
 
 const PALETTE: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
@@ -51,6 +117,11 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
 ];
+
+/// The colour of reference levels.
+const LEVEL_COLOUR: RGBColor = RGBColor(120, 120, 120);
+/// The fill of shaded bands.
+const BAND_COLOUR: RGBColor = RGBColor(255, 200, 120);
 
 impl TimeSeriesPlot {
     /// Checks the data (time strictly increasing and finite, every series as
@@ -102,13 +173,122 @@ impl TimeSeriesPlot {
                 ));
             }
         }
-        let height = 70 + 180 * series.len() as u32;
+        let panels = series
+            .into_iter()
+            .map(|s| {
+                let points = t_s.iter().copied().zip(s.values).collect();
+                Panel::new(
+                    s.name.clone(),
+                    s.unit,
+                    vec![Line {
+                        label: s.name,
+                        points,
+                    }],
+                )
+            })
+            .collect();
+        Self::panels(title, panels)
+    }
+
+    /// A plot of panels stacked on a shared time axis spanning every line's
+    /// points. Checks each panel (1 to [`MAX_LINES`] lines, each of at least
+    /// 2 finite points in strictly increasing time; finite levels) and that
+    /// there are 1 to [`MAX_SERIES`] panels; the image is 1000 px wide and
+    /// 180 px a panel (plus margins). Bands are checked (finite, `start <=
+    /// end`) and merged ([`merge_bands`], gaps under a pixel).
+    pub fn panels(title: impl Into<String>, mut panels: Vec<Panel>) -> Result<Self> {
+        let title = title.into();
+        let bad = |field: &'static str, reason: String| Error::BadPlot {
+            plot: title.clone(),
+            field,
+            reason,
+        };
+        if panels.is_empty() || panels.len() > MAX_SERIES {
+            return Err(bad(
+                "panels",
+                format!("{} panels, expected 1 to {MAX_SERIES}", panels.len()),
+            ));
+        }
+        let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in &panels {
+            if p.lines.is_empty() || p.lines.len() > MAX_LINES {
+                return Err(bad(
+                    "panels",
+                    format!(
+                        "panel `{}` has {} lines, expected 1 to {MAX_LINES}",
+                        p.name,
+                        p.lines.len()
+                    ),
+                ));
+            }
+            for l in &p.lines {
+                if l.points.len() < 2 {
+                    return Err(bad(
+                        "lines",
+                        format!(
+                            "`{}` of panel `{}`: {} points, expected at least 2",
+                            l.label,
+                            p.name,
+                            l.points.len()
+                        ),
+                    ));
+                }
+                for (i, &(t, y)) in l.points.iter().enumerate() {
+                    if !t.is_finite() || (i > 0 && t <= l.points[i - 1].0) {
+                        return Err(bad(
+                            "lines",
+                            format!(
+                                "`{}`[{i}]: t = {t}: time must be finite and strictly increasing",
+                                l.label
+                            ),
+                        ));
+                    }
+                    if !y.is_finite() {
+                        return Err(bad(
+                            "lines",
+                            format!("`{}`[{i}] = {y} is not finite", l.label),
+                        ));
+                    }
+                }
+                t0 = t0.min(l.points[0].0);
+                t1 = t1.max(l.points[l.points.len() - 1].0);
+            }
+            if let Some(l) = p.levels.iter().find(|l| !l.value.is_finite()) {
+                return Err(bad(
+                    "levels",
+                    format!("`{}` = {} is not finite", l.label, l.value),
+                ));
+            }
+            if let Some(b) = p
+                .bands
+                .iter()
+                .find(|b| !b.0.is_finite() || !b.1.is_finite() || b.1 < b.0)
+            {
+                return Err(bad(
+                    "bands",
+                    format!(
+                        "panel `{}`: ({}, {}): expected finite start <= end",
+                        p.name, b.0, b.1
+                    ),
+                ));
+            }
+        }
+        let size_px = (1000, 70 + 180 * panels.len() as u32);
+        let px = (t1 - t0) / f64::from(size_px.0);
+        for p in &mut panels {
+            p.bands = merge_bands(&p.bands, px);
+        }
         Ok(Self {
             title,
-            t_s,
-            series,
-            size_px: (1000, height),
+            t_range: (t0, t1),
+            panels,
+            size_px,
         })
+    }
+
+    /// The panels.
+    pub fn panels_of(&self) -> &[Panel] {
+        &self.panels
     }
 
     /// The plot of columns `columns` (name, unit) of `table` against its
@@ -156,11 +336,6 @@ impl TimeSeriesPlot {
         Self::new(title, t, series)
     }
 
-    /// The series.
-    pub fn series(&self) -> &[Series] {
-        &self.series
-    }
-
     /// Image size in pixels.
     pub fn size_px(&self) -> (u32, u32) {
         self.size_px
@@ -181,6 +356,12 @@ impl TimeSeriesPlot {
         write_bytes_atomic(path, self.render_svg()?.as_bytes())
     }
 
+    /// Writes the SVG to `path`, atomically, with the given durability
+    /// ([`Durability::Staged`] inside a staging folder published as a whole).
+    pub fn write_svg_with(&self, path: &Path, durability: Durability) -> Result<()> {
+        crate::atomic::write_bytes_atomic_with(path, self.render_svg()?.as_bytes(), durability)
+    }
+
     /// Writes the PNG to `path`, atomically.
     pub fn write_png(&self, path: &Path) -> Result<()> {
         write_bytes_atomic(path, &self.render_png()?)
@@ -198,41 +379,122 @@ impl TimeSeriesPlot {
     }
 }
 
+/// Sorts `bands` and merges those that overlap or whose gap is at most
+/// `gap` (s).
+pub fn merge_bands(bands: &[(f64, f64)], gap: f64) -> Vec<(f64, f64)> {
+    let mut b = bands.to_vec();
+    b.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(b.len());
+    for (s, e) in b {
+        match out.last_mut() {
+            Some(last) if s <= last.1 + gap => last.1 = last.1.max(e),
+            _ => out.push((s, e)),
+        }
+    }
+    out
+}
+
 /// Reduces `(t, y)` to at most about `4 * buckets` points: the samples are
 /// split into `buckets` runs of equal count, and each run keeps its first,
 /// minimum, maximum and last sample, in time order. Every local extreme that
 /// is a run's extreme survives, so the global minimum and maximum always do.
 pub fn decimate_min_max(t: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
     let n = t.len().min(y.len());
-    if buckets == 0 || n <= 4 * buckets {
-        return t.iter().copied().zip(y.iter().copied()).take(n).collect();
+    let mut d = MinMaxDecimator::new(n, buckets);
+    for i in 0..n {
+        d.push(t[i], y[i]);
     }
-    let mut out = Vec::with_capacity(4 * buckets);
-    for b in 0..buckets {
-        let (lo, hi) = (
-            b * n / buckets,
-            ((b + 1) * n / buckets).max(b * n / buckets + 1),
-        );
-        let (mut imin, mut imax) = (lo, lo);
-        for i in lo..hi {
-            if y[i] < y[imin] {
-                imin = i;
-            }
-            if y[i] > y[imax] {
-                imax = i;
-            }
+    d.finish()
+}
+
+/// [`decimate_min_max`] of a stream of known length: samples are pushed one
+/// by one and only the current run and the kept points are held, so a
+/// record of any length is reduced in memory of about `4 * buckets` points.
+/// The points kept are exactly those of [`decimate_min_max`] on the whole
+/// record.
+#[derive(Debug, Clone)]
+pub struct MinMaxDecimator {
+    n: usize,
+    buckets: usize,
+    /// Samples pushed.
+    i: usize,
+    /// The run of the current sample.
+    bucket: usize,
+    /// (index, t, y) of the current run's first, minimum, maximum, last.
+    run: [(usize, f64, f64); 4],
+    out: Vec<(f64, f64)>,
+}
+
+impl MinMaxDecimator {
+    /// A decimator of `n` samples into `buckets` runs (`buckets = 0` or
+    /// `n <= 4 buckets`: every sample is kept).
+    pub fn new(n: usize, buckets: usize) -> Self {
+        let keep_all = buckets == 0 || n <= 4 * buckets;
+        Self {
+            n,
+            buckets: if keep_all { 0 } else { buckets },
+            i: 0,
+            bucket: 0,
+            run: [(0, 0.0, 0.0); 4],
+            out: Vec::with_capacity(if keep_all { n } else { 4 * buckets }),
         }
-        let mut idx = [lo, imin, imax, hi - 1];
-        idx.sort_unstable();
+    }
+
+    /// The run of sample `i`: the `b` with `b n / B <= i < (b + 1) n / B`
+    /// (integer division), i.e. `ceil((i + 1) B / n) - 1`.
+    fn bucket_of(&self, i: usize) -> usize {
+        ((i as u128 + 1) * self.buckets as u128).div_ceil(self.n as u128) as usize - 1
+    }
+
+    /// Pushes the next sample; samples beyond the `n` announced are ignored.
+    pub fn push(&mut self, t: f64, y: f64) {
+        if self.i >= self.n {
+            return;
+        }
+        let i = self.i;
+        self.i += 1;
+        if self.buckets == 0 {
+            self.out.push((t, y));
+            return;
+        }
+        let b = self.bucket_of(i);
+        let s = (i, t, y);
+        if i == 0 || b != self.bucket {
+            if i > 0 {
+                self.flush();
+            }
+            self.bucket = b;
+            self.run = [s; 4];
+            return;
+        }
+        if y < self.run[1].2 {
+            self.run[1] = s;
+        }
+        if y > self.run[2].2 {
+            self.run[2] = s;
+        }
+        self.run[3] = s;
+    }
+
+    fn flush(&mut self) {
+        let mut idx = self.run;
+        idx.sort_by_key(|s| s.0);
         let mut last = usize::MAX;
-        for i in idx {
+        for (i, t, y) in idx {
             if i != last {
-                out.push((t[i], y[i]));
+                self.out.push((t, y));
                 last = i;
             }
         }
     }
-    out
+
+    /// The points kept, in time order.
+    pub fn finish(mut self) -> Vec<(f64, f64)> {
+        if self.buckets > 0 && self.i > 0 {
+            self.flush();
+        }
+        self.out
+    }
 }
 
 impl Drawing for TimeSeriesPlot {
@@ -250,15 +512,26 @@ impl Drawing for TimeSeriesPlot {
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         root.fill(&WHITE)?;
         let root = root.titled(&self.title, (FONT_FAMILY, 24).into_font())?;
-        let panels = root.split_evenly((self.series.len(), 1));
-        let (t0, t1) = (self.t_s[0], self.t_s[self.t_s.len() - 1]);
+        let areas = root.split_evenly((self.panels.len(), 1));
+        let (t0, t1) = self.t_range;
         let buckets = 2 * self.size_px.0 as usize;
-        let last = self.series.len() - 1;
-        for (k, (area, s)) in panels.iter().zip(&self.series).enumerate() {
-            let (mut lo, mut hi) = s
-                .values
+        let last = self.panels.len() - 1;
+        let mut colour_index = 0;
+        for (k, (area, p)) in areas.iter().zip(&self.panels).enumerate() {
+            let lines: Vec<Vec<(f64, f64)>> = p
+                .lines
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                .map(|l| {
+                    let (t, y): (Vec<f64>, Vec<f64>) = l.points.iter().copied().unzip();
+                    decimate_min_max(&t, &y, buckets)
+                })
+                .collect();
+            let (mut lo, mut hi) = lines
+                .iter()
+                .flatten()
+                .map(|p| p.1)
+                .chain(p.levels.iter().map(|l| l.value))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
                     (a.min(v), b.max(v))
                 });
             if hi - lo <= 1e-12 * lo.abs().max(hi.abs()).max(1e-300) {
@@ -270,11 +543,7 @@ impl Drawing for TimeSeriesPlot {
                 lo -= pad;
                 hi += pad;
             }
-            let label = if s.unit.is_empty() {
-                s.name.clone()
-            } else {
-                format!("{} ({})", s.name, s.unit)
-            };
+            let label = p.axis_label();
             let mut chart = ChartBuilder::on(area)
                 .margin_left(10)
                 .margin_right(20)
@@ -292,24 +561,60 @@ impl Drawing for TimeSeriesPlot {
                 .bold_line_style(RGBColor(205, 205, 205))
                 .x_labels(10)
                 .y_labels(5)
+                .y_desc(p.unit.as_str())
                 .x_label_formatter(&|v| format_number(*v, 4))
                 .y_label_formatter(&|v| format_number(*v, 3));
             if k == last {
                 mesh.x_desc("t (s)");
             }
             mesh.draw()?;
-            let colour = PALETTE[k % PALETTE.len()];
-            let style = ShapeStyle::from(&colour).stroke_width(1);
-            chart.draw_series(LineSeries::new(
-                decimate_min_max(&self.t_s, &s.values, buckets),
-                style,
-            ))?;
+            let legend = p.lines.len() > 1 || !p.levels.is_empty() || !p.bands.is_empty();
+            if !p.bands.is_empty() {
+                let fill = BAND_COLOUR.mix(0.55).filled();
+                let series = chart.draw_series(
+                    p.bands
+                        .iter()
+                        .map(|&(s, e)| Rectangle::new([(s, lo), (e.max(s), hi)], fill)),
+                )?;
+                series
+                    .label(p.band_label.as_str())
+                    .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], fill));
+            }
             // A zero line when the range crosses zero.
             if lo < 0.0 && hi > 0.0 {
                 chart.draw_series(std::iter::once(PathElement::new(
                     vec![(t0, 0.0), (t1, 0.0)],
                     ShapeStyle::from(&RGBColor(0, 0, 0).mix(0.4)).stroke_width(1),
                 )))?;
+            }
+            for (line, points) in p.lines.iter().zip(lines) {
+                let colour = PALETTE[colour_index % PALETTE.len()];
+                colour_index += 1;
+                let style = ShapeStyle::from(&colour).stroke_width(1);
+                let series = chart.draw_series(LineSeries::new(points, style))?;
+                series.label(line.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], style.stroke_width(2))
+                });
+            }
+            for level in &p.levels {
+                let style = ShapeStyle::from(&LEVEL_COLOUR).stroke_width(1);
+                let v = level.value;
+                let series = chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(t0, v), (t1, v)],
+                    style,
+                )))?;
+                series.label(level.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], style.stroke_width(2))
+                });
+            }
+            if legend {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(180, 180, 180))
+                    .label_font((FONT_FAMILY, 12).into_font())
+                    .draw()?;
             }
         }
         Ok(())
@@ -337,6 +642,137 @@ mod tests {
         assert_eq!(*d.last().unwrap(), (t[n - 1], y[n - 1]));
         // Short records pass through untouched.
         assert_eq!(decimate_min_max(&t[..10], &y[..10], 100).len(), 10);
+    }
+
+    /// The batch decimation as first written (indices of each run's first,
+    /// minimum, maximum and last sample), the reference of the streaming one.
+    fn reference_decimation(t: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
+        let n = t.len().min(y.len());
+        if buckets == 0 || n <= 4 * buckets {
+            return t.iter().copied().zip(y.iter().copied()).take(n).collect();
+        }
+        let mut out = vec![];
+        for b in 0..buckets {
+            let (lo, hi) = (b * n / buckets, (b + 1) * n / buckets);
+            let (mut imin, mut imax) = (lo, lo);
+            for i in lo..hi {
+                if y[i] < y[imin] {
+                    imin = i;
+                }
+                if y[i] > y[imax] {
+                    imax = i;
+                }
+            }
+            let mut idx = [lo, imin, imax, hi - 1];
+            idx.sort_unstable();
+            let mut last = usize::MAX;
+            for i in idx {
+                if i != last {
+                    out.push((t[i], y[i]));
+                    last = i;
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn streaming_decimation_keeps_the_points_of_the_batch_one() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (n, buckets) in [
+            (1, 1),
+            (9, 2),
+            (401, 100),
+            (1000, 7),
+            (12_345, 250),
+            (4001, 1000),
+        ] {
+            let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+            // Ties included: values on a coarse grid.
+            let y: Vec<f64> = (0..n).map(|_| (next() * 8.0).floor()).collect();
+            let want = reference_decimation(&t, &y, buckets);
+            assert_eq!(
+                decimate_min_max(&t, &y, buckets),
+                want,
+                "n {n}, {buckets} buckets"
+            );
+            let mut d = MinMaxDecimator::new(n, buckets);
+            for i in 0..n {
+                d.push(t[i], y[i]);
+            }
+            d.push(99.0, 99.0); // beyond n: ignored
+            assert_eq!(d.finish(), want, "n {n}, {buckets} buckets");
+        }
+    }
+
+    #[test]
+    fn bands_merge_when_they_touch_or_overlap() {
+        let b = merge_bands(
+            &[(5.0, 6.0), (0.0, 1.0), (0.5, 2.0), (2.05, 3.0), (4.0, 4.0)],
+            0.1,
+        );
+        assert_eq!(b, vec![(0.0, 3.0), (4.0, 4.0), (5.0, 6.0)]);
+        assert!(merge_bands(&[], 1.0).is_empty());
+    }
+
+    #[test]
+    fn panels_are_checked_and_drawn_with_levels_and_bands() {
+        let pts = |k: f64| {
+            (0..50)
+                .map(|i| (i as f64 * 0.1, k * (i as f64 * 0.3).sin()))
+                .collect()
+        };
+        let panel = Panel {
+            name: "tipping index".into(),
+            unit: "m".into(),
+            lines: vec![
+                Line {
+                    label: "frontal".into(),
+                    points: pts(1.0),
+                },
+                Line {
+                    label: "sagittal".into(),
+                    points: pts(0.5),
+                },
+            ],
+            levels: vec![Level {
+                label: "threshold 0.8".into(),
+                value: 0.8,
+            }],
+            bands: vec![(1.0, 1.5), (1.2, 2.0)],
+            band_label: "MII event".into(),
+        };
+        let plot = TimeSeriesPlot::panels("run", vec![panel.clone()]).unwrap();
+        assert_eq!(plot.panels_of()[0].bands, vec![(1.0, 2.0)]);
+        let svg = plot.render_svg().unwrap();
+        for text in [
+            "tipping index (m)",
+            "frontal",
+            "sagittal",
+            "threshold 0.8",
+            "MII event",
+            "t (s)",
+        ] {
+            assert!(svg.contains(text), "{text} in the SVG");
+        }
+        let mut bad = panel.clone();
+        bad.levels[0].value = f64::NAN;
+        assert!(TimeSeriesPlot::panels("run", vec![bad]).is_err());
+        let mut bad = panel.clone();
+        bad.lines[0].points[3].0 = 0.0;
+        let e = TimeSeriesPlot::panels("run", vec![bad]).unwrap_err();
+        assert!(e.to_string().contains("strictly increasing"), "{e}");
+        let mut bad = panel.clone();
+        bad.lines.clear();
+        assert!(TimeSeriesPlot::panels("run", vec![bad]).is_err());
+        let mut bad = panel;
+        bad.bands.push((2.0, 1.0));
+        let e = TimeSeriesPlot::panels("run", vec![bad]).unwrap_err();
+        assert!(e.to_string().contains("start <= end"), "{e}");
     }
 
     #[test]
@@ -369,7 +805,10 @@ mod tests {
         ])
         .unwrap();
         let p = TimeSeriesPlot::from_table("run", &table, "t", &[("Fy", "N")]).unwrap();
-        assert_eq!(p.series()[0].values, vec![1.0, -1.0, 0.5]);
+        assert_eq!(
+            p.panels_of()[0].lines[0].points,
+            vec![(0.0, 1.0), (0.5, -1.0), (1.0, 0.5)]
+        );
         let e = TimeSeriesPlot::from_table("run", &table, "t", &[("mode", "")]).unwrap_err();
         assert!(e.to_string().contains("expected f64"), "{e}");
         let e = TimeSeriesPlot::from_table("run", &table, "t", &[("Fz", "N")]).unwrap_err();

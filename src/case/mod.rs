@@ -62,6 +62,8 @@ pub struct RunSettings {
     pub coupling: CouplingScheme,
     /// Largest number of output steps accepted.
     pub max_steps: u64,
+    /// Write `report.html` and `plots/` (`[run] report`, default true).
+    pub report: bool,
 }
 
 impl RunSettings {
@@ -222,6 +224,9 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
     if raw.limits.as_ref().and_then(|l| l.max_steps).is_none() {
         defaults.note("limits.max_steps", DEFAULT_MAX_STEPS);
     }
+    if raw.run.report.is_none() {
+        defaults.note("run.report", true);
+    }
     let integrator = match raw.run.integrator.as_deref() {
         None | Some("rk4") => Integrator::Rk4,
         Some("dopri5") => Integrator::Dopri5(Dopri5Control::default()),
@@ -250,6 +255,7 @@ pub fn resolve(raw: RawCase, path: &Path) -> Result<Case> {
         integrator,
         coupling,
         max_steps,
+        report: raw.run.report.unwrap_or(true),
     };
     let motion = resolve_motion(&raw.motion, path, base)?;
     let station = match &raw.station {

@@ -58,6 +58,9 @@ pub struct RawRun {
     /// step and held, as a co-simulation exchanging once per step).
     #[serde(default)]
     pub coupling: Option<String>,
+    /// Write `report.html` and the plots (default true).
+    #[serde(default)]
+    pub report: Option<bool>,
 }
 
 /// `[limits]` of a case.

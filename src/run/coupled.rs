@@ -3,8 +3,9 @@
 //! [`crate::models::coupled::CoupledRun`]; rows are streamed to
 //! `timeseries.csv` as the run goes.
 
-use super::Progress;
 use super::files::{PERSON_COLUMNS, events_summary, person_row, write_events};
+use super::record::RunRecord;
+use super::{Progress, Ran};
 use crate::case::Case;
 use crate::detect::PersonEvents;
 use crate::error::{Error, Result};
@@ -42,6 +43,7 @@ struct CsvSink<'a> {
     n: usize,
     total: usize,
     progress: &'a dyn Progress,
+    record: Option<RunRecord<'a>>,
 }
 
 impl Sink for CsvSink<'_> {
@@ -61,6 +63,9 @@ impl Sink for CsvSink<'_> {
             self.row.push(l.tension);
         }
         self.csv.row(&self.row)?;
+        if let Some(rec) = self.record.as_mut() {
+            rec.push(r.t, &self.row[1..]);
+        }
         self.n += 1;
         if self.n.is_multiple_of((self.total / 100).max(1)) {
             self.progress
@@ -79,14 +84,14 @@ impl Sink for CsvSink<'_> {
 }
 
 /// Run a case with a dynamic person, a load or a link.
-pub fn run_coupled(
-    case: &Case,
-    source: &dyn MotionSource,
+pub fn run_coupled<'a>(
+    case: &'a Case,
+    source: &'a dyn MotionSource,
     t0: f64,
     n: usize,
     dir: &OutputDir,
-    progress: &dyn Progress,
-) -> Result<serde_json::Value> {
+    progress: &'a dyn Progress,
+) -> Result<Ran<'a>> {
     let config = coupled_config(case, t0);
     let mut run = CoupledRun::new(&config, source).map_err(|e| match e {
         // A model's own check: name the case file (and the step, when the
@@ -120,7 +125,12 @@ pub fn run_coupled(
         columns.push("link_force".into());
     }
     let person = case.person.as_ref();
+    let record = case
+        .run
+        .report
+        .then(|| RunRecord::new(case, source, n + 1, &columns[1..]));
     let mut sink = CsvSink {
+        record,
         csv: csv_stream(&dir.file("timeseries.csv"), columns)?,
         row: Vec::with_capacity(64),
         events: person
@@ -136,6 +146,7 @@ pub fn run_coupled(
         csv,
         events,
         model_events,
+        record,
         ..
     } = sink;
     csv.finish()?;
@@ -146,14 +157,14 @@ pub fn run_coupled(
         }
         None => (None, vec![]),
     };
-    let mut out = match (log, person) {
+    let (mut out, mii_events) = match (log, person) {
         (Some(log), Some(p)) => {
             write_events(&dir.file("events.csv"), &log.events)?;
-            events_summary(&log, &p.thresholds)
+            (events_summary(&log, &p.thresholds), log.events)
         }
         _ => {
             write_events(&dir.file("events.csv"), &[])?;
-            json!({ "duration_s": summary.end_time - t0 })
+            (json!({ "duration_s": summary.end_time - t0 }), vec![])
         }
     };
     out["model"] = json!({
@@ -169,5 +180,9 @@ pub fn run_coupled(
         },
         "integrator": format!("{:?}", config.integrator),
     });
-    Ok(out)
+    Ok(Ran {
+        summary: out,
+        events: mii_events,
+        record,
+    })
 }

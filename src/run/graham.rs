@@ -1,8 +1,9 @@
 //! `mii run` of a Graham block alone: the quasi-static reaction at every
 //! output time, streamed to `timeseries.csv`, and its MII events.
 
-use super::Progress;
 use super::files::{PERSON_COLUMNS, events_summary, person_row, write_events};
+use super::record::RunRecord;
+use super::{Progress, Ran};
 use crate::case::Case;
 use crate::detect::PersonEvents;
 use crate::error::Result;
@@ -13,18 +14,22 @@ use shipmotion::kinematics::ShipState;
 use shipmotion::motion::MotionSource;
 
 #[allow(clippy::too_many_arguments)]
-pub(super) fn run_graham(
+pub(super) fn run_graham<'a>(
     case: &Case,
     person: &PersonSpec,
     block: &GrahamBlock,
-    source: &dyn MotionSource,
+    source: &'a dyn MotionSource,
     t0: f64,
     n: usize,
     dir: &OutputDir,
     progress: &dyn Progress,
-) -> Result<serde_json::Value> {
+) -> Result<Ran<'a>> {
     let mut columns = vec!["t".to_string()];
     columns.extend(PERSON_COLUMNS.iter().map(|s| s.to_string()));
+    let mut record = case
+        .run
+        .report
+        .then(|| RunRecord::new(case, source, n + 1, &columns[1..]));
     let mut csv = csv_stream(&dir.file("timeseries.csv"), columns)?;
     let mut events = PersonEvents::new(
         person.thresholds,
@@ -44,6 +49,9 @@ pub(super) fn run_graham(
         row.push(t);
         person_row(&mut row, &r, &ix);
         csv.row(&row)?;
+        if let Some(r) = record.as_mut() {
+            r.push(t, &row[1..]);
+        }
         if i.is_multiple_of(every) {
             progress.update(i as f64 / n.max(1) as f64);
         }
@@ -51,5 +59,9 @@ pub(super) fn run_graham(
     csv.finish()?;
     let (log, _) = events.finish()?;
     write_events(&dir.file("events.csv"), &log.events)?;
-    Ok(events_summary(&log, &person.thresholds))
+    Ok(Ran {
+        summary: events_summary(&log, &person.thresholds),
+        events: log.events,
+        record,
+    })
 }

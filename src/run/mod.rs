@@ -1,6 +1,8 @@
 //! `mii run`: one case through its person model (and load, when the case has
-//! one), streamed to `timeseries.csv`, with MII events in `events.csv` and
-//! rates in `summary.json`.
+//! one), streamed to `timeseries.csv`, with MII events in `events.csv`,
+//! rates in `summary.json`, and (unless `[run] report = false`) plots in
+//! `plots/` and `report.html` with an animation of the deck ([`report`],
+//! from the [`record`] kept as the rows stream).
 //!
 //! The time grid is `t_i = t0 + i dt` for `i = 0..=n` (never accumulated).
 //! The motion source is evaluated exactly at every output time (analytic
@@ -11,6 +13,9 @@ pub mod coupled;
 pub mod files;
 pub mod graham;
 pub mod motion;
+pub mod record;
+pub mod report;
+pub mod scene;
 
 pub use motion::{PreparedMotion, prepare_motion, time_grid};
 
@@ -30,6 +35,17 @@ pub struct RunOutcome {
     pub summary: serde_json::Value,
     /// Notices for the user (e.g. derivatives obtained by spline).
     pub notices: Vec<String>,
+}
+
+/// What a model's run hands back: the events part of `summary.json`, the
+/// MII events, and the plotting record (when the report is written).
+pub struct Ran<'a> {
+    /// The summary so far.
+    pub summary: serde_json::Value,
+    /// The MII events, sorted by start.
+    pub events: Vec<criteria::events::MiiEvent>,
+    /// The record for the plots.
+    pub record: Option<record::RunRecord<'a>>,
 }
 
 /// Progress of a run, reported every so often: fraction done in `[0, 1]`.
@@ -58,7 +74,7 @@ pub fn run_case(
     let target = out.map_or_else(|| case.run.output.clone(), Path::to_path_buf);
     let dir = OutputDir::create(&target, replace)?;
     let (t0, n) = time_grid(case, motion.source.as_ref())?;
-    let summary = match (&case.person, &case.load) {
+    let ran = match (&case.person, &case.load) {
         (
             Some(PersonSpec {
                 model: PersonModel::Graham(block),
@@ -80,8 +96,16 @@ pub fn run_case(
         }
         _ => coupled::run_coupled(case, motion.source.as_ref(), t0, n, &dir, progress)?,
     };
+    let Ran {
+        summary,
+        events,
+        mut record,
+    } = ran;
     let summary = finish_summary(case, &motion, summary);
     write_json(&dir.file("summary.json"), &summary)?;
+    if let Some(record) = record.as_mut() {
+        report::write_run_report(case, record, &events, &summary, &dir)?;
+    }
     let mut notices = motion.notices;
     notices.extend(dir.notices.iter().cloned());
     let output = dir.commit("mii run")?;

@@ -49,6 +49,62 @@ pub fn case_schema() -> Result<TableSchema> {
     Ok(TableSchema::new(cols)?)
 }
 
+/// The unit of each column of [`case_schema`] that has one (for the
+/// Parquet file's `units` metadata): `m`, `s`, `deg`, `kn`, `m/s^2`, `%`,
+/// `1/min`, `fraction`, `events`; columns without a unit are left out.
+pub fn case_units() -> Result<Vec<(String, &'static str)>> {
+    let schema = case_schema()?;
+    Ok(schema
+        .columns()
+        .iter()
+        .filter_map(|c| {
+            let n = c.name.as_str();
+            let unit = if n.starts_with("mii_per_min")
+                || n.ends_with("mii_per_min_total")
+                || n.starts_with("time_mii_ci95")
+            {
+                "1/min"
+            } else if n == "time_mii_events" {
+                "events"
+            } else if n == "probability" {
+                "fraction"
+            } else if n.ends_with("_m_s2") {
+                "m/s^2"
+            } else if n.ends_with("_deg") {
+                "deg"
+            } else if n.ends_with("_kn") {
+                "kn"
+            } else if n.ends_with("_percent") {
+                "%"
+            } else if n.ends_with("_m") {
+                "m"
+            } else if n.ends_with("_s") {
+                "s"
+            } else {
+                return None;
+            };
+            Some((n.to_string(), unit))
+        })
+        .collect())
+}
+
+/// The key/value metadata of `cases.parquet`: `units` (a JSON object,
+/// column to unit) and `study_sha256` (of the study file's text as read;
+/// of the built-in study's text for the built-in study).
+pub(crate) fn parquet_metadata(study: &Study) -> Result<Vec<(String, String)>> {
+    let units: serde_json::Map<String, serde_json::Value> = case_units()?
+        .into_iter()
+        .map(|(k, u)| (k, json!(u)))
+        .collect();
+    Ok(vec![
+        ("units".into(), serde_json::Value::Object(units).to_string()),
+        (
+            "study_sha256".into(),
+            reports::digest::sha256_hex(study.text.as_bytes()),
+        ),
+    ])
+}
+
 pub(crate) fn opt(v: Option<f64>) -> Value<'static> {
     v.map_or(Value::Null, Value::F64)
 }

@@ -34,26 +34,71 @@ pub(crate) struct GroupRow {
     pub(crate) limiting: Option<u32>,
     /// Its Hs, m.
     pub(crate) limiting_hs: Option<f64>,
-    /// The limiting criterion (or, when all pass, the closest to its limit):
-    /// index into the study's criteria.
+    /// The criterion that limits at [`hs_limit`](Self::hs_limit) (when no
+    /// criterion reaches its limit, the one closest to it in the highest
+    /// sea state): index into the study's criteria.
     pub(crate) criterion: Option<u16>,
-    /// The lowest limiting Hs over the criteria, m.
-    pub(crate) hs_lim: Option<f64>,
+    /// The limiting Hs on the worst ratio
+    /// ([`criteria::operability::limiting_hs_worst`]); `None` without an
+    /// evaluated sea state.
+    pub(crate) hs_limit: Option<HsLimit>,
     /// Every sea state passes.
     pub(crate) all_pass: bool,
     /// Percent time operable.
     pub(crate) pto: Option<f64>,
     /// Per criterion of the study: `None` when it has no ratio in any sea
-    /// state of the group, else its limiting Hs (m; `None`: not computable).
-    pub(crate) per_criterion: Vec<Option<Option<f64>>>,
+    /// state of the group.
+    pub(crate) per_criterion: Vec<Option<CriterionLimit>>,
+}
+
+/// One criterion's limit in a group.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct CriterionLimit {
+    /// Its limiting Hs (`None`: not computable).
+    pub(crate) limit: Option<HsLimit>,
+    /// Its largest ratio over the group's sea states.
+    pub(crate) max_ratio: f64,
+}
+
+/// The value a polar cell shows for a limit: the limiting Hs (m) when it is
+/// within the studied sea states, the highest studied Hs when it is above
+/// them (drawn at the top of the scale), 0 when below the lowest. For
+/// drawing only: the tables give the value and [`hs_status`] apart.
+pub(crate) fn plot_hs(limit: Option<HsLimit>) -> Option<f64> {
+    limit.map(|l| match l {
+        HsLimit::Finite(h) => h.max(0.0),
+        HsLimit::NotReached { up_to } => up_to,
+        HsLimit::FailsFrom { .. } => 0.0,
+    })
+}
+
+/// The limiting Hs (m) when within the studied sea states.
+pub(crate) fn finite_hs(limit: Option<HsLimit>) -> Option<f64> {
+    match limit {
+        Some(HsLimit::Finite(h)) => Some(h),
+        _ => None,
+    }
+}
+
+/// `limiting_hs_status` of a limit: `within_studied`,
+/// `above_highest_studied` or `below_lowest_studied`.
+pub(crate) fn hs_status(limit: &HsLimit) -> &'static str {
+    match limit {
+        HsLimit::Finite(_) => "within_studied",
+        HsLimit::NotReached { .. } => "above_highest_studied",
+        HsLimit::FailsFrom { .. } => "below_lowest_studied",
+    }
 }
 
 /// Bytes of a [`GroupRow`] before its per-criterion part.
 pub(crate) const ROW_FIXED_BYTES: usize = 1 + 4 + 9 + 2 + 9 + 9;
 
+/// Bytes of one criterion's part: presence, limit, largest ratio.
+pub(crate) const CRITERION_BYTES: usize = 1 + 9 + 8;
+
 /// Bytes of an encoded [`GroupRow`] with `n_criteria` criteria.
 pub(crate) fn row_bytes(n_criteria: usize) -> usize {
-    ROW_FIXED_BYTES + 9 * n_criteria
+    ROW_FIXED_BYTES + CRITERION_BYTES * n_criteria
 }
 
 pub(crate) fn put_opt(out: &mut Vec<u8>, v: Option<f64>, tag: u8) {
@@ -71,6 +116,29 @@ pub(crate) fn get_f64(b: &[u8]) -> f64 {
     f64::from_le_bytes(a)
 }
 
+/// A limit in 9 bytes: a tag (0 none, 1 finite, 2 above, 3 below) and its
+/// value.
+fn put_limit(out: &mut Vec<u8>, l: Option<HsLimit>) {
+    let (tag, v) = match l {
+        None => (0, 0.0),
+        Some(HsLimit::Finite(h)) => (1, h),
+        Some(HsLimit::NotReached { up_to }) => (2, up_to),
+        Some(HsLimit::FailsFrom { from }) => (3, from),
+    };
+    out.push(tag);
+    out.extend_from_slice(&f64::to_le_bytes(v));
+}
+
+fn get_limit(b: &[u8]) -> Option<HsLimit> {
+    let v = get_f64(&b[1..]);
+    match b[0] {
+        1 => Some(HsLimit::Finite(v)),
+        2 => Some(HsLimit::NotReached { up_to: v }),
+        3 => Some(HsLimit::FailsFrom { from: v }),
+        _ => None,
+    }
+}
+
 impl GroupRow {
     /// The row of a group without any evaluated case.
     pub(crate) fn empty(n_criteria: usize) -> Self {
@@ -78,7 +146,7 @@ impl GroupRow {
             limiting: None,
             limiting_hs: None,
             criterion: None,
-            hs_lim: None,
+            hs_limit: None,
             all_pass: false,
             pto: None,
             per_criterion: vec![None; n_criteria],
@@ -91,13 +159,12 @@ impl GroupRow {
         out.extend_from_slice(&self.limiting.unwrap_or(u32::MAX).to_le_bytes());
         put_opt(out, self.limiting_hs, 1);
         out.extend_from_slice(&self.criterion.unwrap_or(u16::MAX).to_le_bytes());
-        put_opt(out, self.hs_lim, 1);
+        put_limit(out, self.hs_limit);
         put_opt(out, self.pto, 1);
         for c in &self.per_criterion {
-            match c {
-                None => put_opt(out, None, 0),
-                Some(v) => put_opt(out, *v, 2),
-            }
+            out.push(u8::from(c.is_some()));
+            put_limit(out, c.and_then(|c| c.limit));
+            out.extend_from_slice(&c.map_or(0.0, |c| c.max_ratio).to_le_bytes());
         }
     }
 
@@ -111,16 +178,15 @@ impl GroupRow {
             limiting: (limiting != u32::MAX).then_some(limiting),
             limiting_hs: opt(5),
             criterion: (criterion != u16::MAX).then_some(criterion),
-            hs_lim: opt(16),
+            hs_limit: get_limit(&b[16..]),
             pto: opt(25),
             per_criterion: (0..n_criteria)
                 .map(|i| {
-                    let at = ROW_FIXED_BYTES + 9 * i;
-                    match b[at] {
-                        0 => None,
-                        1 => Some(None),
-                        _ => Some(Some(get_f64(&b[at + 1..]))),
-                    }
+                    let at = ROW_FIXED_BYTES + CRITERION_BYTES * i;
+                    (b[at] != 0).then(|| CriterionLimit {
+                        limit: get_limit(&b[at + 1..]),
+                        max_ratio: get_f64(&b[at + 10..]),
+                    })
                 })
                 .collect(),
         }
@@ -167,32 +233,46 @@ impl GroupRow {
                 )
             }
         };
-        let criterion = match ls.limiting_criterion.as_ref().or(ls.closest.as_ref()) {
-            None => None,
-            Some(name) => Some(criterion_index(study, name)?),
-        };
-        let mut per_criterion = vec![None; n];
+        let mut per_criterion: Vec<Option<CriterionLimit>> = vec![None; n];
         for (_, ratios) in entries {
-            for (i, _) in ratios {
-                per_criterion[*i as usize] = Some(None);
+            for &(i, r) in ratios {
+                let c = per_criterion[i as usize].get_or_insert(CriterionLimit {
+                    limit: None,
+                    max_ratio: r,
+                });
+                c.max_ratio = c.max_ratio.max(r);
             }
         }
+        let mut present = vec![];
+        let mut estimates = vec![];
         for (i, c) in per_criterion.iter_mut().enumerate() {
-            if c.is_some() {
-                *c = Some(limiting_hs_of(study, entries, i as u16));
+            if let Some(c) = c {
+                let est = limiting_hs_of(study, entries, i as u16);
+                c.limit = est.map(|e| e.limit);
+                if let Some(e) = est {
+                    present.push(i as u16);
+                    estimates.push(e);
+                }
             }
         }
-        let hs_lim = per_criterion
-            .iter()
-            .flatten()
-            .flatten()
-            .copied()
-            .min_by(f64::total_cmp);
+        let worst = limiting_hs_worst(&estimates);
+        let hs_limit = worst.map(|w| w.0);
+        // The criterion limiting at that Hs; below the lowest studied, the
+        // one with the largest ratio in the calmest sea state; above the
+        // highest, the one closest to its limit there.
+        let by_name = |name: Option<&String>| name.map(|n| criterion_index(study, n)).transpose();
+        let criterion = match worst {
+            Some((HsLimit::Finite(_), Some(k))) => Some(present[k]),
+            Some((HsLimit::FailsFrom { .. }, Some(k))) => {
+                by_name(ls.limiting_criterion.as_ref())?.or(Some(present[k]))
+            }
+            _ => by_name(ls.limiting_criterion.as_ref().or(ls.closest.as_ref()))?,
+        };
         Ok(Self {
             limiting,
             limiting_hs: ls.limiting_hs,
             criterion,
-            hs_lim,
+            hs_limit,
             all_pass: ls.first_failing.is_none(),
             pto: Some(pto.percent),
             per_criterion,
@@ -216,13 +296,14 @@ pub(crate) fn ratio_model(study: &Study, criterion: u16) -> RatioModel {
     RatioModel::of(study.criteria.criteria[criterion as usize].quantity)
 }
 
-/// Limiting Hs of one criterion in a group (m): `None` when it cannot be
-/// computed; the highest Hs when never reached; 0 when failing from the lowest.
+/// Limiting Hs of one criterion in a group, from the sea states where it
+/// has a ratio (ratios below `1e-12` taken as `1e-12`): `None` when it
+/// cannot be computed.
 pub(crate) fn limiting_hs_of(
     study: &Study,
     entries: &[(usize, Vec<(u16, f64)>)],
     criterion: u16,
-) -> Option<f64> {
+) -> Option<HsLimitEstimate> {
     let mut pts: Vec<(f64, f64)> = entries
         .iter()
         .filter_map(|(sea, ratios)| {
@@ -238,10 +319,5 @@ pub(crate) fn limiting_hs_of(
         return None;
     }
     let (hs, ratio): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
-    let est = limiting_hs_interpolated(&hs, &ratio, ratio_model(study, criterion)).ok()?;
-    Some(match est.limit {
-        HsLimit::Finite(h) => h.max(0.0),
-        HsLimit::NotReached { up_to } => up_to,
-        HsLimit::FailsFrom { .. } => 0.0,
-    })
+    limiting_hs_interpolated(&hs, &ratio, ratio_model(study, criterion)).ok()
 }

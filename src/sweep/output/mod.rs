@@ -14,8 +14,8 @@ mod report;
 mod spill;
 mod summary;
 
-pub use cases::case_schema;
 use cases::*;
+pub use cases::{case_schema, case_units};
 use fold::*;
 use groups::*;
 use operability::*;
@@ -31,12 +31,12 @@ use crate::outdir::{OutputDir, write_json};
 use crate::study::Study;
 use criteria::events::Mode;
 use criteria::operability::{
-    HsLimit, RatioModel, SeaStateOutcome, Weights, limiting_hs_interpolated, limiting_sea_state,
-    operability_index, percent_time_operable,
+    HsLimit, HsLimitEstimate, RatioModel, SeaStateOutcome, Weights, limiting_hs_interpolated,
+    limiting_hs_worst, limiting_sea_state, operability_index, percent_time_operable,
 };
 use reports::{
     Colormap, ColumnKind, ColumnSpec, CsvAppender, PolarPlot, PolarSpec, PolarValues, ReportPage,
-    SummaryItem, Table, TableBuilder, TableSchema, Value, csv_to_parquet,
+    SummaryItem, Table, TableBuilder, TableSchema, Value,
 };
 use serde_json::json;
 use std::fs::File;
@@ -105,7 +105,12 @@ pub fn run_study(
     )?;
     let cases = csv.finish()?;
     let mut groups = fold.finish()?;
-    csv_to_parquet(&csv_path, &dir.file("cases.parquet"), &schema)?;
+    reports::csv_to_parquet_with_metadata(
+        &csv_path,
+        &dir.file("cases.parquet"),
+        &schema,
+        &parquet_metadata(study)?,
+    )?;
     let compute_s = started.elapsed().as_secs_f64();
     let op = write_operability(study, &mut groups, &dir.file("operability.csv"))?;
     let summary = summary_json(study, &groups.keys, &op.index, cases, failed)?;
@@ -247,7 +252,7 @@ mod tests {
     }
 
     /// The limiting Hs of criterion `name` from named outcomes.
-    fn reference_limiting_hs(study: &Study, o: &[SeaStateOutcome], name: &str) -> Option<f64> {
+    fn reference_limiting_hs(study: &Study, o: &[SeaStateOutcome], name: &str) -> Option<HsLimit> {
         let mut pts: Vec<(f64, f64)> = o
             .iter()
             .filter_map(|o| {
@@ -264,12 +269,11 @@ mod tests {
         }
         let (hs, ratio): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
         let i = criterion_index(study, name).unwrap();
-        let est = limiting_hs_interpolated(&hs, &ratio, ratio_model(study, i)).ok()?;
-        Some(match est.limit {
-            HsLimit::Finite(h) => h.max(0.0),
-            HsLimit::NotReached { up_to } => up_to,
-            HsLimit::FailsFrom { .. } => 0.0,
-        })
+        Some(
+            limiting_hs_interpolated(&hs, &ratio, ratio_model(study, i))
+                .ok()?
+                .limit,
+        )
     }
 
     /// `operability.csv` computed the straightforward way: every verdict of
@@ -277,10 +281,9 @@ mod tests {
     /// outcomes, written as one table.
     fn reference_table(study: &Study, rs: &[CaseResult]) -> Table {
         let groups = reference_groups(study, rs);
-        let limiting_hs = |o: &[SeaStateOutcome], n: &str| reference_limiting_hs(study, o, n);
         let (mut st, mut pe, mut fp, mut v, mut h) = (vec![], vec![], vec![], vec![], vec![]);
-        let (mut lim, mut lim_hs, mut crit, mut hs_lim, mut pass, mut pto) =
-            (vec![], vec![], vec![], vec![], vec![], vec![]);
+        let (mut lim, mut lim_hs, mut crit, mut hs_lim, mut status, mut pass, mut pto) =
+            (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
         for ((k, speed, heading), o) in &groups {
             st.push(study.stations[k.station].name.clone());
             pe.push(study.persons[k.person].name.clone());
@@ -292,6 +295,7 @@ mod tests {
                 lim_hs.push(None);
                 crit.push(None);
                 hs_lim.push(None);
+                status.push(None);
                 pass.push(false);
                 pto.push(None);
                 continue;
@@ -299,19 +303,39 @@ mod tests {
             let ls = limiting_sea_state(o).unwrap();
             lim.push(ls.limiting.clone());
             lim_hs.push(ls.limiting_hs);
-            crit.push(ls.limiting_criterion.clone().or(ls.closest.clone()));
-            let mut names: Vec<&str> = o
+            // Criteria in study order, each with its limit.
+            let limits: Vec<(String, HsLimit)> = study
+                .criteria
+                .criteria
                 .iter()
-                .flat_map(|o| o.ratios.iter().map(|r| r.name.as_str()))
+                .filter_map(|c| {
+                    reference_limiting_hs(study, o, &c.name).map(|l| (c.name.clone(), l))
+                })
                 .collect();
-            names.sort_unstable();
-            names.dedup();
-            hs_lim.push(
-                names
-                    .iter()
-                    .filter_map(|n| limiting_hs(o, n))
-                    .min_by(f64::total_cmp),
-            );
+            let est: Vec<HsLimitEstimate> = limits
+                .iter()
+                .map(|l| HsLimitEstimate {
+                    limit: l.1,
+                    monotone: true,
+                })
+                .collect();
+            let worst = limiting_hs_worst(&est);
+            crit.push(match worst {
+                Some((HsLimit::Finite(_), Some(i))) => Some(limits[i].0.clone()),
+                Some((HsLimit::FailsFrom { .. }, Some(i))) => {
+                    ls.limiting_criterion.clone().or(Some(limits[i].0.clone()))
+                }
+                _ => ls.limiting_criterion.clone().or(ls.closest.clone()),
+            });
+            hs_lim.push(match worst {
+                Some((HsLimit::Finite(h), _)) => Some(h),
+                _ => None,
+            });
+            status.push(worst.map(|w| match w.0 {
+                HsLimit::Finite(_) => "within_studied",
+                HsLimit::NotReached { .. } => "above_highest_studied",
+                HsLimit::FailsFrom { .. } => "below_lowest_studied",
+            }));
             pass.push(ls.first_failing.is_none());
             pto.push(Some(percent_time_operable(o).unwrap().percent));
         }
@@ -325,6 +349,7 @@ mod tests {
             Column::f64_nullable("limiting_sea_state_hs_m", lim_hs),
             Column::str_nullable("limiting_criterion", crit),
             Column::f64_nullable("limiting_hs_m", hs_lim),
+            Column::str_nullable("limiting_hs_status", status),
             Column::bool("all_sea_states_pass", pass),
             Column::f64_nullable("pto_percent", pto),
         ])
@@ -379,25 +404,32 @@ mod tests {
     #[test]
     fn group_rows_round_trip_through_fixed_size_records() {
         let n = 5;
+        let lim = |limit, max_ratio| Some(CriterionLimit { limit, max_ratio });
         let rows = [
             GroupRow::empty(n),
             GroupRow {
                 limiting: Some(3),
                 limiting_hs: Some(4.25),
                 criterion: Some(0),
-                hs_lim: Some(0.0),
+                hs_limit: Some(HsLimit::FailsFrom { from: 1.5 }),
                 all_pass: true,
                 pto: Some(87.5),
-                per_criterion: vec![None, Some(None), Some(Some(3.5)), Some(Some(-0.0)), None],
+                per_criterion: vec![
+                    None,
+                    lim(None, 0.5),
+                    lim(Some(HsLimit::Finite(3.5)), 1.25),
+                    lim(Some(HsLimit::Finite(-0.0)), 7.0),
+                    lim(Some(HsLimit::NotReached { up_to: 6.0 }), 0.75),
+                ],
             },
             GroupRow {
                 limiting: None,
                 limiting_hs: None,
                 criterion: Some(4),
-                hs_lim: None,
+                hs_limit: Some(HsLimit::NotReached { up_to: 9.0 }),
                 all_pass: false,
                 pto: Some(0.0),
-                per_criterion: vec![Some(Some(1e-300)); n],
+                per_criterion: vec![lim(Some(HsLimit::Finite(1e-300)), 1e-300); n],
             },
         ];
         for r in &rows {
@@ -411,7 +443,7 @@ mod tests {
                 g.per_criterion
                     .iter()
                     .flatten()
-                    .flatten()
+                    .filter_map(|c| finite_hs(c.limit))
                     .map(|x| x.to_bits())
                     .collect()
             };
@@ -483,13 +515,15 @@ mod tests {
                             Some(v) => {
                                 assert!(applies, "{}", c.name);
                                 let want = reference_limiting_hs(&s, o, &c.name);
-                                assert_eq!(
-                                    v.map(f64::to_bits),
-                                    want.map(f64::to_bits),
-                                    "{}",
-                                    c.name
-                                );
-                                finite += usize::from(v.is_some_and(|x| x > 0.0));
+                                assert_eq!(v.limit, want, "{}", c.name);
+                                let max = o
+                                    .iter()
+                                    .flat_map(|o| &o.ratios)
+                                    .filter(|r| r.name == c.name)
+                                    .map(|r| r.ratio)
+                                    .fold(f64::NEG_INFINITY, f64::max);
+                                assert_eq!(v.max_ratio.to_bits(), max.to_bits(), "{}", c.name);
+                                finite += usize::from(finite_hs(v.limit).is_some());
                             }
                         }
                     }
@@ -712,6 +746,7 @@ mod tests {
                 ".mii-manifest.json",
                 "cases.csv",
                 "cases.parquet",
+                "limiting.csv",
                 "operability.csv",
                 "plots",
                 "report.html",

@@ -1,5 +1,7 @@
 //! `operability.csv`: per case, speed and heading, streamed from the folded
-//! groups, with each case's operability index.
+//! groups, with each case's operability index; and `limiting.csv`: the
+//! same rows once per criterion that applies, with its own limiting Hs and
+//! largest ratio.
 
 use super::*;
 
@@ -34,8 +36,34 @@ pub(crate) fn operability_schema(study: &Study) -> Result<TableSchema> {
         ColumnSpec::nullable("limiting_sea_state_hs_m", F64),
         ColumnSpec::nullable("limiting_criterion", Str),
         ColumnSpec::nullable("limiting_hs_m", F64),
+        ColumnSpec::nullable("limiting_hs_status", Str),
         ColumnSpec::new("all_sea_states_pass", Bool),
         ColumnSpec::nullable("pto_percent", F64),
+    ]);
+    Ok(TableSchema::new(cols)?)
+}
+
+/// The schema of `limiting.csv`: the keys of `operability.csv`, then per
+/// criterion its limiting Hs (m, empty unless within the studied sea
+/// states), the status of that value, and its largest ratio over the sea
+/// states.
+pub(crate) fn limiting_schema(study: &Study) -> Result<TableSchema> {
+    use ColumnKind::*;
+    let mut cols = vec![
+        ColumnSpec::new("station", Str),
+        ColumnSpec::new("person", Str),
+        ColumnSpec::new("footprint", Str),
+    ];
+    if study.loads_given {
+        cols.push(ColumnSpec::new("load", Str));
+    }
+    cols.extend([
+        ColumnSpec::new("speed_kn", F64),
+        ColumnSpec::new("heading_deg", F64),
+        ColumnSpec::new("criterion", Str),
+        ColumnSpec::nullable("limiting_hs_m", F64),
+        ColumnSpec::nullable("limiting_hs_status", Str),
+        ColumnSpec::new("max_ratio", F64),
     ]);
     Ok(TableSchema::new(cols)?)
 }
@@ -52,6 +80,15 @@ pub(crate) fn write_operability(
     let heading_w = Weights::new(&study.heading_weights, "heading weights")?;
     let schema = operability_schema(study)?;
     let mut csv = CsvAppender::create(path, schema.clone())?;
+    let limiting_path = path.with_file_name("limiting.csv");
+    let mut per_csv = CsvAppender::create(&limiting_path, limiting_schema(study)?)?;
+    // The criteria in name order, for the rows of limiting.csv.
+    let mut by_name: Vec<usize> = (0..study.criteria.criteria.len()).collect();
+    by_name.sort_by(|&a, &b| {
+        study.criteria.criteria[a]
+            .name
+            .cmp(&study.criteria.criteria[b].name)
+    });
     let mut head = TableBuilder::new(schema);
     let mut index = Vec::with_capacity(groups.keys.len());
     let mut first_criteria: Option<Vec<u16>> = None;
@@ -105,11 +142,30 @@ pub(crate) fn write_operability(
                         g.criterion.map_or(Value::Null, |i| {
                             Value::Str(&study.criteria.criteria[i as usize].name)
                         }),
-                        opt(g.hs_lim),
+                        opt(finite_hs(g.hs_limit)),
+                        g.hs_limit
+                            .as_ref()
+                            .map_or(Value::Null, |l| Value::Str(hs_status(l))),
                         Value::Bool(g.all_pass),
                         opt(g.pto),
                     ]);
                     csv.append_row(&row)?;
+                    let keys = if study.loads_given { 6 } else { 5 };
+                    for &ci in &by_name {
+                        let Some(c) = g.per_criterion[ci] else {
+                            continue;
+                        };
+                        let mut r = row[..keys].to_vec();
+                        r.extend([
+                            Value::Str(&study.criteria.criteria[ci].name),
+                            opt(finite_hs(c.limit)),
+                            c.limit
+                                .as_ref()
+                                .map_or(Value::Null, |l| Value::Str(hs_status(l))),
+                            Value::F64(c.max_ratio),
+                        ]);
+                        per_csv.append_row(&r)?;
+                    }
                     if head.n_rows() < REPORT_ROWS {
                         head.push_row(&row)?;
                     }
@@ -128,6 +184,7 @@ pub(crate) fn write_operability(
         first += n;
     }
     let rows = usize::try_from(csv.finish()?).unwrap_or(usize::MAX);
+    per_csv.finish()?;
     Ok(OperabilityOut {
         head: head.finish(),
         rows,

@@ -5,8 +5,53 @@ use super::*;
 /// Stations whose polars are drawn at once.
 pub(crate) const POLAR_STATIONS_PER_BATCH: usize = 8;
 
-/// One polar to draw: station, criterion (`None`: all), cells, caption note.
-type PolarJob<'a> = (usize, Option<u16>, Vec<Option<f64>>, &'a str);
+/// One polar to draw: station, criterion (`None`: all), cells, caption
+/// note, the case's label.
+type PolarJob<'a> = (usize, Option<u16>, Vec<Option<f64>>, &'a str, CaseLabel);
+
+/// How a case of a station is named in polar titles and file names: by
+/// the person, footprint and load among several the study lists (nothing
+/// when it lists one of each).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct CaseLabel {
+    /// ` (person, footprint, load)`, or empty.
+    pub(crate) title: String,
+    /// `__person-footprint-load` for a station's later cases; empty for
+    /// its first (whose files keep the names `<station>__<criterion>`).
+    pub(crate) stem: String,
+}
+
+impl CaseLabel {
+    pub(crate) fn of(study: &Study, k: &CaseKey, first: bool) -> Self {
+        let mut parts = vec![];
+        if study.persons.len() > 1 {
+            parts.push(format!("person {}", study.persons[k.person].name));
+        }
+        if study.footprints.len() > 1 {
+            parts.push(format!("footprint {}", study.footprints[k.footprint].name));
+        }
+        if study.loads_given && study.loads.len() > 1 {
+            parts.push(format!("load {}", study.loads[k.load].name));
+        }
+        Self {
+            title: if parts.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", parts.join(", "))
+            },
+            stem: if first {
+                String::new()
+            } else {
+                format!(
+                    "__{}-{}-{}",
+                    study.persons[k.person].name,
+                    study.footprints[k.footprint].name,
+                    study.loads[k.load].name
+                )
+            },
+        }
+    }
+}
 
 /// Draw the polars: per station (its first case: first person, footprint
 /// and load), the limiting Hs over all criteria and per criterion of
@@ -67,9 +112,9 @@ pub(crate) fn polar_headings(study: &Study) -> Vec<(f64, usize, bool)> {
     out
 }
 
-/// Draw the polars: per station (its first case: first person, footprint
-/// and load), the limiting Hs over all criteria and per criterion of
-/// `criteria`. A symmetric study's polars draw the mirrored headings from
+/// Draw the polars: per case of each station (person, footprint, load),
+/// the limiting Hs over all criteria, and for the station's first case also
+/// per criterion of `criteria`. A symmetric study's polars draw the mirrored headings from
 /// [`mirror_source`] (left blank, and said in the caption, when the station
 /// has no mirror). Returns (caption, SVG file) of the all-criteria polars,
 /// for the report. Stations are drawn a few at a time, so memory does not
@@ -99,69 +144,76 @@ pub(crate) fn draw_polars(
         // (station, criterion, cells, note) of every polar of the batch.
         let mut jobs: Vec<PolarJob<'_>> = vec![];
         for &si in batch {
-            let pi = study.stations[si].persons[0];
-            let li = study.stations[si].loads[0];
-            let find = |s: usize| {
-                groups.keys.iter().position(|k| {
-                    k.station == s && k.person == pi && k.footprint == 0 && k.load == li
-                })
-            };
-            let p = find(si);
+            let cases: Vec<usize> = (0..groups.keys.len())
+                .filter(|&p| groups.keys[p].station == si)
+                .collect();
             let mirror = if study.symmetric {
                 mirror_source(study, si)
             } else {
                 None
             };
-            let pm = mirror.and_then(find);
             let note = if study.symmetric && mirror.is_none() && drawn_headings.iter().any(|d| d.2)
             {
                 " (headings 180-360 not drawn: the station is off the centreline and the study has no mirror twin)"
             } else {
                 ""
             };
-            let mut all = vec![None; nd * nv];
-            let mut per: Vec<Vec<Option<f64>>> = vec![vec![None; nd * nv]; criteria.len()];
-            if let Some(p) = p {
+            for (ordinal, &p) in cases.iter().enumerate() {
+                let k = groups.keys[p];
+                let pm = mirror.and_then(|m| {
+                    groups.keys.iter().position(|q| {
+                        q.station == m
+                            && q.person == k.person
+                            && q.footprint == k.footprint
+                            && q.load == k.load
+                    })
+                });
+                // Per-criterion polars of the station's first case only.
+                let crits: &[u16] = if ordinal == 0 { criteria } else { &[] };
+                let mut all = vec![None; nd * nv];
+                let mut per: Vec<Vec<Option<f64>>> = vec![vec![None; nd * nv]; crits.len()];
                 groups.read(p, 1, &mut rows)?;
-            }
-            if let Some(pm) = pm {
-                groups.read(pm, 1, &mut mirror_rows)?;
-            }
-            for (d, &(_, heading, mirrored)) in drawn_headings.iter().enumerate() {
-                let (case, buf) = if mirrored {
-                    (pm, &mirror_rows)
-                } else {
-                    (p, &rows)
-                };
-                let Some(case) = case else { continue };
-                for speed in 0..nv {
-                    let Some(g) = groups.row(buf, case, speed, heading) else {
-                        continue;
+                if let Some(pm) = pm {
+                    groups.read(pm, 1, &mut mirror_rows)?;
+                }
+                for (d, &(_, heading, mirrored)) in drawn_headings.iter().enumerate() {
+                    let (case, buf) = if mirrored {
+                        (pm, &mirror_rows)
+                    } else {
+                        (Some(p), &rows)
                     };
-                    let cell = d * nv + speed;
-                    all[cell] = g.hs_lim;
-                    for (j, &ci) in criteria.iter().enumerate() {
-                        per[j][cell] = g.per_criterion[ci as usize].flatten();
+                    let Some(case) = case else { continue };
+                    for speed in 0..nv {
+                        let Some(g) = groups.row(buf, case, speed, heading) else {
+                            continue;
+                        };
+                        let cell = d * nv + speed;
+                        all[cell] = plot_hs(g.hs_limit);
+                        for (j, &ci) in crits.iter().enumerate() {
+                            per[j][cell] =
+                                g.per_criterion[ci as usize].and_then(|c| plot_hs(c.limit));
+                        }
                     }
                 }
+                let case = CaseLabel::of(study, &k, ordinal == 0);
+                jobs.push((si, None, all, note, case.clone()));
+                jobs.extend(
+                    crits
+                        .iter()
+                        .zip(per)
+                        .map(|(&ci, cells)| (si, Some(ci), cells, note, case.clone())),
+                );
             }
-            jobs.push((si, None, all, note));
-            jobs.extend(
-                criteria
-                    .iter()
-                    .zip(per)
-                    .map(|(&ci, cells)| (si, Some(ci), cells, note)),
-            );
         }
         let headings_deg: Vec<f64> = drawn_headings.iter().map(|d| d.0).collect();
         let drawn: Vec<Result<Option<(String, PathBuf)>>> = jobs
             .into_par_iter()
-            .map(|(si, crit, cells, note)| {
+            .map(|(si, crit, cells, note, case)| {
                 let st = &study.stations[si];
                 let crit_name = crit.map(|i| study.criteria.criteria[i as usize].name.as_str());
                 let what = crit_name.unwrap_or("all criteria");
                 let plot = PolarPlot::new(PolarSpec {
-                    title: format!("{}: limiting Hs ({what})", st.name),
+                    title: format!("{}{}: limiting Hs ({what})", st.name, case.title),
                     subtitle: format!("{}, {}", study.area_label, study.criteria.name),
                     headings_deg: headings_deg.clone(),
                     speeds_kn: study.speeds_kn.clone(),
@@ -176,14 +228,19 @@ pub(crate) fn draw_polars(
                     symmetric: false,
                     ..PolarSpec::default()
                 })?;
-                let stem = dir.join(format!("{}__{}", st.name, crit_name.unwrap_or("all")));
+                let stem = dir.join(format!(
+                    "{}{}__{}",
+                    st.name,
+                    case.stem,
+                    crit_name.unwrap_or("all")
+                ));
                 // Inside the run's staging folder, published as a whole.
                 plot.write_png_and_svg_with(&stem, reports::Durability::Staged)?;
                 Ok(crit.is_none().then(|| {
                     let mut svg = stem.into_os_string();
                     svg.push(".svg");
                     (
-                        format!("{}: limiting Hs, {what}{note}", st.name),
+                        format!("{}{}: limiting Hs, {what}{note}", st.name, case.title),
                         PathBuf::from(svg),
                     )
                 }))
