@@ -192,6 +192,12 @@ pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
+/// A tick value `v` of an axis spanning `span` as shown: 0 when it is 0 up
+/// to rounding (`|v| <= 1e-9 span`, e.g. `-2.78e-17` from summing steps).
+pub fn tick_value(v: f64, span: f64) -> f64 {
+    if v.abs() <= 1e-9 * span.abs() { 0.0 } else { v }
+}
+
 /// Formats `v` with at most `sig` significant digits, plain notation for
 /// magnitudes in [1e-3, 1e6), scientific otherwise, no trailing zeros.
 pub fn format_number(v: f64, sig: usize) -> String {
@@ -241,6 +247,13 @@ mod tests {
         let t = nice_ticks(0.0, 6.0, 6);
         assert_relative_eq!(t[0], 0.0);
         assert_relative_eq!(*t.last().unwrap(), 6.0);
+    }
+
+    #[test]
+    fn ticks_at_zero_up_to_rounding_show_zero() {
+        assert_eq!(format_number(tick_value(-2.78e-17, 0.6), 3), "0");
+        assert_eq!(tick_value(0.1, 0.6), 0.1);
+        assert_eq!(tick_value(-1e-12, 1e-6), -1e-12);
     }
 
     #[test]

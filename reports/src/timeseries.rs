@@ -17,7 +17,9 @@ use plotters::style::{Color, RGBColor, ShapeStyle, WHITE};
 
 use crate::atomic::{Durability, write_bytes_atomic};
 use crate::error::{Error, Result};
-use crate::render::{Drawing, FONT_FAMILY, format_number, render_png, render_svg, write_rendered};
+use crate::render::{
+    Drawing, FONT_FAMILY, format_number, render_png, render_svg, tick_value, write_rendered,
+};
 use crate::table::Table;
 
 /// One named series with its unit.
@@ -553,6 +555,8 @@ impl Drawing for TimeSeriesPlot {
                 .x_label_area_size(if k == last { 42 } else { 22 })
                 .y_label_area_size(80)
                 .build_cartesian_2d(t0..t1, lo..hi)?;
+            let x_fmt = |v: &f64| format_number(tick_value(*v, t1 - t0), 4);
+            let y_fmt = |v: &f64| format_number(tick_value(*v, hi - lo), 3);
             let mut mesh = chart.configure_mesh();
             mesh.label_style((FONT_FAMILY, 12).into_font())
                 .axis_desc_style((FONT_FAMILY, 13).into_font())
@@ -562,8 +566,8 @@ impl Drawing for TimeSeriesPlot {
                 .x_labels(10)
                 .y_labels(5)
                 .y_desc(p.unit.as_str())
-                .x_label_formatter(&|v| format_number(*v, 4))
-                .y_label_formatter(&|v| format_number(*v, 3));
+                .x_label_formatter(&x_fmt)
+                .y_label_formatter(&y_fmt);
             if k == last {
                 mesh.x_desc("t (s)");
             }

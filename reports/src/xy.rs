@@ -15,7 +15,7 @@ use plotters::style::{Color, RGBColor, ShapeStyle, WHITE};
 
 use crate::atomic::{Durability, write_bytes_atomic_with};
 use crate::error::{Error, Result};
-use crate::render::{Drawing, FONT_FAMILY, format_number, render_png, render_svg};
+use crate::render::{Drawing, FONT_FAMILY, format_number, render_png, render_svg, tick_value};
 
 /// A closed outline (e.g. a footprint), drawn as a line.
 #[derive(Debug, Clone, PartialEq)]
@@ -198,8 +198,8 @@ impl Drawing for XyPlot {
             .bold_line_style(RGBColor(210, 210, 210))
             .x_desc(self.x_label.as_str())
             .y_desc(self.y_label.as_str())
-            .x_label_formatter(&|v| format_number(*v, 3))
-            .y_label_formatter(&|v| format_number(*v, 3))
+            .x_label_formatter(&|v| format_number(tick_value(*v, x1 - x0), 3))
+            .y_label_formatter(&|v| format_number(tick_value(*v, y1 - y0), 3))
             .draw()?;
         let outside = self.outside();
         let mut colour = 0;
