@@ -95,7 +95,9 @@ pub use error::{Error, Result};
 pub use html::{ReportPage, SummaryItem};
 pub use polar::{Category, Colormap, PolarLayout, PolarPlot, PolarSpec, PolarValues, Sector};
 pub use render::Rgb;
-pub use stream::{CSV_CHUNK_ROWS, CsvAppender, csv_to_parquet, csv_to_parquet_with_metadata};
+pub use stream::{
+    CSV_CHUNK_ROWS, CsvAppender, csv_to_parquet, csv_to_parquet_with_metadata, parquet_metadata,
+};
 pub use table::{
     Column, ColumnKind, ColumnSpec, ColumnValues, Table, TableBuilder, TableSchema, Value,
 };

@@ -299,6 +299,28 @@ pub fn csv_to_parquet_with_metadata(
     Ok(rows as u64)
 }
 
+/// The key/value metadata of a Parquet file, in file order (a key without
+/// a value is given an empty one).
+pub fn parquet_metadata(path: &Path) -> Result<Vec<(String, String)>> {
+    use polars::prelude::{ParquetReader, SerReader};
+    let file = File::open(path).map_err(|source| Error::Io {
+        action: "open",
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut r = ParquetReader::new(file);
+    let meta = r.get_metadata().map_err(|source| Error::Polars {
+        context: format!("reading Parquet metadata `{}`", path.display()),
+        source,
+    })?;
+    Ok(meta
+        .key_value_metadata()
+        .iter()
+        .flatten()
+        .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -306,8 +328,6 @@ mod tests {
     #[test]
     fn parquet_metadata_is_written_in_order() {
         use crate::table::{ColumnKind, ColumnSpec};
-        use polars::prelude::ParquetReader;
-        use polars::prelude::SerReader;
         let dir = tempfile::tempdir().unwrap();
         let csv = dir.path().join("t.csv");
         std::fs::write(&csv, "hs_m,name\n1.5,a\n").unwrap();
@@ -325,19 +345,9 @@ mod tests {
             csv_to_parquet_with_metadata(&csv, &pq, &schema, &meta).unwrap(),
             1
         );
-        let mut r = ParquetReader::new(File::open(&pq).unwrap());
-        let kv = r
-            .get_metadata()
-            .unwrap()
-            .key_value_metadata()
-            .clone()
-            .unwrap();
-        let got: Vec<(String, Option<String>)> = kv.into_iter().map(|k| (k.key, k.value)).collect();
-        for (k, v) in &meta {
-            assert!(
-                got.contains(&(k.clone(), Some(v.clone()))),
-                "{k} in {got:?}"
-            );
+        let got = parquet_metadata(&pq).unwrap();
+        for kv in &meta {
+            assert!(got.contains(kv), "{kv:?} in {got:?}");
         }
     }
 
