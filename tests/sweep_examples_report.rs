@@ -26,6 +26,9 @@ fn studies() -> Vec<PathBuf> {
     v
 }
 
+/// A row of `limiting.csv` after the keys: criterion, limiting Hs, status.
+type CriterionRow = (String, Option<f64>, String);
+
 fn sweep(study: &Path, out: &Path) {
     let o = Command::new(env!("CARGO_BIN_EXE_mii-sweep"))
         .arg(study)
@@ -87,7 +90,7 @@ fn every_example_study_writes_a_report_and_consistent_limits() {
         let at = |h: &[String], n: &str| h.iter().position(|c| c == n).unwrap();
         let keys = at(&oh, "limiting_sea_state");
         assert_eq!(&lh[..keys], &oh[..keys], "{name}: the same keys");
-        let mut per: BTreeMap<Vec<String>, Vec<(String, Option<f64>, String)>> = BTreeMap::new();
+        let mut per: BTreeMap<Vec<String>, Vec<CriterionRow>> = BTreeMap::new();
         for r in &lrows {
             let hs = r[at(&lh, "limiting_hs_m")].parse().ok();
             let status = r[at(&lh, "limiting_hs_status")].clone();

@@ -252,8 +252,9 @@ mod tests {
     #[test]
     fn ticks_at_zero_up_to_rounding_show_zero() {
         assert_eq!(format_number(tick_value(-2.78e-17, 0.6), 3), "0");
-        assert_eq!(tick_value(0.1, 0.6), 0.1);
-        assert_eq!(tick_value(-1e-12, 1e-6), -1e-12);
+        // Other values pass through unchanged, bit for bit.
+        assert_eq!(tick_value(0.1, 0.6).to_bits(), 0.1f64.to_bits());
+        assert_eq!(tick_value(-1e-12, 1e-6).to_bits(), (-1e-12f64).to_bits());
     }
 
     #[test]
