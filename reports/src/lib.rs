@@ -13,7 +13,7 @@
 //!   [`Table::write_parquet`];
 //! - one [`PolarPlot`] per station and criterion, written as PNG and SVG;
 //! - for `mii run` records: a [`TimeSeriesPlot`] (panels of lines with
-//!   threshold levels and shaded events), an [`XyPlot`] (the centre of
+//!   threshold levels and shaded events), a [`PlanPlot`] (the centre of
 //!   pressure in the footprint) and an [`Animation`] of the deck;
 //! - `report.html`, a self-contained [`ReportPage`].
 //!
@@ -76,6 +76,7 @@ pub mod csv_stream;
 pub mod digest;
 pub mod error;
 pub mod html;
+pub mod plan;
 pub mod polar;
 mod polar_cache;
 mod raster_record;
@@ -84,7 +85,6 @@ pub mod stream;
 mod svg_record;
 pub mod table;
 pub mod timeseries;
-pub mod xy;
 
 pub use animation::{AnimShape, Animation, ShapeKind};
 pub use atomic::{
@@ -93,6 +93,7 @@ pub use atomic::{
 pub use csv_stream::{CsvStream, FloatFormat};
 pub use error::{Error, Result};
 pub use html::{ReportPage, SummaryItem};
+pub use plan::{Outline, PlanPlot, PointSet};
 pub use polar::{Category, Colormap, PolarLayout, PolarPlot, PolarSpec, PolarValues, Sector};
 pub use render::Rgb;
 pub use stream::{
@@ -102,4 +103,3 @@ pub use table::{
     Column, ColumnKind, ColumnSpec, ColumnValues, Table, TableBuilder, TableSchema, Value,
 };
 pub use timeseries::{Level, Line, MinMaxDecimator, Panel, Series, TimeSeriesPlot};
-pub use xy::{Outline, PointSet, XyPlot};

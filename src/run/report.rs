@@ -11,8 +11,8 @@ use crate::error::{Error, Result};
 use crate::outdir::OutputDir;
 use criteria::events::{MiiEvent, Mode};
 use reports::{
-    AnimShape, Animation, Column, Level, Line, Outline, Panel, PointSet, ReportPage, Rgb,
-    ShapeKind, SummaryItem, Table, TimeSeriesPlot, XyPlot,
+    AnimShape, Animation, Column, Level, Line, Outline, Panel, PlanPlot, PointSet, ReportPage, Rgb,
+    ShapeKind, SummaryItem, Table, TimeSeriesPlot,
 };
 
 /// Rows of `events.csv` shown in the report.
@@ -23,7 +23,7 @@ pub enum Plot {
     /// Quantities against time.
     Series(TimeSeriesPlot),
     /// The centre of pressure in the footprint.
-    Xy(XyPlot),
+    Xy(PlanPlot),
 }
 
 /// A plot with its file stem (under `plots/`) and caption.
@@ -214,7 +214,7 @@ pub fn run_figures(
                 stem: "cop",
                 caption: "Centre of pressure at the animation's frames, in the footprint (MO axes from A)"
                     .into(),
-                plot: Plot::Xy(XyPlot::new(
+                plot: Plot::Xy(PlanPlot::new(
                     "Centre of pressure in the footprint",
                     "x, MO from A (m)",
                     "y, MO from A (m)",

@@ -1,6 +1,5 @@
-//! Plots of one quantity against another on equal scales (`XyPlot`): for
-//! a run, the path of the centre of pressure inside the person's footprint
-//! (both in metres on the deck). Outlines are drawn closed; point sets as
+//! Plan views on equal scales (`PlanPlot`): for a run, the centre of
+//! pressure inside the person's footprint (both in metres on the deck). Outlines are drawn closed; point sets as
 //! small dots. Points outside the view (set by the outlines, with a margin)
 //! are counted and said in the legend, not drawn.
 
@@ -36,9 +35,9 @@ pub struct PointSet {
     pub points: Vec<(f64, f64)>,
 }
 
-/// A validated x-y plot on equal scales.
+/// A validated plan view: outlines and points on equal scales.
 #[derive(Debug, Clone, PartialEq)]
-pub struct XyPlot {
+pub struct PlanPlot {
     title: String,
     x_label: String,
     y_label: String,
@@ -55,7 +54,7 @@ const COLOURS: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
 ];
 
-impl XyPlot {
+impl PlanPlot {
     /// Checks the data (finite values, outlines of at least 3 vertices, at
     /// least one outline or point) and builds the plot, 700 x 700 px. The
     /// view is the outlines' bounding box widened by `margin` times its
@@ -169,7 +168,7 @@ impl XyPlot {
     }
 }
 
-impl Drawing for XyPlot {
+impl Drawing for PlanPlot {
     fn title(&self) -> &str {
         &self.title
     }
@@ -262,7 +261,7 @@ mod tests {
             label: "CoP".into(),
             points: vec![(0.0, 0.0), (0.05, 0.1), (3.0, 0.0)],
         };
-        let p = XyPlot::new("CoP", "x (m)", "y (m)", vec![square()], vec![cop], 0.25).unwrap();
+        let p = PlanPlot::new("CoP", "x (m)", "y (m)", vec![square()], vec![cop], 0.25).unwrap();
         let ((x0, x1), (y0, y1)) = p.view();
         // Larger side 0.4 m, widened by 25% of it on each side: 0.6 m.
         assert_relative_eq!(x1 - x0, 0.6, epsilon = 1e-12);
@@ -279,13 +278,13 @@ mod tests {
     fn bad_inputs_are_refused() {
         let mut o = square();
         o.vertices.truncate(2);
-        assert!(XyPlot::new("p", "x", "y", vec![o], vec![], 0.1).is_err());
+        assert!(PlanPlot::new("p", "x", "y", vec![o], vec![], 0.1).is_err());
         let nan = PointSet {
             label: "CoP".into(),
             points: vec![(f64::NAN, 0.0)],
         };
-        assert!(XyPlot::new("p", "x", "y", vec![square()], vec![nan], 0.1).is_err());
-        assert!(XyPlot::new("p", "x", "y", vec![], vec![], 0.1).is_err());
-        assert!(XyPlot::new("p", "x", "y", vec![square()], vec![], -1.0).is_err());
+        assert!(PlanPlot::new("p", "x", "y", vec![square()], vec![nan], 0.1).is_err());
+        assert!(PlanPlot::new("p", "x", "y", vec![], vec![], 0.1).is_err());
+        assert!(PlanPlot::new("p", "x", "y", vec![square()], vec![], -1.0).is_err());
     }
 }
