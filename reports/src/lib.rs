@@ -15,6 +15,8 @@
 //! - for `mii run` records: a [`TimeSeriesPlot`] (panels of lines with
 //!   threshold levels and shaded events), a [`PlanPlot`] (the centre of
 //!   pressure in the footprint) and an [`Animation`] of the deck;
+//! - an [`XyPlot`] (lines with reference lines: profile likelihoods) and an
+//!   [`EventTimeline`] (event ticks per lane) for `mii calibrate`;
 //! - `report.html`, a self-contained [`ReportPage`].
 //!
 //! Invariants: no output holds NaN or infinity (a missing number is a null
@@ -84,7 +86,9 @@ pub mod render;
 pub mod stream;
 mod svg_record;
 pub mod table;
+pub mod timeline;
 pub mod timeseries;
+pub mod xy;
 
 pub use animation::{AnimShape, Animation, ShapeKind};
 pub use atomic::{
@@ -102,4 +106,6 @@ pub use stream::{
 pub use table::{
     Column, ColumnKind, ColumnSpec, ColumnValues, Table, TableBuilder, TableSchema, Value,
 };
+pub use timeline::{EventTimeline, Lane};
 pub use timeseries::{Level, Line, MinMaxDecimator, Panel, Series, TimeSeriesPlot};
+pub use xy::{RefLine, XyLine, XyPlot};

@@ -12,7 +12,7 @@ mod operability;
 mod polars;
 mod report;
 mod spill;
-mod summary;
+pub(crate) mod summary;
 
 use cases::*;
 pub use cases::{case_schema, case_units};
