@@ -177,11 +177,16 @@ fn assert_no_temporaries(dir: &Path) {
     }
 }
 
-/// The columns of `cases.csv` that are empty by design in the small study
-/// (no footprint polygon, no failed case).
-/// Empty for the small study: no polygon footprint, no dynamic model (falls
-/// are a dynamic model's mode), no failure.
-const EMPTY_BY_DESIGN: [&str; 3] = ["mii_per_min_footprint", "mii_per_min_fall", "error"];
+/// The columns of `cases.csv` that are empty by design in the small study:
+/// no polygon footprint, no dynamic model (falls are a dynamic model's
+/// mode, the spectral validity columns a spectral pendulum's), no failure.
+const EMPTY_BY_DESIGN: [&str; 5] = [
+    "mii_per_min_footprint",
+    "mii_per_min_fall",
+    "spectral_validity",
+    "spectral_p_nonlinear",
+    "error",
+];
 
 #[test]
 fn small_study_writes_every_output() {
