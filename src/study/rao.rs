@@ -161,6 +161,11 @@ fn resolve_rao_table(
             "convention",
             "roll_damping",
             "raos",
+            "mass_kg",
+            "radii_of_gyration",
+            "dialect",
+            "rho",
+            "g",
         ]
         .contains(&k.as_str())
         {
@@ -168,7 +173,7 @@ fn resolve_rao_table(
                 path,
                 format!(
                     "ship.rao.{k}: unknown field; expected file, format, length_scale, cg, \
-                     convention, roll_damping, raos"
+                     convention, roll_damping, raos, mass_kg, radii_of_gyration, dialect, rho, g"
                 ),
             ));
         }
@@ -213,13 +218,33 @@ fn resolve_rao_table(
             ),
         ));
     }
-    if format != "capytaine" && (t.contains_key("roll_damping") || t.contains_key("raos")) {
+    if format != "capytaine" && t.contains_key("raos") {
+        return Err(cfg(
+            path,
+            format!("ship.rao: raos applies to format = \"capytaine\", not {format:?}"),
+        ));
+    }
+    if format != "capytaine" && format != "wamit" && t.contains_key("roll_damping") {
         return Err(cfg(
             path,
             format!(
-                "ship.rao: roll_damping and raos apply to format = \"capytaine\", not {format:?}"
+                "ship.rao: roll_damping applies to format = \"capytaine\" or \"wamit\", not \
+                 {format:?}"
             ),
         ));
+    }
+    if format != "wamit" {
+        for k in ["mass_kg", "radii_of_gyration", "dialect", "rho", "g"] {
+            if t.contains_key(k) {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "ship.rao.{k} applies to format = \"wamit\" (coefficient files solved \
+                         for the RAOs), not {format:?}"
+                    ),
+                ));
+            }
+        }
     }
     let set = match format.as_str() {
         "wamit4" => {
@@ -237,6 +262,15 @@ fn resolve_rao_table(
             shipmotion::rao::wamit::read_4(&file, &opts, cg).map_err(|e| file_err(path, e))?
         }
         "csv" => shipmotion::rao::csv::read_csv(&file).map_err(|e| file_err(path, e))?,
+        "wamit" => {
+            let (set, used) = wamit_solved(t, &file, path)?;
+            let label = format!(
+                "{} (wamit .1/.3/.hst solved: {used}; {})",
+                file.display(),
+                set.fidelity().label()
+            );
+            return Ok((vec![Arc::new(set)], label));
+        }
         "capytaine" => {
             let choice = capytaine_choice(t, path)?;
             shipmotion::rao::capytaine::CapytaineDataset::open(&file)
@@ -247,7 +281,8 @@ fn resolve_rao_table(
             return Err(cfg(
                 path,
                 format!(
-                    "ship.rao.format = {other:?}: expected \"wamit4\", \"csv\" or \"capytaine\""
+                    "ship.rao.format = {other:?}: expected \"wamit4\", \"wamit\", \"csv\" or \
+                     \"capytaine\""
                 ),
             ));
         }
@@ -278,12 +313,291 @@ pub fn resolve_rao(
             ),
         )),
         toml::Value::Table(t) => resolve_rao_table(t, speeds_kn, path, base),
+        toml::Value::Array(items) => per_speed(items, speeds_kn, path, base),
         other => Err(cfg(
             path,
             format!(
-                "ship.rao: expected a string or a table, got {}",
+                "ship.rao: expected a string, a table or a list of tables with speed_kn, got {}",
                 other.type_str()
             ),
         )),
     }
+}
+
+/// `[ship] rao = [ { file, format, ..., speed_kn }, ... ]`: one RAO set per
+/// ship speed (e.g. a forward-speed panel or strip code run at each speed).
+/// The sets must share their wave frequencies and headings; the study's
+/// speeds must lie within the sets' speeds (no extrapolation), and at a
+/// speed between two sets the complex RAOs are interpolated linearly in
+/// speed, value by value. Returns one set per study speed and a label that
+/// names the sets' speeds.
+fn per_speed(
+    items: &[toml::Value],
+    speeds_kn: &[f64],
+    path: &Path,
+    base: &Path,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    if items.is_empty() {
+        return Err(cfg(
+            path,
+            "ship.rao = []: expected at least one { file, format, speed_kn } table",
+        ));
+    }
+    let mut sets: Vec<(f64, Arc<RaoSet>)> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let field = format!("ship.rao[{i}]");
+        let toml::Value::Table(t) = item else {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}: expected a table {{ file, format, speed_kn }}, got {}",
+                    item.type_str()
+                ),
+            ));
+        };
+        let speed = match num(t, "speed_kn", path)? {
+            Some(v) if v.is_finite() && (0.0..=60.0).contains(&v) => v,
+            Some(v) => {
+                return Err(cfg(
+                    path,
+                    format!("{field}.speed_kn = {v}: expected a ship speed in 0 ..= 60 kn"),
+                ));
+            }
+            None => {
+                return Err(cfg(
+                    path,
+                    format!("{field}: expected speed_kn, the ship speed these RAOs are for (kn)"),
+                ));
+            }
+        };
+        if t.contains_key("particulars") {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}: the closed-form estimate is speed-dependent already: give \
+                     rao = {{ particulars = {{ ... }} }} alone"
+                ),
+            ));
+        }
+        if let Some((prev, _)) = sets.last()
+            && speed <= *prev
+        {
+            return Err(cfg(
+                path,
+                format!(
+                    "{field}.speed_kn = {speed}: the sets must be listed by strictly increasing \
+                     speed (the previous one is for {prev} kn)"
+                ),
+            ));
+        }
+        let mut t = t.clone();
+        t.remove("speed_kn");
+        let (mut one, _) = resolve_rao_table(&t, &[speed], path, base)
+            .map_err(|e| cfg(path, format!("{field}: {}", strip_study(&e, path))))?;
+        let set = one.remove(0);
+        if let Some((s0, first)) = sets.first() {
+            if set.omegas() != first.omegas() {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "{field} ({speed} kn): its wave frequencies differ from those of the set \
+                         for {s0} kn ({} against {} values, {:?} .. {:?} rad/s against \
+                         {:?} .. {:?}); per-speed sets must share one frequency grid",
+                        set.omegas().len(),
+                        first.omegas().len(),
+                        set.omegas().first(),
+                        set.omegas().last(),
+                        first.omegas().first(),
+                        first.omegas().last()
+                    ),
+                ));
+            }
+            if set.headings() != first.headings() {
+                return Err(cfg(
+                    path,
+                    format!(
+                        "{field} ({speed} kn): its wave headings differ from those of the set \
+                         for {s0} kn ({:?} against {:?} deg); per-speed sets must share one \
+                         heading grid",
+                        set.headings()
+                            .iter()
+                            .map(|h| h.to_degrees())
+                            .collect::<Vec<_>>(),
+                        first
+                            .headings()
+                            .iter()
+                            .map(|h| h.to_degrees())
+                            .collect::<Vec<_>>()
+                    ),
+                ));
+            }
+        }
+        sets.push((speed, set));
+    }
+    let (lo, hi) = (sets[0].0, sets[sets.len() - 1].0);
+    let mut out = Vec::with_capacity(speeds_kn.len());
+    for &v in speeds_kn {
+        if v < lo || v > hi {
+            return Err(cfg(
+                path,
+                format!(
+                    "ship.speeds_kn: {v} kn is outside the speeds of the RAO sets ({lo} to {hi} \
+                     kn); RAOs are not extrapolated in speed: add a set for that speed or remove it"
+                ),
+            ));
+        }
+        // The first set at or above v: at v exactly when not above it.
+        let j = sets.partition_point(|(s, _)| *s < v);
+        if sets[j].0 <= v {
+            out.push(sets[j].1.clone());
+            continue;
+        }
+        let ((va, a), (vb, b)) = (&sets[j - 1], &sets[j]);
+        out.push(Arc::new(
+            interpolate_in_speed(a, b, (v - va) / (vb - va), *va, *vb, v)
+                .map_err(|e| cfg(path, format!("ship.rao at {v} kn: {e}")))?,
+        ));
+    }
+    let label = format!(
+        "{} RAO sets at {} kn, linear in speed between them ({})",
+        sets.len(),
+        sets.iter()
+            .map(|(s, _)| format!("{s}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        sets[0].1.fidelity().label()
+    );
+    Ok((out, label))
+}
+
+/// An error's message without the study-file prefix (re-wrapped with the
+/// list entry's field).
+fn strip_study(e: &Error, path: &Path) -> String {
+    let m = e.to_string();
+    let prefix = format!("{}: ", path.display());
+    m.strip_prefix(&prefix).map_or(m.clone(), str::to_string)
+}
+
+/// `(1 - f) a + f b`, value by value, of two sets on the same grid (`f` in
+/// `(0, 1)`: the speed `v` between `va` and `vb` kn).
+fn interpolate_in_speed(
+    a: &RaoSet,
+    b: &RaoSet,
+    f: f64,
+    va: f64,
+    vb: f64,
+    v: f64,
+) -> std::result::Result<RaoSet, shipmotion::Error> {
+    let nw = a.omegas().len();
+    let mut values = Vec::with_capacity(a.headings().len() * nw);
+    for ih in 0..a.headings().len() {
+        for iw in 0..nw {
+            let (x, y) = (a.value(ih, iw), b.value(ih, iw));
+            values.push(std::array::from_fn(|k| x[k] * (1.0 - f) + y[k] * f));
+        }
+    }
+    let mut prov = a.provenance().clone();
+    prov.source = format!(
+        "{v} kn: linear in speed between {va} kn ({}) and {vb} kn ({}), weight {f:.6} on the latter",
+        a.provenance().source,
+        b.provenance().source
+    );
+    RaoSet::new(a.omegas().to_vec(), a.headings().to_vec(), values, prov)
+}
+
+/// `format = "wamit"`: a WAMIT run's coefficient files `FILE.1` (added mass
+/// and damping), `FILE.3` (excitation) and `FILE.hst` (hydrostatics), with
+/// `file` the common stem, solved for the RAOs at G with the ship's mass
+/// properties (`mass_kg`, `cg`: G in WAMIT body coordinates, m;
+/// `radii_of_gyration` about G, m) and an explicit `roll_damping`
+/// (fraction of critical: a potential-flow run has no viscous roll damping,
+/// and the choice sets roll at resonance). `length_scale` (WAMIT's ULEN,
+/// default 1 m), `rho` (default 1025 kg/m^3), `g` (default 9.81 m/s^2, the
+/// hydrodynamic importers' default)
+/// and `dialect` (`"wamit"`, default, or `"capytaine3"` for Capytaine
+/// 3.0's WAMIT export) say how to read them. Returns the set and the values
+/// used (defaults included), for the study's RAO label.
+fn wamit_solved(t: &toml::Table, stem: &Path, path: &Path) -> Result<(RaoSet, String)> {
+    use shipmotion::rao::equations::{MassProperties, RollDamping, SolveOptions, solve_raos};
+    use shipmotion::rao::wamit::{WamitCoefficientFiles, WamitDialect, read_coefficients};
+    let need = |k: &str, what: &str| -> Result<toml::Value> {
+        t.get(k).cloned().ok_or_else(|| {
+            cfg(
+                path,
+                format!("ship.rao.{k}: format = \"wamit\" needs {what}"),
+            )
+        })
+    };
+    let mass = num(t, "mass_kg", path)?.ok_or_else(|| {
+        cfg(
+            path,
+            "ship.rao.mass_kg: format = \"wamit\" needs the ship's mass, kg",
+        )
+    })?;
+    let vec3 = |k: &str, what: &str| -> Result<[f64; 3]> {
+        need(k, what)?
+            .try_into::<[f64; 3]>()
+            .map_err(|e| cfg(path, format!("ship.rao.{k}: expected [x, y, z] in m: {e}")))
+    };
+    let cg = vec3("cg", "G in WAMIT body coordinates, [x, y, z] m")?;
+    let radii = vec3(
+        "radii_of_gyration",
+        "the radii of gyration about G, [kxx, kyy, kzz] m",
+    )?;
+    let zeta = num(t, "roll_damping", path)?.ok_or_else(|| {
+        cfg(
+            path,
+            "ship.rao.roll_damping: format = \"wamit\" needs the roll damping added to the \
+             potential-flow run, as a fraction of critical (e.g. 0.05)",
+        )
+    })?;
+    if !(zeta.is_finite() && (0.0..1.0).contains(&zeta)) {
+        return Err(cfg(
+            path,
+            format!("ship.rao.roll_damping = {zeta}: expected a fraction of critical in 0 ..< 1"),
+        ));
+    }
+    let dialect = match t.get("dialect").map(|v| v.as_str()) {
+        None | Some(Some("wamit")) => WamitDialect::Wamit,
+        Some(Some("capytaine3")) => WamitDialect::Capytaine3,
+        Some(other) => {
+            return Err(cfg(
+                path,
+                format!(
+                    "ship.rao.dialect = {other:?}: expected \"wamit\" or \"capytaine3\" \
+                     (Capytaine 3.0's WAMIT export)"
+                ),
+            ));
+        }
+    };
+    let d = shipmotion::rao::wamit::WamitOptions::default();
+    let opts = shipmotion::rao::wamit::WamitOptions {
+        length_scale: num(t, "length_scale", path)?.unwrap_or(d.length_scale),
+        rho: num(t, "rho", path)?.unwrap_or(d.rho),
+        g: num(t, "g", path)?.unwrap_or(d.g),
+        dialect,
+        ..d
+    };
+    // `file` is the stem; a path to one of the three files names it too.
+    let stem = match stem.extension().and_then(|e| e.to_str()) {
+        Some("1" | "3" | "hst") => stem.with_extension(""),
+        _ => stem.to_path_buf(),
+    };
+    let files = WamitCoefficientFiles::from_stem(&stem);
+    let coeffs = read_coefficients(&files, &opts).map_err(|e| file_err(path, e))?;
+    let mp = MassProperties::from_radii(mass, cg, radii)
+        .map_err(|e| cfg(path, format!("ship.rao (mass properties): {e}")))?;
+    let solve = SolveOptions {
+        roll_damping: RollDamping::FractionOfCritical(zeta),
+        ..SolveOptions::default()
+    };
+    let raos = solve_raos(&coeffs, &mp, &solve)
+        .map_err(|e| file_err(path, e))?
+        .raos;
+    let used = format!(
+        "mass {mass} kg, G {cg:?} m, radii of gyration {radii:?} m, roll damping {zeta} of \
+         critical, rho {} kg/m^3, g {} m/s^2, ULEN {} m, dialect {:?}",
+        opts.rho, opts.g, opts.length_scale, opts.dialect
+    );
+    Ok((raos, used))
 }
