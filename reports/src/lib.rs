@@ -12,7 +12,9 @@
 //!   with a [`TableBuilder`]) and written with [`Table::write_csv`] /
 //!   [`Table::write_parquet`];
 //! - one [`PolarPlot`] per station and criterion, written as PNG and SVG;
-//! - a [`TimeSeriesPlot`] for `mii run` records;
+//! - for `mii run` records: a [`TimeSeriesPlot`] (panels of lines with
+//!   threshold levels and shaded events), a [`PlanPlot`] (the centre of
+//!   pressure in the footprint) and an [`Animation`] of the deck;
 //! - an [`XyPlot`] (lines with reference lines: profile likelihoods) and an
 //!   [`EventTimeline`] (event ticks per lane) for `mii calibrate`;
 //! - `report.html`, a self-contained [`ReportPage`].
@@ -70,10 +72,13 @@
 //! # }
 //! ```
 
+pub mod animation;
 pub mod atomic;
 pub mod csv_stream;
+pub mod digest;
 pub mod error;
 pub mod html;
+pub mod plan;
 pub mod polar;
 mod polar_cache;
 mod raster_record;
@@ -85,18 +90,22 @@ pub mod timeline;
 pub mod timeseries;
 pub mod xy;
 
+pub use animation::{AnimShape, Animation, ShapeKind};
 pub use atomic::{
     AtomicFile, Durability, write_atomic, write_bytes_atomic, write_bytes_atomic_with,
 };
 pub use csv_stream::{CsvStream, FloatFormat};
 pub use error::{Error, Result};
 pub use html::{ReportPage, SummaryItem};
+pub use plan::{Outline, PlanPlot, PointSet};
 pub use polar::{Category, Colormap, PolarLayout, PolarPlot, PolarSpec, PolarValues, Sector};
 pub use render::Rgb;
-pub use stream::{CSV_CHUNK_ROWS, CsvAppender, csv_to_parquet};
+pub use stream::{
+    CSV_CHUNK_ROWS, CsvAppender, csv_to_parquet, csv_to_parquet_with_metadata, parquet_metadata,
+};
 pub use table::{
     Column, ColumnKind, ColumnSpec, ColumnValues, Table, TableBuilder, TableSchema, Value,
 };
 pub use timeline::{EventTimeline, Lane};
-pub use timeseries::{Series, TimeSeriesPlot};
+pub use timeseries::{Level, Line, MinMaxDecimator, Panel, Series, TimeSeriesPlot};
 pub use xy::{RefLine, XyLine, XyPlot};
