@@ -91,7 +91,12 @@ impl<'a> Pipeline<'a> {
         let cases = self.csv.finish()?;
         let failed = self.failed;
         let mut groups = self.fold.finish()?;
-        csv_to_parquet(&self.csv_path, &dir.file("cases.parquet"), &self.schema)?;
+        reports::csv_to_parquet_with_metadata(
+            &self.csv_path,
+            &dir.file("cases.parquet"),
+            &self.schema,
+            &parquet_metadata(study)?,
+        )?;
         let compute_s = started.elapsed().as_secs_f64();
         let op = write_operability(study, &mut groups, &dir.file("operability.csv"))?;
         let summary = summary_json(study, &self.digest, &groups.keys, &op.index, cases, failed)?;
