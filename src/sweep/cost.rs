@@ -13,8 +13,9 @@ pub mod constants {
     /// ship moments, s.
     pub const SPECTRAL_CONDITION_S: f64 = 4.5e-4;
     /// Spectral method, per case on one thread: reaction moments, rates,
-    /// criteria, s.
-    pub const SPECTRAL_CASE_S: f64 = 5.3e-5;
+    /// criteria, s (the default study without plots: 0.50 s wall, 0.79 s
+    /// of CPU on 2 threads, idle, 2026-12-17).
+    pub const SPECTRAL_CASE_S: f64 = 2.9e-5;
     /// Time domain, per condition and record on one thread: components,
     /// synthesis, samples, s.
     pub const TIME_RECORD_S: f64 = 0.0035;
@@ -22,21 +23,19 @@ pub mod constants {
     /// (`sweep_time_parts/whole_condition_1t`: 19.4-21.5 ms for 20 cases
     /// of 18 000 samples).
     pub const TIME_CASE_SAMPLE_S: f64 = 5.0e-8;
-    /// Spectral method, per pendulum case and wave component: the
-    /// linearised response and its moments (`pendulum_spectral` bench,
-    /// `pendulum_moments_1_station`: 95 us for 475 components), s.
-    pub const SPECTRAL_PENDULUM_COMPONENT_S: f64 = 2.0e-7;
-    /// Spectral method, per pendulum case: the linearisation and the
-    /// validity check (`pendulum_spectral/pendulum_linearise`), s.
-    pub const SPECTRAL_PENDULUM_CASE_S: f64 = 1.0e-5;
-    /// Fraction of a condition's spectral encounter-frequency bins that
-    /// carry a wave component (the others lie beyond the wave band at the
-    /// condition's heading: 475 of 1 012 bins at 15 kn, beam seas).
-    pub const SPECTRAL_COMPONENT_FRACTION: f64 = 0.5;
+    /// Spectral method, per pendulum case on one thread, beyond
+    /// [`SPECTRAL_CASE_S`] and [`OUTPUT_CASE_S`]: the linearisation, the
+    /// response to every wave component and its moments, the validity check
+    /// (the pendulum default study made spectral, without plots, idle,
+    /// 2026-12-17: 0.74 s wall more than the block alone for 14 400 pendulum
+    /// cases of about 500 wave components each), s.
+    pub const SPECTRAL_PENDULUM_CASE_S: f64 = 5.6e-5;
     /// Time domain, per pendulum person without a load and RK4 step, the
-    /// cases of a condition stepped together in batches (`pendulum_batch`
-    /// bench, tabulated record at 0.05 s), s.
-    pub const DYNAMIC_BATCHED_STEP_S: f64 = 3.3e-7;
+    /// cases of a condition stepped together in batches, the MII detector's
+    /// per-step indices included (the pendulum default study, idle,
+    /// 2026-12-17: 116.9 s wall, 226 s of CPU for 518 M pendulum steps; the
+    /// `pendulum_batch` bench alone, without the detector, about 3.3e-7), s.
+    pub const DYNAMIC_BATCHED_STEP_S: f64 = 4.3e-7;
     /// Time domain, per dynamic case with a load (its link and the person)
     /// and RK4 step, one case at a time (`pendulum_step` bench), s.
     pub const DYNAMIC_LOAD_STEP_S: f64 = 3.3e-6;
@@ -88,16 +87,7 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
             .filter(|k| study.persons[k.person].spec.model.is_dynamic())
             .filter(|k| study.loads[k.load].load.is_none())
             .count() as f64;
-        if pendulum_cases > 0.0 {
-            // Components per condition, averaged over the speeds.
-            let bins: f64 = (0..study.speeds.len())
-                .map(|v| super::spectral_grid(study, v).map_or(0.0, |g| g.max_bin() as f64))
-                .sum::<f64>()
-                / study.speeds.len().max(1) as f64;
-            per_condition += pendulum_cases
-                * (SPECTRAL_PENDULUM_CASE_S
-                    + SPECTRAL_PENDULUM_COMPONENT_S * SPECTRAL_COMPONENT_FRACTION * bins);
-        }
+        per_condition += pendulum_cases * SPECTRAL_PENDULUM_CASE_S;
     }
     if study.method.time() {
         let steps = (study.record_s / study.dynamics_dt).round().max(1.0);
