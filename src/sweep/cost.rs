@@ -7,7 +7,9 @@ use crate::study::Study;
 
 /// Cost constants of [`estimate`], measured on the reference machine (2
 /// cores, release build; `docs/performance.md`, "Memory" and the
-/// `sweep_*` benches).
+/// `sweep_*` benches). The time constants were refitted to whole-process
+/// runs on the idle machine on 2026-12-17 (the test
+/// `estimates_match_the_measured_runs` holds the runs).
 pub mod constants {
     /// Spectral method, per condition on one thread: wave components and
     /// ship moments, s.
@@ -19,10 +21,10 @@ pub mod constants {
     /// Time domain, per condition and record on one thread: components,
     /// synthesis, samples, s.
     pub const TIME_RECORD_S: f64 = 0.0035;
-    /// Time domain, per Graham case and record sample on one thread, s
-    /// (`sweep_time_parts/whole_condition_1t`: 19.4-21.5 ms for 20 cases
-    /// of 18 000 samples).
-    pub const TIME_CASE_SAMPLE_S: f64 = 5.0e-8;
+    /// Time domain, per Graham case and record sample on one thread, s (the
+    /// default study with `method = "time"`, no plots, 2 threads, idle
+    /// 2026-12-17: 4.36 s whole process).
+    pub const TIME_CASE_SAMPLE_S: f64 = 2.3e-8;
     /// Spectral method, per pendulum case on one thread, beyond
     /// [`SPECTRAL_CASE_S`] and [`OUTPUT_CASE_S`]: the linearisation, the
     /// response to every wave component and its moments, the validity check
@@ -43,10 +45,10 @@ pub mod constants {
     /// fold, Parquet conversion, s.
     pub const OUTPUT_CASE_S: f64 = 0.9e-5;
     /// One polar plot (PNG and SVG), drawing, on one thread, s.
-    pub const POLAR_DRAW_S: f64 = 3.2e-3;
+    pub const POLAR_DRAW_S: f64 = 1.5e-3;
     /// One polar plot, writing its two files (each synced), s: this part
     /// hardly gains from a second thread.
-    pub const POLAR_WRITE_S: f64 = 1.2e-3;
+    pub const POLAR_WRITE_S: f64 = 0.7e-3;
     /// Peak resident memory of a spectral sweep, set by the Parquet
     /// conversion at the end and independent of the case count, MB.
     pub const BASE_MB: f64 = 46.5;

@@ -740,24 +740,24 @@ mod tests {
     }
 
     /// The estimate against the whole-process runs it was calibrated on
-    /// (`mii-sweep --threads N`, idle 2-core machine, docs/performance.md):
-    /// default study without plots 1.18 s on 1 thread and 0.67 s on 2, with
-    /// plots 1.76 s and 1.05 s; 10x headings without plots 12.2 s and 6.7 s;
-    /// peak memory 46-47 MB and the same within a few MB for 10x the cases;
-    /// the time domain 7.4-7.7 s and 57 MB with 18 000-sample records on 2
-    /// threads.
+    /// (`mii-sweep --threads N`, idle 2-core machine, 2026-12-17,
+    /// docs/performance.md): default study without plots 0.97 s on 1
+    /// thread (0.86-1.08) and 0.55 s on 2 (0.52-0.57), with plots 1.23 s
+    /// and 0.72 s; 10x headings without plots 8.51 s and 4.83 s; peak
+    /// memory 45 MB and 52 MB for 10x the cases; the time domain 4.36 s and
+    /// 57 MB with 18 000-sample records on 2 threads.
     #[test]
     fn estimates_match_the_measured_runs() {
         let mut s = Study::builtin_default().unwrap();
         s.plots = false;
         let close = |est: f64, measured: f64| (est / measured - 1.0).abs() < 0.15;
-        for (threads, measured) in [(1, 1.18), (2, 0.67)] {
+        for (threads, measured) in [(1, 0.97), (2, 0.55)] {
             let e = estimate(&s, threads);
             assert!(close(e.seconds, measured), "{threads} threads: {e:?}");
             assert!(close(e.memory_mb, 46.5), "{e:?}");
         }
         s.plots = true;
-        for (threads, measured) in [(1, 1.76), (2, 1.05)] {
+        for (threads, measured) in [(1, 1.23), (2, 0.72)] {
             let e = estimate(&s, threads);
             assert!(
                 close(e.seconds, measured),
@@ -771,7 +771,7 @@ mod tests {
             .collect();
         headings.headings_deg = (0..240).map(|i| 1.5 * f64::from(i)).collect();
         headings.heading_weights = vec![1.0 / 240.0; 240];
-        for (threads, measured) in [(1, 12.2), (2, 6.7)] {
+        for (threads, measured) in [(1, 8.51), (2, 4.83)] {
             let e = estimate(&headings, threads);
             assert!(
                 close(e.seconds, measured),
@@ -787,7 +787,7 @@ mod tests {
         time.method = crate::study::Method::Time;
         let e = estimate(&time, 2);
         assert!(close(e.memory_mb, 57.3), "time domain: {e:?}");
-        assert!(close(e.seconds, 7.6), "time domain: {e:?}");
+        assert!(close(e.seconds, 4.36), "time domain: {e:?}");
         assert!(
             e.memory_mb > estimate(&time, 1).memory_mb,
             "record buffers per thread"
