@@ -14,7 +14,9 @@
 #   --sbatch "OPTIONS"  extra sbatch options for every job, e.g.
 #           "--partition=long --time=04:00:00 --cpus-per-task=8"
 # Environment: MII_BIN_DIR, the folder of the mii and mii-sweep binaries
-# (default: found on PATH).
+# (default: found on PATH). Each task runs on the CPUs Slurm gave it
+# (--threads $SLURM_CPUS_PER_TASK, 1 when --cpus-per-task is not given);
+# the results do not depend on the thread count.
 #
 # A task that is killed (time limit, preemption, requeue) and started again
 # continues from its checkpoints (--resume). The merge job runs when every
@@ -30,11 +32,11 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     --wait) wait=1; shift ;;
     --sbatch) extra="$2"; shift 2 ;;
-    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
-[[ $# -eq 3 ]] || { sed -n '2,27p' "$0" >&2; exit 2; }
+[[ $# -eq 3 ]] || { sed -n '2,26p' "$0" >&2; exit 2; }
 study=$1 n=$2 out=$3
 [[ "$n" =~ ^[1-9][0-9]*$ ]] || { echo "mii-sweep-array: N must be a positive whole number, not '$n'" >&2; exit 2; }
 
@@ -60,7 +62,7 @@ q1() { printf '%q' "$1"; }
 # shellcheck disable=SC2086
 array=$(sbatch --parsable $extra --job-name=mii-sweep --array="1-$n" \
   --output="$parts/logs/part-%a.log" \
-  --wrap "exec $(q "$sweep" "${study_arg[@]}") --shard \${SLURM_ARRAY_TASK_ID}/$n --resume --out $(q1 "$parts")/part-\${SLURM_ARRAY_TASK_ID}")
+  --wrap "exec $(q "$sweep" "${study_arg[@]}") --shard \${SLURM_ARRAY_TASK_ID}/$n --threads \${SLURM_CPUS_PER_TASK:-1} --resume --out $(q1 "$parts")/part-\${SLURM_ARRAY_TASK_ID}")
 array=${array%%;*}
 part_dirs=""
 for k in $(seq 1 "$n"); do part_dirs+="$(q "$parts/part-$k")"; done
