@@ -3,15 +3,12 @@
 //! write the outputs of the whole study ([`crate::sweep::output::merge_parts`]).
 
 use super::args::MergeArgs;
-use super::progress::{LogLines, bar};
+use super::progress::ConditionProgress;
 use crate::study::Study;
 use crate::sweep::part::{Part, check_set};
 use anyhow::{Context, Result, bail};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Duration;
 
 /// An absolute form of `p` (against the current folder), without touching
 /// the file system beyond the current folder.
@@ -71,21 +68,10 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
     };
     let total = study.conditions_count();
     let quiet = a.quiet || a.json;
-    let pb = bar(total as u64, quiet);
-    let lines = LogLines::new(
-        total,
-        Duration::from_secs(5),
-        !quiet && !std::io::stderr().is_terminal(),
-    );
-    let done = AtomicUsize::new(0);
-    let pbc = pb.clone();
-    let progress = move |n: usize| {
-        let d = done.fetch_add(n, Ordering::Relaxed) + n;
-        pbc.inc(n as u64);
-        lines.update(d);
-    };
-    let outcome = crate::sweep::output::merge_parts(&study, &parts, &out, a.force, &progress);
-    pb.finish_and_clear();
+    let progress = ConditionProgress::new(total, quiet);
+    let outcome =
+        crate::sweep::output::merge_parts(&study, &parts, &out, a.force, &|n| progress.add(n));
+    progress.finish();
     let outcome = outcome.context("merge failed")?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&outcome.summary)?);

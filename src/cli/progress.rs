@@ -75,3 +75,40 @@ impl LogLines {
         );
     }
 }
+
+/// Progress of a sweep or merge over `total` conditions: the bar on a
+/// terminal, plain lines every 5 s otherwise, neither when quiet.
+/// [`ConditionProgress::add`] is what the engine calls as conditions finish
+/// (from any thread).
+pub struct ConditionProgress {
+    bar: ProgressBar,
+    lines: LogLines,
+    done: std::sync::atomic::AtomicUsize,
+}
+
+impl ConditionProgress {
+    /// For `total` conditions.
+    pub fn new(total: usize, quiet: bool) -> Self {
+        Self {
+            bar: bar(total as u64, quiet),
+            lines: LogLines::new(
+                total,
+                Duration::from_secs(5),
+                !quiet && !std::io::stderr().is_terminal(),
+            ),
+            done: std::sync::atomic::AtomicUsize::new(0),
+        }
+    }
+
+    /// `n` more conditions are finished.
+    pub fn add(&self, n: usize) {
+        let d = self.done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
+        self.bar.inc(n as u64);
+        self.lines.update(d);
+    }
+
+    /// Clear the bar (the outcome is printed next).
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}

@@ -3,16 +3,13 @@
 //! exit non-zero when any case failed.
 
 use super::args::SweepArgs;
-use super::progress::{LogLines, bar};
+use super::progress::ConditionProgress;
 use crate::study::Study;
 use crate::sweep::cost::estimate;
 use crate::sweep::{SweepOptions, conditions, output::run_study, parse_shard};
 use anyhow::{Context, Result, bail};
 use serde_json::json;
-use std::io::IsTerminal;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Duration;
 
 /// The most worker threads accepted (`--threads`), per available core.
 pub const MAX_THREADS_PER_CORE: usize = 16;
@@ -111,19 +108,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
     }
     let target = a.out.clone().unwrap_or_else(|| study.output.clone());
     let quiet = a.quiet || a.json;
-    let pb = bar(n_conditions as u64, quiet);
-    let lines = LogLines::new(
-        n_conditions,
-        Duration::from_secs(5),
-        !quiet && !std::io::stderr().is_terminal(),
-    );
-    let done = AtomicUsize::new(0);
-    let pbc = pb.clone();
-    let progress = move |n: usize| {
-        let d = done.fetch_add(n, Ordering::Relaxed) + n;
-        pbc.inc(n as u64);
-        lines.update(d);
-    };
+    let progress = ConditionProgress::new(n_conditions, quiet);
     let opts = SweepOptions {
         shard,
         resume: a.resume,
@@ -131,8 +116,8 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         abort_after_checkpoints: env_usize("MII_ABORT_AFTER_CHECKPOINTS")?,
         ..SweepOptions::default()
     };
-    let outcome = pool.install(|| run_study(&study, &target, a.force, &opts, &progress));
-    pb.finish_and_clear();
+    let outcome = pool.install(|| run_study(&study, &target, a.force, &opts, &|n| progress.add(n)));
+    progress.finish();
     let outcome = outcome.context("sweep failed")?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
