@@ -270,7 +270,9 @@ fn resolve_rao_table(
                     .into_iter()
                     .map(|(v, s)| (v.unwrap_or(0.0), Arc::new(s)))
                     .collect();
-                let (out, label) = by_speed(&sets, speeds_kn, path, "ship.rao.file")?;
+                let (out, label) = by_speed(&sets, speeds_kn, path, "ship.rao.file", &|_| {
+                    "ship.rao.file".into()
+                })?;
                 return Ok((
                     out,
                     format!("{} (csv with speed_kn: {label})", file.display()),
@@ -408,69 +410,64 @@ fn per_speed(
         }
         let mut t = t.clone();
         t.remove("speed_kn");
-        let (mut one, _) = resolve_rao_table(&t, &[speed], path, base)
-            .map_err(|e| cfg(path, format!("{field}: {}", strip_study(&e, path))))?;
+        let (mut one, _) = resolve_rao_table(&t, &[speed], path, base).map_err(|e| match e {
+            Error::Config { path, message } => Error::config(path, format!("{field}: {message}")),
+            other => other,
+        })?;
         let set = one.remove(0);
-        if let Some((s0, first)) = sets.first() {
-            if set.omegas() != first.omegas() {
-                return Err(cfg(
-                    path,
-                    format!(
-                        "{field} ({speed} kn): its wave frequencies differ from those of the set \
-                         for {s0} kn ({} against {} values, {:?} .. {:?} rad/s against \
-                         {:?} .. {:?}); per-speed sets must share one frequency grid",
-                        set.omegas().len(),
-                        first.omegas().len(),
-                        set.omegas().first(),
-                        set.omegas().last(),
-                        first.omegas().first(),
-                        first.omegas().last()
-                    ),
-                ));
-            }
-            if set.headings() != first.headings() {
-                return Err(cfg(
-                    path,
-                    format!(
-                        "{field} ({speed} kn): its wave headings differ from those of the set \
-                         for {s0} kn ({:?} against {:?} deg); per-speed sets must share one \
-                         heading grid",
-                        set.headings()
-                            .iter()
-                            .map(|h| h.to_degrees())
-                            .collect::<Vec<_>>(),
-                        first
-                            .headings()
-                            .iter()
-                            .map(|h| h.to_degrees())
-                            .collect::<Vec<_>>()
-                    ),
-                ));
-            }
-        }
         sets.push((speed, set));
     }
-    by_speed(&sets, speeds_kn, path, "ship.rao")
+    by_speed(&sets, speeds_kn, path, "ship.rao", &|i| {
+        format!("ship.rao[{i}]")
+    })
 }
 
 /// One set per study speed from sets at increasing ship speeds (`sets`,
 /// kn) on one grid: the set at a study speed, or the two about it
-/// interpolated linearly in speed; a study speed outside the sets' speeds
-/// is refused. `field` names the input in messages.
+/// interpolated linearly in speed; sets on different frequency or heading
+/// grids, and a study speed outside the sets' speeds, are refused.
+/// `field` names the input and `entry(i)` set `i`'s part of it in messages.
 fn by_speed(
     sets: &[(f64, Arc<RaoSet>)],
     speeds_kn: &[f64],
     path: &Path,
     field: &str,
+    entry: &dyn Fn(usize) -> String,
 ) -> Result<(Vec<Arc<RaoSet>>, String)> {
-    for w in sets.windows(2) {
-        let ((va, a), (vb, b)) = (&w[0], &w[1]);
-        if a.omegas() != b.omegas() || a.headings() != b.headings() {
+    let (s0, first) = &sets[0];
+    for (i, (speed, set)) in sets.iter().enumerate().skip(1) {
+        let name = entry(i);
+        if set.omegas() != first.omegas() {
             return Err(cfg(
                 path,
                 format!(
-                    "{field}: the sets at {va} and {vb} kn have different frequency or heading \
-                     grids; per-speed sets must share one grid"
+                    "{name} ({speed} kn): its wave frequencies differ from those of the set \
+                     for {s0} kn ({} against {} values, {:?} .. {:?} rad/s against \
+                     {:?} .. {:?}); per-speed sets must share one frequency grid",
+                    set.omegas().len(),
+                    first.omegas().len(),
+                    set.omegas().first(),
+                    set.omegas().last(),
+                    first.omegas().first(),
+                    first.omegas().last()
+                ),
+            ));
+        }
+        if set.headings() != first.headings() {
+            let deg = |r: &RaoSet| {
+                r.headings()
+                    .iter()
+                    .map(|h| h.to_degrees())
+                    .collect::<Vec<_>>()
+            };
+            return Err(cfg(
+                path,
+                format!(
+                    "{name} ({speed} kn): its wave headings differ from those of the set \
+                     for {s0} kn ({:?} against {:?} deg); per-speed sets must share one \
+                     heading grid",
+                    deg(set),
+                    deg(first)
                 ),
             ));
         }
@@ -483,8 +480,8 @@ fn by_speed(
                 path,
                 format!(
                     "ship.speeds_kn: {v} kn is outside the speeds of the RAO sets ({lo} to {hi} \
-                     kn) of {field}; RAOs are not extrapolated in speed: add a set for that speed \
-                     or remove it"
+                     kn) of {field}; RAOs are not extrapolated in speed: add a set for that \
+                     speed or remove it"
                 ),
             ));
         }
@@ -510,14 +507,6 @@ fn by_speed(
         sets[0].1.fidelity().label()
     );
     Ok((out, label))
-}
-
-/// An error's message without the study-file prefix (re-wrapped with the
-/// list entry's field).
-fn strip_study(e: &Error, path: &Path) -> String {
-    let m = e.to_string();
-    let prefix = format!("{}: ", path.display());
-    m.strip_prefix(&prefix).map_or(m.clone(), str::to_string)
 }
 
 /// `(1 - f) a + f b`, value by value, of two sets on the same grid (`f` in
