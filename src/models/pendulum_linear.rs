@@ -199,6 +199,30 @@ pub struct Validity {
     pub valid: bool,
 }
 
+impl Validity {
+    /// Why the linearisation does not hold when each probability may be at
+    /// most `probability`: `torque_saturation`, `joint_limit`, `fall`,
+    /// `large_angles`, in that order; empty when it holds (`valid`). A
+    /// probability that is not a number counts as exceeding.
+    pub fn reasons(&self, probability: f64) -> Vec<&'static str> {
+        let within = |q: f64| q <= probability;
+        let mut why = Vec::new();
+        if !self.saturation.iter().all(|&s| within(s)) {
+            why.push("torque_saturation");
+        }
+        if !self.joint_limit.iter().all(|&s| within(s)) {
+            why.push("joint_limit");
+        }
+        if !within(self.fall) {
+            why.push("fall");
+        }
+        if self.large_angles {
+            why.push("large_angles");
+        }
+        why
+    }
+}
+
 /// Probability that a Gaussian process of mean `mean`, variance `m0` and rate
 /// variance `m2` goes beyond `[lo, hi]` during `duration` s: Rice's mean
 /// number of outcrossings, Poisson in time. 1 when the mean is already
@@ -604,11 +628,7 @@ impl PendulumLinear {
             v.fall = p.min(1.0);
         }
         v.large_angles = rms_max > limits.max_rms_angle;
-        let p = limits.probability;
-        v.valid = !v.large_angles
-            && v.fall <= p
-            && v.saturation.iter().all(|&s| s <= p)
-            && v.joint_limit.iter().all(|&s| s <= p);
+        v.valid = v.reasons(limits.probability).is_empty();
         v
     }
 

@@ -325,20 +325,7 @@ pub fn pendulum_rates(
 /// (`torque_saturation`, `joint_limit`, `fall`, `large_angles`), or `ok`:
 /// the `spectral_validity` column of `cases.csv`.
 pub fn validity_label(v: &Validity, limits: &ValidityLimits) -> String {
-    let p = limits.probability;
-    let mut why = Vec::new();
-    if v.saturation.iter().any(|&s| s > p) {
-        why.push("torque_saturation");
-    }
-    if v.joint_limit.iter().any(|&s| s > p) {
-        why.push("joint_limit");
-    }
-    if v.fall > p {
-        why.push("fall");
-    }
-    if v.large_angles {
-        why.push("large_angles");
-    }
+    let why = v.reasons(limits.probability);
     if why.is_empty() {
         "ok".into()
     } else {
