@@ -4,6 +4,7 @@
 pub mod cart;
 pub mod coupled;
 pub mod graham;
+pub mod lanes;
 pub mod link;
 pub mod pendulum;
 pub mod pendulum_batch;

@@ -86,6 +86,7 @@
 
 use crate::error::{Error, Result};
 use crate::models::graham::validate_inertia;
+use crate::models::lanes::{M3, Real, V3, sin_cos};
 use crate::models::stepper::{
     Attachment, Channels, Event, EventKind, FallReason, Model, ModelOutput, StopParams, StopSide,
     stop_side, validate_range,
@@ -235,6 +236,47 @@ pub struct PendulumSolution {
     pub ankle_command: [f64; 2],
     /// Ankle torque after saturation (without the stop torque), N m.
     pub ankle_torque: [f64; 2],
+}
+
+/// The station kinematics the equations of motion use, over any [`Real`]
+/// (one case, or one per lane).
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Deck<T> {
+    /// `Q` (MO to IN) by rows.
+    pub q: M3<T>,
+    /// Acceleration of the station point A, IN, m/s^2.
+    pub acceleration: V3<T>,
+    /// Angular velocity of MO, MO components, rad/s.
+    pub omega: V3<T>,
+    /// Angular acceleration of MO, MO components, rad/s^2.
+    pub alpha: V3<T>,
+}
+
+impl Deck<f64> {
+    /// The kinematics of one station.
+    #[inline(always)]
+    pub fn of(st: &StationState) -> Self {
+        let m = st.q.matrix();
+        let a = &st.origin.acceleration;
+        Self {
+            q: M3::splat(m.transpose().into()),
+            acceleration: V3::new(a.x(), a.y(), a.z()),
+            omega: V3::new(st.omega.x(), st.omega.y(), st.omega.z()),
+            alpha: V3::new(st.alpha.x(), st.alpha.y(), st.alpha.z()),
+        }
+    }
+}
+
+/// [`PendulumSolution`] over any [`Real`] (MO vectors as bare components).
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct Solution<T> {
+    pub qdd: [T; 2],
+    pub force: V3<T>,
+    pub moment: V3<T>,
+    pub joint_torque: [T; 2],
+    pub constraint_moment: T,
+    pub ankle_command: [T; 2],
+    pub ankle_torque: [T; 2],
 }
 
 /// The joint angles that would make the segment's LO z axis vertical, and
@@ -527,14 +569,62 @@ impl Pendulum {
         qd: &[f64; 2],
         vert: Option<&([f64; 2], [f64; 2])>,
     ) -> [f64; 2] {
-        let mut cmd = [0.0; 2];
+        self.command_generic(q, qd, vert)
+    }
+
+    /// The bits of every parameter the equations of motion read (not the
+    /// station, the initial state or the fall criteria): two models with
+    /// equal keys solve the same equations, so the batch stepper can put
+    /// their cases in the lanes of one [`Pendulum::solve_generic`] call.
+    pub(crate) fn dynamics_key(&self) -> Vec<u64> {
+        let mut k: Vec<f64> = vec![self.mass, self.gravity];
+        k.extend(self.inertia.iter());
+        k.extend(self.inertia_a.iter());
+        k.extend(self.c.iter());
+        k.extend(self.stiffness);
+        k.extend(self.damping);
+        match &self.controller {
+            Some(c) => k.extend([1.0, c.ak[0], c.ak[1], c.ac[0], c.ac[1]]),
+            None => k.push(0.0),
+        }
+        k.extend(self.limits.iter().flatten());
+        k.extend(self.torque_limits.iter().flatten());
+        k.extend([self.stop.frequency, self.stop.damping_ratio]);
+        k.extend(self.link_point.iter());
+        match &self.external {
+            Some((f, p)) => {
+                k.push(1.0);
+                k.extend(f.iter().chain(p.iter()));
+            }
+            None => k.push(0.0),
+        }
+        let mut bits: Vec<u64> = k.into_iter().map(f64::to_bits).collect();
+        bits.push(u64::from(self.locked[0]) | u64::from(self.locked[1]) << 1);
+        bits.push(match self.joint {
+            JointModel::Ideal => 0,
+            JointModel::Seed => 1,
+        });
+        bits
+    }
+
+    /// [`Pendulum::command`] over any [`Real`].
+    #[inline(always)]
+    fn command_generic<T: Real>(
+        &self,
+        q: &[T; 2],
+        qd: &[T; 2],
+        vert: Option<&([T; 2], [T; 2])>,
+    ) -> [T; 2] {
+        let mut cmd = [T::splat(0.0); 2];
         for k in 0..2 {
             if self.locked[k] {
                 continue;
             }
-            let mut t = self.stiffness[k] * q[k] + self.damping[k] * qd[k];
+            let mut t = T::splat(self.stiffness[k]) * q[k] + T::splat(self.damping[k]) * qd[k];
             if let (Some(ctl), Some((qv, qvd))) = (&self.controller, vert) {
-                t += ctl.ak[k] * (q[k] - qv[k]) + ctl.ac[k] * (qd[k] - qvd[k]);
+                t = t
+                    + (T::splat(ctl.ak[k]) * (q[k] - qv[k])
+                        + T::splat(ctl.ac[k]) * (qd[k] - qvd[k]));
             }
             cmd[k] = -t;
         }
@@ -558,7 +648,7 @@ impl Pendulum {
         self.solve_pre(
             q,
             qd,
-            [q[0].sin_cos(), q[1].sin_cos()],
+            [sin_cos(q[0]), sin_cos(q[1])],
             st,
             vert.as_ref(),
             Some(link),
@@ -582,99 +672,135 @@ impl Pendulum {
         vert: Option<&([f64; 2], [f64; 2])>,
         link: Option<&InVec>,
     ) -> PendulumSolution {
+        let link = link.map(|l| V3::new(l.x(), l.y(), l.z()));
+        let s = self.solve_generic(q, qd, sc, &Deck::of(st), vert, link.as_ref());
+        PendulumSolution {
+            qdd: s.qdd,
+            force: MoVec::new(s.force.x, s.force.y, s.force.z),
+            moment: MoVec::new(s.moment.x, s.moment.y, s.moment.z),
+            joint_torque: s.joint_torque,
+            constraint_moment: s.constraint_moment,
+            ankle_command: s.ankle_command,
+            ankle_torque: s.ankle_torque,
+        }
+    }
+
+    /// The equations of motion (module docs) over any [`Real`]: one case
+    /// (`f64`, [`Pendulum::solve_pre`]) or several cases of this same model at
+    /// once ([`Lanes`](crate::models::lanes::Lanes), the batch stepper), with
+    /// the same operations in the same order, so each lane has the bits of
+    /// the single-case solution. Only the station kinematics, the state and
+    /// the link force differ between lanes.
+    #[inline(always)]
+    pub(crate) fn solve_generic<T: Real>(
+        &self,
+        q: [T; 2],
+        qd: [T; 2],
+        sc: [(T, T); 2],
+        deck: &Deck<T>,
+        vert: Option<&([T; 2], [T; 2])>,
+        link: Option<&V3<T>>,
+    ) -> Solution<T> {
         let vert = if self.controller.is_some() {
             vert
         } else {
             None
         };
-        let cmd = self.command(&q, &qd, vert);
+        let zero = T::splat(0.0);
+        let cmd = self.command_generic(&q, &qd, vert);
         let [(si, ci), (sj, cj)] = sc;
-        let s = s_matrix(si, ci, sj, cj);
-        let c = &self.c;
-        let m = self.mass;
-        let j1 = Vector3::new(cj, 0.0, sj);
-        let j2 = Vector3::new(0.0, 1.0, 0.0);
+        // S = Rx(qi) Ry(qj), LO to MO.
+        let s = M3::from_rows([
+            V3::new(cj, zero, sj),
+            V3::new(si * sj, ci, -si * cj),
+            V3::new(-ci * sj, si, ci * cj),
+        ]);
+        let c = V3::splat(self.c.into());
+        let m = T::splat(self.mass);
+        let j1 = V3::new(cj, zero, sj);
+        let j2 = V3::splat([0.0, 1.0, 0.0]);
         // Diagonal of the joint mass matrix J^T I_A J at this configuration:
         // the inertia each limit stop acts on.
         // I_A J (j1 = (cj, 0, sj), j2 = e_y).
         let ia = &self.inertia_a;
-        let ia_j1 = Vector3::new(
-            ia[(0, 0)] * cj + ia[(0, 2)] * sj,
-            ia[(1, 0)] * cj + ia[(1, 2)] * sj,
-            ia[(2, 0)] * cj + ia[(2, 2)] * sj,
+        let e = |r: usize, k: usize| T::splat(ia[(r, k)]);
+        let ia_j1 = V3::new(
+            e(0, 0) * cj + e(0, 2) * sj,
+            e(1, 0) * cj + e(1, 2) * sj,
+            e(2, 0) * cj + e(2, 2) * sj,
         );
-        let ia_j2 = Vector3::new(ia[(0, 1)], ia[(1, 1)], ia[(2, 1)]);
-        let joint_inertia = [j1.dot(&ia_j1), ia[(1, 1)]];
-        let mut ankle = [0.0; 2];
-        let mut tau = [0.0; 2];
+        let ia_j2 = V3::new(e(0, 1), e(1, 1), e(2, 1));
+        let joint_inertia = [j1.dot(ia_j1), e(1, 1)];
+        let mut ankle = [zero; 2];
+        let mut tau = [zero; 2];
         for k in 0..2 {
             if self.locked[k] {
                 continue;
             }
             let [lo, hi] = self.torque_limits[k];
-            ankle[k] = cmd[k].clamp(lo, hi);
+            ankle[k] = cmd[k].map(|x| x.clamp(lo, hi));
             let [qlo, qhi] = self.limits[k];
-            tau[k] = ankle[k] + self.stop.force(q[k], qd[k], qlo, qhi, joint_inertia[k]);
+            let stop = self.stop;
+            tau[k] = ankle[k]
+                + q[k].zip3_map(qd[k], joint_inertia[k], |q, qd, i| {
+                    stop.force(q, qd, qlo, qhi, i)
+                });
         }
 
         // Deck kinematics in LO.
-        let q_mo = st.q.matrix();
-        let g_acc = st.origin.acceleration.into_raw() + Vector3::new(0.0, 0.0, self.gravity);
-        let a_a = s.tr_mul(&q_mo.tr_mul(&g_acc));
-        let wm = s.tr_mul(st.omega.raw());
-        let am = s.tr_mul(st.alpha.raw());
+        let g_acc = deck.acceleration + V3::splat([0.0, 0.0, self.gravity]);
+        let a_a = s.tr_mul_vec(deck.q.tr_mul_vec(g_acc));
+        let wm = s.tr_mul_vec(deck.omega);
+        let am = s.tr_mul_vec(deck.alpha);
 
-        let w_r = j1 * qd[0] + j2 * qd[1];
-        let jdq = Vector3::new(-qd[0] * qd[1] * sj, 0.0, qd[0] * qd[1] * cj);
+        let w_r = j1.scale(qd[0]) + j2.scale(qd[1]);
+        let jdq = V3::new(-qd[0] * qd[1] * sj, zero, qd[0] * qd[1] * cj);
         let w = wm + w_r;
-        let alpha0 = am + wm.cross(&w_r) + jdq;
+        let alpha0 = am + wm.cross(w_r) + jdq;
         let wrc = w_r.cross(c);
         let a0 = a_a
             + am.cross(c)
-            + wm.cross(&wm.cross(c))
-            + 2.0 * wm.cross(&wrc)
+            + wm.cross(wm.cross(c))
+            + wm.cross(wrc).scale(T::splat(2.0))
             + jdq.cross(c)
-            + w_r.cross(&wrc);
+            + w_r.cross(wrc);
 
         // External forces in LO and their moments about the CG.
-        let mut f_ext = Vector3::zeros();
-        let mut m_ext = Vector3::zeros();
+        let mut f_ext = V3::zeros();
+        let mut m_ext = V3::zeros();
         if let Some(link) = link {
-            let link_lo = s.tr_mul(&q_mo.tr_mul(link.raw()));
-            f_ext += link_lo;
-            m_ext += (self.link_point - c).cross(&link_lo);
+            let link_lo = s.tr_mul_vec(deck.q.tr_mul_vec(*link));
+            f_ext = f_ext + link_lo;
+            m_ext = m_ext + (V3::splat(self.link_point.into()) - c).cross(link_lo);
         }
         if let Some((fe, pe)) = &self.external {
-            let fl = s.tr_mul(&q_mo.tr_mul(fe));
-            f_ext += fl;
-            m_ext += (pe - c).cross(&fl);
+            let fl = s.tr_mul_vec(deck.q.tr_mul_vec(V3::splat((*fe).into())));
+            f_ext = f_ext + fl;
+            m_ext = m_ext + (V3::splat((*pe).into()) - c).cross(fl);
         }
-        let f0 = a0 * m - f_ext;
+        let f0 = a0.scale(m) - f_ext;
 
         // The three moment axes (LO).
         let axes = match self.joint {
-            JointModel::Ideal => [j1, j2, Vector3::new(-sj, 0.0, cj)],
-            JointModel::Seed => [
-                j1,
-                Vector3::new(s[(1, 0)], s[(1, 1)], s[(1, 2)]),
-                Vector3::new(s[(2, 0)], s[(2, 1)], s[(2, 2)]),
-            ],
+            JointModel::Ideal => [j1, j2, V3::new(-sj, zero, cj)],
+            JointModel::Seed => [j1, s.rows[1], s.rows[2]],
         };
-        let mut m_known = Vector3::zeros();
+        let mut m_known = V3::zeros();
         for k in 0..2 {
             if !self.locked[k] {
-                m_known += axes[k] * tau[k];
+                m_known = m_known + axes[k].scale(tau[k]);
             }
         }
-        let iw = self.inertia * w;
-        let rhs = m_known - c.cross(&f0) + m_ext - self.inertia * alpha0 - w.cross(&iw);
+        let inertia = M3::splat(self.inertia.transpose().into());
+        let iw = inertia.mul_vec(w);
+        let rhs = m_known - c.cross(f0) + m_ext - inertia.mul_vec(alpha0) - w.cross(iw);
         let cols = [
             if self.locked[0] { -axes[0] } else { ia_j1 },
             if self.locked[1] { -axes[1] } else { ia_j2 },
             -axes[2],
         ];
         let x = solve3(&cols, &rhs);
-        let mut qdd = [0.0; 2];
+        let mut qdd = [zero; 2];
         let mut mu = [tau[0], tau[1], x[2]];
         for k in 0..2 {
             if self.locked[k] {
@@ -683,13 +809,13 @@ impl Pendulum {
                 qdd[k] = x[k];
             }
         }
-        let jq = j1 * qdd[0] + j2 * qdd[1];
-        let f_lo = f0 + jq.cross(c) * m;
-        let m_lo = axes[0] * mu[0] + axes[1] * mu[1] + axes[2] * mu[2];
-        PendulumSolution {
+        let jq = j1.scale(qdd[0]) + j2.scale(qdd[1]);
+        let f_lo = f0 + jq.cross(c).scale(m);
+        let m_lo = axes[0].scale(mu[0]) + axes[1].scale(mu[1]) + axes[2].scale(mu[2]);
+        Solution {
             qdd,
-            force: MoVec::from_raw(s * f_lo),
-            moment: MoVec::from_raw(s * m_lo),
+            force: s.mul_vec(f_lo),
+            moment: s.mul_vec(m_lo),
             joint_torque: [mu[0], mu[1]],
             constraint_moment: mu[2],
             ankle_command: cmd,
@@ -707,7 +833,7 @@ impl Pendulum {
     /// Cosine of [`Pendulum::inclination`].
     #[inline]
     fn inclination_cos(&self, q: [f64; 2], st: &StationState) -> f64 {
-        self.inclination_cos_pre([q[0].sin_cos(), q[1].sin_cos()], st)
+        self.inclination_cos_pre([sin_cos(q[0]), sin_cos(q[1])], st)
     }
 
     /// [`Pendulum::inclination_cos`] from the sines and cosines of `q`.
@@ -775,29 +901,44 @@ impl Pendulum {
 /// Solve `[c0 c1 c2] x = r` by Cramer's rule; NaN when singular (quarantined
 /// by the integrators): `|det| <= 1e-13 |c0| |c1| |c2|`.
 #[inline(always)]
-fn solve3(cols: &[Vector3<f64>; 3], r: &Vector3<f64>) -> [f64; 3] {
-    let c12 = cols[1].cross(&cols[2]);
-    let det = cols[0].dot(&c12);
+fn solve3<T: Real>(cols: &[V3<T>; 3], r: &V3<T>) -> [T; 3] {
+    let c12 = cols[1].cross(cols[2]);
+    let det = cols[0].dot(c12);
     // The singularity test without its three square roots when the answer
     // is clear: `det^2 >= 1e-24 |c0|^2 |c1|^2 |c2|^2` puts `|det|` ten
     // times above the threshold, far beyond the rounding of either form, so
     // the test below would pass; otherwise (near the threshold, NaN,
-    // overflow, underflow) it is evaluated as it always was.
-    let d2 = det * det;
-    let p2 = cols[0].norm_squared() * cols[1].norm_squared() * cols[2].norm_squared();
-    let clear = d2.is_finite() && p2.is_finite() && p2 > f64::MIN_POSITIVE && d2 >= 1e-24 * p2;
-    if !clear {
-        let scale = cols[0].norm() * cols[1].norm() * cols[2].norm();
-        if det.is_nan() || det.abs() <= 1e-13 * scale {
-            return [f64::NAN; 3];
-        }
+    // overflow, underflow) it is evaluated as it always was. Lane by lane:
+    // a singular lane gets NaN, the others their solution.
+    let (n0, n1, n2) = (
+        cols[0].norm_squared(),
+        cols[1].norm_squared(),
+        cols[2].norm_squared(),
+    );
+    let p2 = n0 * n1 * n2;
+    let singular = det.zip3_map(p2, n0, |det, p2, _| {
+        let d2 = det * det;
+        let clear = d2.is_finite() && p2.is_finite() && p2 > f64::MIN_POSITIVE && d2 >= 1e-24 * p2;
+        if clear { 0.0 } else { 1.0 }
+    });
+    let inv = T::splat(1.0) / det;
+    let x = [
+        r.dot(c12) * inv,
+        cols[0].dot(r.cross(cols[2])) * inv,
+        cols[0].dot(cols[1].cross(*r)) * inv,
+    ];
+    if !singular.any_nonzero() {
+        return x;
     }
-    let inv = 1.0 / det;
-    [
-        r.dot(&c12) * inv,
-        cols[0].dot(&r.cross(&cols[2])) * inv,
-        cols[0].dot(&cols[1].cross(r)) * inv,
-    ]
+    let scale = n0.map(f64::sqrt) * n1.map(f64::sqrt) * n2.map(f64::sqrt);
+    let bad = det.zip3_map(scale, singular, |det, scale, s| {
+        if s != 0.0 && (det.is_nan() || det.abs() <= 1e-13 * scale) {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    x.map(|v| v.zip_map(bad, |v, b| if b != 0.0 { f64::NAN } else { v }))
 }
 
 impl Model for Pendulum {
@@ -838,8 +979,8 @@ impl Model for Pendulum {
     }
 
     fn attachment(&self, y: &[f64], st: &StationState) -> Attachment {
-        let (si, ci) = y[0].sin_cos();
-        let (sj, cj) = y[1].sin_cos();
+        let (si, ci) = sin_cos(y[0]);
+        let (sj, cj) = sin_cos(y[1]);
         let s = s_matrix(si, ci, sj, cj);
         let e = &self.link_point;
         let w_r = Vector3::new(cj * y[2], y[3], sj * y[2]);
@@ -895,7 +1036,7 @@ impl Model for Pendulum {
 pub(crate) struct CheckPre {
     /// [`vertical_angles`] of the station state (any value without a controller).
     pub vert: ([f64; 2], [f64; 2]),
-    /// `[qi.sin_cos(), qj.sin_cos()]`.
+    /// The sines and cosines of `[qi, qj]` ([`sin_cos`]).
     pub sc: [(f64, f64); 2],
 }
 

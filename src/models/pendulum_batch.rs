@@ -62,7 +62,10 @@
 
 use crate::error::{Error, Result};
 use crate::models::coupled::{CoupledConfig, CoupledRun, FallAction, Integrator, PersonConfig};
-use crate::models::pendulum::{CheckPre, Pendulum, PendulumSolution, vertical_angles};
+use crate::models::lanes::{LANES, Lanes, Real, V3, sin_cos};
+use crate::models::pendulum::{
+    CheckPre, Deck, Pendulum, PendulumSolution, Solution, vertical_angles,
+};
 use crate::models::stepper::{Channels, Event, Model, ModelOutput, StopReason};
 use criteria::indices::Reaction;
 use shipmotion::frames::{In, Mo, MoVec, Rot};
@@ -187,6 +190,9 @@ pub struct PendulumBatch<'m> {
     tmp: Vec<[f64; 4]>,
     ks: Vec<[[f64; 4]; 3]>,
     sc: Vec<[(f64, f64); 2]>,
+    /// The lane blocks: up to [`LANES`] cases of equal dynamics (the last
+    /// index repeated to fill a short block), and how many are real.
+    blocks: Vec<([usize; LANES], usize)>,
 }
 
 impl std::fmt::Debug for PendulumBatch<'_> {
@@ -286,11 +292,12 @@ impl<'m> PendulumBatch<'m> {
             }
             let fm = &frame_now[group[i]];
             let s = fm.station(&ship, &frames[i]);
-            let c = [yi[0].sin_cos(), yi[1].sin_cos()];
+            let c = [sin_cos(yi[0]), sin_cos(yi[1])];
             sol.push(m.solve_pre([yi[0], yi[1]], [yi[2], yi[3]], c, &s, Some(&fm.vert), None));
         }
         let steps = (first.duration / first.dt + 1e-9).floor() as usize;
         let st0 = ship.station(&frames[0]);
+        let blocks = lane_blocks(&models);
         Ok(Self {
             motion,
             sequence,
@@ -318,6 +325,7 @@ impl<'m> PendulumBatch<'m> {
             tmp: vec![[0.0; 4]; n],
             ks: vec![[[0.0; 4]; 3]; n],
             sc: vec![[(0.0, 1.0); 2]; n],
+            blocks,
         })
     }
 
@@ -420,82 +428,65 @@ impl<'m> PendulumBatch<'m> {
             }
             self.ks[i][0] = k1;
         }
-        for i in 0..n {
-            if !self.active[i] {
+        // Stages 2 to 4 and the end solution, a block of cases of equal
+        // dynamics at a time in the lanes of one solve (each lane the
+        // single-case operations on its own case: `lanes` module docs).
+        for &(idx, real) in &self.blocks {
+            if !idx[..real].iter().any(|&i| self.active[i]) {
                 continue;
             }
-            let fm = &self.frame_mid[self.group[i]];
-            let k2 = stage(
-                &self.models[i],
-                &self.tmp[i],
-                &self.st_mid[i],
-                &fm.vert,
-                self.locked[i],
-            );
-            for k in 0..4 {
-                self.tmp[i][k] = self.y[k][i] + 0.5 * h * k2[k];
-            }
-            self.ks[i][1] = k2;
-        }
-        for i in 0..n {
-            if !self.active[i] {
-                continue;
-            }
-            let fm = &self.frame_mid[self.group[i]];
-            let k3 = stage(
-                &self.models[i],
-                &self.tmp[i],
-                &self.st_mid[i],
-                &fm.vert,
-                self.locked[i],
-            );
-            for k in 0..4 {
-                self.tmp[i][k] = self.y[k][i] + h * k3[k];
-            }
-            self.ks[i][2] = k3;
-        }
-        for i in 0..n {
-            if !self.active[i] {
-                continue;
-            }
-            let fe = &self.frame_end[self.group[i]];
-            let k4 = stage(
-                &self.models[i],
-                &self.tmp[i],
-                &self.st_end[i],
-                &fe.vert,
-                self.locked[i],
-            );
-            let [k1, k2, k3] = [self.ks[i][0], self.ks[i][1], self.ks[i][2]];
-            let mut yn: [f64; 4] = std::array::from_fn(|k| self.y[k][i]);
-            for k in 0..4 {
-                yn[k] += h6 * (k1[k] + 2.0 * (k2[k] + k3[k]) + k4[k]);
-            }
-            if !yn.iter().all(|v| v.is_finite()) {
-                self.status[i] = CaseStatus::Failed {
-                    quantity: "coupled state (is dt too large for the link, stop or controller \
-                               stiffness? try a smaller dt or the adaptive integrator)"
-                        .into(),
-                    t: t_end,
-                };
-                self.active[i] = false;
-                continue;
-            }
-            for k in 0..4 {
-                self.y[k][i] = yn[k];
-            }
+            let model = &self.models[idx[0]];
+            let locked = self.locked[idx[0]];
+            let deck_mid = deck_lanes(&idx, &self.st_mid);
+            let deck_end = deck_lanes(&idx, &self.st_end);
+            let vert_mid = vert_lanes(&idx, &self.group, &self.frame_mid);
+            let vert_end = vert_lanes(&idx, &self.group, &self.frame_end);
+            let y: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| self.y[k][idx[l]]));
+            let k1: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| self.ks[idx[l]][0][k]));
+            let t2: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| self.tmp[idx[l]][k]));
+            let k2 = stage_lanes(model, &t2, &deck_mid, &vert_mid, locked);
+            let half = Lanes::splat(0.5 * h);
+            let t3: [Lanes; 4] = std::array::from_fn(|k| y[k] + half * k2[k]);
+            let k3 = stage_lanes(model, &t3, &deck_mid, &vert_mid, locked);
+            let full = Lanes::splat(h);
+            let t4: [Lanes; 4] = std::array::from_fn(|k| y[k] + full * k3[k]);
+            let k4 = stage_lanes(model, &t4, &deck_end, &vert_end, locked);
+            let (h6, two) = (Lanes::splat(h6), Lanes::splat(2.0));
+            let yn: [Lanes; 4] =
+                std::array::from_fn(|k| y[k] + h6 * (k1[k] + two * (k2[k] + k3[k]) + k4[k]));
             // The end of the step: its solution is this row's output and the
             // next step's first stage.
             let sc = [yn[0].sin_cos(), yn[1].sin_cos()];
-            self.sol[i] = self.models[i].solve_pre(
+            let sol = model.solve_generic(
                 [yn[0], yn[1]],
                 [yn[2], yn[3]],
                 sc,
-                &self.st_end[i],
-                Some(&fe.vert),
+                &deck_end,
+                Some(&vert_end),
                 None,
             );
-            self.sc[i] = sc;
+            for (l, &i) in idx[..real].iter().enumerate() {
+                if !self.active[i] {
+                    continue;
+                }
+                let yi: [f64; 4] = std::array::from_fn(|k| yn[k].0[l]);
+                if !yi.iter().all(|v| v.is_finite()) {
+                    self.status[i] = CaseStatus::Failed {
+                        quantity: "coupled state (is dt too large for the link, stop or \
+                                   controller stiffness? try a smaller dt or the adaptive \
+                                   integrator)"
+                            .into(),
+                        t: t_end,
+                    };
+                    self.active[i] = false;
+                    continue;
+                }
+                for k in 0..4 {
+                    self.y[k][i] = yi[k];
+                }
+                self.sol[i] = lane_solution(&sol, l);
+                self.sc[i] = [(sc[0].0.0[l], sc[0].1.0[l]), (sc[1].0.0[l], sc[1].1.0[l])];
+            }
         }
         for i in 0..n {
             if !self.active[i] {
@@ -554,18 +545,100 @@ fn derivative(y: &[f64; 4], sol: &PendulumSolution, locked: [bool; 2]) -> [f64; 
     ]
 }
 
-/// One stage: the derivative at `y` for the station state `st`.
-#[inline(always)]
-fn stage(
+/// One stage over a block: the derivative at `y` (per lane) for the
+/// station kinematics `deck` (as `Pendulum::derivative`, lane by lane).
+/// Not inlined: one copy of the equations serves the three stages (the
+/// instruction cache holds it).
+#[inline(never)]
+fn stage_lanes(
     model: &Pendulum,
-    y: &[f64; 4],
-    st: &StationState,
-    vert: &Vert,
+    y: &[Lanes; 4],
+    deck: &Deck<Lanes>,
+    vert: &([Lanes; 2], [Lanes; 2]),
     locked: [bool; 2],
-) -> [f64; 4] {
+) -> [Lanes; 4] {
     let sc = [y[0].sin_cos(), y[1].sin_cos()];
-    let sol = model.solve_pre([y[0], y[1]], [y[2], y[3]], sc, st, Some(vert), None);
-    derivative(y, &sol, locked)
+    let sol = model.solve_generic([y[0], y[1]], [y[2], y[3]], sc, deck, Some(vert), None);
+    let zero = Lanes::splat(0.0);
+    [
+        if locked[0] { zero } else { y[2] },
+        if locked[1] { zero } else { y[3] },
+        sol.qdd[0],
+        sol.qdd[1],
+    ]
+}
+
+/// The station kinematics of a block's cases, lane by lane.
+fn deck_lanes(idx: &[usize; LANES], st: &[StationState]) -> Deck<Lanes> {
+    let d: [Deck<f64>; LANES] = std::array::from_fn(|l| Deck::of(&st[idx[l]]));
+    let v = |f: fn(&Deck<f64>) -> V3<f64>| {
+        let e: [V3<f64>; LANES] = std::array::from_fn(|l| f(&d[l]));
+        V3::new(
+            Lanes::from_fn(|l| e[l].x),
+            Lanes::from_fn(|l| e[l].y),
+            Lanes::from_fn(|l| e[l].z),
+        )
+    };
+    Deck {
+        q: crate::models::lanes::M3::from_rows([
+            v(|d| d.q.rows[0]),
+            v(|d| d.q.rows[1]),
+            v(|d| d.q.rows[2]),
+        ]),
+        acceleration: v(|d| d.acceleration),
+        omega: v(|d| d.omega),
+        alpha: v(|d| d.alpha),
+    }
+}
+
+/// The vertical angles and rates of a block's cases, lane by lane.
+fn vert_lanes(
+    idx: &[usize; LANES],
+    group: &[usize],
+    frames: &[FrameMotion],
+) -> ([Lanes; 2], [Lanes; 2]) {
+    let f = |k: usize, rate: bool| {
+        Lanes::from_fn(|l| {
+            let v = &frames[group[idx[l]]].vert;
+            if rate { v.1[k] } else { v.0[k] }
+        })
+    };
+    ([f(0, false), f(1, false)], [f(0, true), f(1, true)])
+}
+
+/// Lane `l` of a block's solution.
+fn lane_solution(s: &Solution<Lanes>, l: usize) -> PendulumSolution {
+    PendulumSolution {
+        qdd: [s.qdd[0].0[l], s.qdd[1].0[l]],
+        force: MoVec::new(s.force.x.0[l], s.force.y.0[l], s.force.z.0[l]),
+        moment: MoVec::new(s.moment.x.0[l], s.moment.y.0[l], s.moment.z.0[l]),
+        joint_torque: [s.joint_torque[0].0[l], s.joint_torque[1].0[l]],
+        constraint_moment: s.constraint_moment.0[l],
+        ankle_command: [s.ankle_command[0].0[l], s.ankle_command[1].0[l]],
+        ankle_torque: [s.ankle_torque[0].0[l], s.ankle_torque[1].0[l]],
+    }
+}
+
+/// The cases in blocks of up to [`LANES`] of equal dynamics, in case order
+/// within each kind; a short block repeats its last case (computed, never
+/// written back).
+fn lane_blocks(models: &[Pendulum]) -> Vec<([usize; LANES], usize)> {
+    let mut kinds: Vec<(Vec<u64>, Vec<usize>)> = Vec::new();
+    for (i, m) in models.iter().enumerate() {
+        let key = m.dynamics_key();
+        match kinds.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(i),
+            None => kinds.push((key, vec![i])),
+        }
+    }
+    let mut blocks = Vec::new();
+    for (_, cases) in kinds {
+        for chunk in cases.chunks(LANES) {
+            let idx = std::array::from_fn(|l| chunk[l.min(chunk.len() - 1)]);
+            blocks.push((idx, chunk.len()));
+        }
+    }
+    blocks
 }
 
 /// The model output from a solution (as `Pendulum::output`).

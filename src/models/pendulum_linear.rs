@@ -410,8 +410,8 @@ impl PendulumLinear {
                 ));
             }
         }
-        let (si, ci) = q0[0].sin_cos();
-        let (sj, cj) = q0[1].sin_cos();
+        let (si, ci) = crate::models::lanes::sin_cos(q0[0]);
+        let (sj, cj) = crate::models::lanes::sin_cos(q0[1]);
         let s0 = crate::models::pendulum::s_matrix(si, ci, sj, cj);
         let rz = *model.station().mo_to_sh.matrix();
         let j1 = Vector3::new(cj, 0.0, sj);

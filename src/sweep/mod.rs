@@ -432,10 +432,12 @@ fn time_method(
 }
 
 /// Most pendulum cases stepped together in one [`PendulumBatch`] of the
-/// time-domain method (small enough that a condition with many cases makes
-/// several batches for rayon to spread over the threads, besides the
-/// conditions themselves running in parallel).
-const DYNAMIC_BATCH: usize = 8;
+/// time-domain method. Each batch samples the ship motion (the record's
+/// spline and the ship state, twice per step) for all its cases, so a batch
+/// holds a whole condition's usual deck layout (20 to 30 stations); the
+/// conditions themselves keep both threads busy, and a condition with more
+/// cases still makes several batches for rayon to spread.
+const DYNAMIC_BATCH: usize = 32;
 
 /// Spectral MII rates from Graham's force estimators per unit mass at the
 /// station (the published preset, docs/references.md): tipping in the frontal
