@@ -198,6 +198,13 @@ fn run_report_shows_plots_and_plays_the_animation_in_headless_chromium() {
         assert!(html.contains(text), "pendulum report: {text:?}");
     }
 
+    let link = link_frames(&pendulum);
+    assert!(html.contains("link: person to load (force in the readout)"));
+    assert!(html.contains(&format!(
+        "data-decimals=\"0\">link force = {:.0} N</span>",
+        link.force[0]
+    )));
+
     let Some(browser) = chromium::find_or_skip(
         "run_report_shows_plots_and_plays_the_animation_in_headless_chromium",
     ) else {
@@ -256,6 +263,28 @@ fn run_report_shows_plots_and_plays_the_animation_in_headless_chromium() {
         );
         testkit::png::Image::decode(&std::fs::read(&file).expect("a screenshot"))
     };
+    // The link's force readout follows the frames: after 3 s of virtual
+    // time it shows the force of the frame the counter shows.
+    let pdom = chromium::run(
+        &browser,
+        &pendulum.join("report.html"),
+        WINDOW,
+        &[
+            "--dump-dom".to_string(),
+            "--virtual-time-budget=3000".to_string(),
+        ],
+        dir.path(),
+    );
+    let (_, (k, _)) = frame_of(&pdom);
+    assert!(k > 1, "the pendulum's animation plays");
+    let want = format!("link force = {:.0} N", link.force[k - 1]);
+    assert!(
+        pdom.contains(&want),
+        "frame {k}: {want:?} in the DOM; readout: {:?}",
+        pdom.find("link force = ")
+            .map(|i| &pdom[i..(i + 30).min(pdom.len())])
+    );
+
     let a = shot_at(500);
     let b = shot_at(2500);
     assert_eq!((a.width, a.height), WINDOW);
@@ -273,4 +302,90 @@ fn run_report_shows_plots_and_plays_the_animation_in_headless_chromium() {
         changed > 300,
         "the animation moved: {changed} pixels changed"
     );
+}
+
+/// The link of a run's animation: its force per frame (the readout).
+struct LinkFrames {
+    force: Vec<f64>,
+}
+
+/// Reads the animation's frames from `report.html` of the run in `out` and
+/// checks the link against the run's own files: one segment per frame from
+/// the person to the load's link point (here the load's CG, the case's
+/// `load_point` being its `cg`, so the segment ends on the load's dot in
+/// every frame), its readout the `link_force` of `timeseries.csv` at the
+/// frame times.
+fn link_frames(out: &Path) -> LinkFrames {
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let at = html
+        .find("<script type=\"application/json\" class=\"anim-data\">")
+        .expect("animation data")
+        + "<script type=\"application/json\" class=\"anim-data\">".len();
+    let json: serde_json::Value =
+        serde_json::from_str(&html[at..at + html[at..].find("</script>").unwrap()]).unwrap();
+    let t: Vec<f64> = json["t"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let shapes = json["shapes"].as_array().unwrap();
+    let link = shapes.last().unwrap();
+    let load = &shapes[shapes.len() - 2];
+    assert_eq!(link["n"], 2, "the link is a segment");
+    assert_eq!(link["frames"].as_u64().unwrap() as usize, t.len());
+    assert_eq!(load["n"], 1, "the slung load's dot");
+    let lp = link["p"].as_array().unwrap();
+    let bp = load["p"].as_array().unwrap();
+    let mut moved = 0.0f64;
+    for f in 0..t.len() {
+        for c in 0..2 {
+            let end = lp[4 * f + 2 + c].as_f64().unwrap();
+            let bob = bp[2 * f + c].as_f64().unwrap();
+            assert!(
+                (end - bob).abs() < 1e-9,
+                "frame {f}: link end {end}, load {bob}"
+            );
+        }
+        moved = moved.max((lp[4 * f].as_f64().unwrap() - lp[0].as_f64().unwrap()).abs());
+    }
+    assert!(
+        moved > 0.01,
+        "the person's end moves with the deck: {moved} m"
+    );
+    let force: Vec<f64> = json["readouts"][0]
+        .as_array()
+        .expect("the link force readout")
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(force.len(), t.len());
+    // The readout is the link_force column at the frame times.
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "link_force").unwrap();
+    let rows: Vec<(f64, f64)> = lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            (v[0].parse().unwrap(), v[col].parse().unwrap())
+        })
+        .collect();
+    let mut j = 0;
+    for (f, &tf) in t.iter().enumerate() {
+        while (rows[j].0 - tf).abs() > 1e-6 {
+            j += 1;
+        }
+        assert!(
+            (rows[j].1 - force[f]).abs() <= 5e-5 + 1e-9 * rows[j].1.abs(),
+            "frame {f} at t = {tf}: readout {}, timeseries.csv {}",
+            force[f],
+            rows[j].1
+        );
+    }
+    assert!(
+        force.iter().any(|&f| f > 1.0),
+        "the rope pulls at some frame"
+    );
+    LinkFrames { force }
 }

@@ -47,12 +47,27 @@ pub struct AnimShape {
     pub alert: Vec<bool>,
 }
 
+/// A value shown beside the animation and updated with each frame, e.g.
+/// `link force = 123 N`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Readout {
+    /// What it is, e.g. `"link force"`.
+    pub label: String,
+    /// Its unit, e.g. `"N"`.
+    pub unit: String,
+    /// Decimals shown.
+    pub decimals: u8,
+    /// One finite value per frame.
+    pub values: Vec<f64>,
+}
+
 /// A validated animation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Animation {
     title: String,
     t_s: Vec<f64>,
     shapes: Vec<AnimShape>,
+    readouts: Vec<Readout>,
     /// `((x_min, x_max), (y_min, y_max))`, m.
     view: ((f64, f64), (f64, f64)),
 }
@@ -154,8 +169,43 @@ impl Animation {
             title,
             t_s,
             shapes,
+            readouts: vec![],
             view: ((x0 - pad, x1 + pad), (y0 - pad, y1 + pad)),
         })
+    }
+
+    /// Adds a readout shown under the controls: one finite value per frame
+    /// (refused otherwise), at most 6 decimals.
+    pub fn with_readout(mut self, readout: Readout) -> Result<Self> {
+        let bad = |reason: String| {
+            Error::Invalid(format!(
+                "animation `{}`, readout `{}`: {reason}",
+                self.title, readout.label
+            ))
+        };
+        if readout.values.len() != self.t_s.len() {
+            return Err(bad(format!(
+                "{} values, expected one per frame ({})",
+                readout.values.len(),
+                self.t_s.len()
+            )));
+        }
+        if let Some(i) = readout.values.iter().position(|v| !v.is_finite()) {
+            return Err(bad(format!(
+                "value [{i}] = {} is not finite",
+                readout.values[i]
+            )));
+        }
+        if readout.decimals > 6 {
+            return Err(bad(format!("{} decimals, at most 6", readout.decimals)));
+        }
+        self.readouts.push(readout);
+        Ok(self)
+    }
+
+    /// The readouts.
+    pub fn readouts(&self) -> &[Readout] {
+        &self.readouts
     }
 
     /// The number of frames.
@@ -275,6 +325,23 @@ impl Animation {
             n - 1,
             fixed2(self.t_s[0])
         );
+        if !self.readouts.is_empty() {
+            m.push_str("<div class=\"anim-readouts\">");
+            for (i, r) in self.readouts.iter().enumerate() {
+                let _ = write!(
+                    m,
+                    "<span class=\"anim-readout\" data-readout=\"{i}\" data-label=\"{}\" \
+                     data-unit=\"{}\" data-decimals=\"{}\">{} = {} {}</span>",
+                    escape_html(&r.label),
+                    escape_html(&r.unit),
+                    r.decimals,
+                    escape_html(&r.label),
+                    fixed(r.values[0], r.decimals),
+                    escape_html(&r.unit)
+                );
+            }
+            m.push_str("</div>\n");
+        }
         m.push_str("<ul class=\"anim-legend\">");
         for s in &self.shapes {
             let _ = write!(
@@ -334,6 +401,15 @@ impl Animation {
             join(&mut j, s.alert.iter().map(|&a| u8::from(a).to_string()));
             j.push_str("]}");
         }
+        j.push_str("],\"readouts\":[");
+        for (k, r) in self.readouts.iter().enumerate() {
+            if k > 0 {
+                j.push(',');
+            }
+            j.push('[');
+            join(&mut j, r.values.iter().map(|&v| num(v)));
+            j.push(']');
+        }
         j.push_str("]}</script>");
         j
     }
@@ -377,10 +453,23 @@ fn fixed2(v: f64) -> String {
     format!("{v:.2}")
 }
 
+/// A value with `decimals` decimals, as the player shows it (never `-0`).
+fn fixed(v: f64, decimals: u8) -> String {
+    let s = format!("{v:.*}", usize::from(decimals));
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
 /// The player of every animation of a page: reads each figure's frames,
 /// moves its shapes at the run's own pace (times the chosen speed, 25
 /// updates a second), loops at the end, and updates the frame counter, the
-/// time, the slider and the figure's `data-frame` attribute. Starts playing
+/// time, the readouts, the slider and the figure's `data-frame` attribute. Starts playing
 /// when the page loads; the button pauses and resumes it; the slider picks
 /// a frame. Allowed by the page's Content-Security-Policy through its hash
 /// ([`player_hash`]).
@@ -391,6 +480,7 @@ var d=JSON.parse(fig.querySelector("script.anim-data").textContent);
 var t=d.t,nf=t.length,k=0,playing=true,speed=1,clock=t[0];
 var shapes=d.shapes.map(function(s,i){return{el:fig.querySelector('[data-shape="'+i+'"]'),s:s};});
 var counter=fig.querySelector(".anim-frame"),time=fig.querySelector(".anim-time");
+var reads=Array.prototype.map.call(fig.querySelectorAll(".anim-readout"),function(el){return{el:el,v:(d.readouts||[])[Number(el.getAttribute("data-readout"))],l:el.getAttribute("data-label"),u:el.getAttribute("data-unit"),n:Number(el.getAttribute("data-decimals"))};});
 var btn=fig.querySelector(".anim-play"),seek=fig.querySelector(".anim-seek"),spd=fig.querySelector(".anim-speed");
 function draw(){
 shapes.forEach(function(o){
@@ -399,6 +489,7 @@ if(s.kind==="dot"){o.el.setAttribute("cx",p[b]);o.el.setAttribute("cy",p[b+1]);}
 else{var a=[];for(var i=0;i<s.n;i++){a.push(p[b+2*i]+","+p[b+2*i+1]);}o.el.setAttribute("points",a.join(" "));}
 if(s.alert.length){o.el.classList.toggle("alert",s.alert[k]===1);}
 });
+reads.forEach(function(r){if(r.v){var x=r.v[k].toFixed(r.n);if(Number(x)===0){x=(0).toFixed(r.n);}r.el.textContent=r.l+" = "+x+" "+r.u;}});
 counter.textContent="frame "+(k+1)+" / "+nf;
 time.textContent="t = "+t[k].toFixed(2)+" s";
 seek.value=String(k);
@@ -485,6 +576,42 @@ mod tests {
         assert!(json.contains("\"alert\":[0,1,0]"));
         assert!(json.contains("{\"kind\":\"dot\",\"frames\":3,\"n\":1,\"p\":[0,0,0.01,0,0.02,0]"));
         assert!(!json.contains('<'));
+    }
+
+    #[test]
+    fn a_readout_shows_frame_zero_and_carries_every_frame() {
+        let a = Animation::new("deck", vec![0.0, 0.5, 1.0], shapes(3))
+            .unwrap()
+            .with_readout(Readout {
+                label: "link <force>".into(),
+                unit: "N".into(),
+                decimals: 0,
+                values: vec![-0.2, 120.4, 250.6],
+            })
+            .unwrap();
+        assert_eq!(a.readouts().len(), 1);
+        let m = a.markup("c", 1);
+        assert!(
+            m.contains("data-readout=\"0\" data-label=\"link &lt;force&gt;\" data-unit=\"N\" data-decimals=\"0\">link &lt;force&gt; = 0 N</span>"),
+            "{m}"
+        );
+        let json = &m[m.find("{\"t\"").unwrap()..m.find("</script>").unwrap()];
+        assert!(
+            json.ends_with(",\"readouts\":[[-0.2,120.4,250.6]]}"),
+            "{json}"
+        );
+        // One value per frame, finite.
+        let base = Animation::new("deck", vec![0.0, 0.5, 1.0], shapes(3)).unwrap();
+        let r = |values: Vec<f64>| Readout {
+            label: "f".into(),
+            unit: "N".into(),
+            decimals: 1,
+            values,
+        };
+        assert!(base.clone().with_readout(r(vec![1.0, 2.0])).is_err());
+        assert!(base.with_readout(r(vec![1.0, f64::NAN, 2.0])).is_err());
+        assert_eq!(fixed(-0.04, 1), "0.0");
+        assert_eq!(fixed(-12.36, 1), "-12.4");
     }
 
     #[test]

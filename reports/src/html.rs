@@ -173,6 +173,7 @@ svg.anim-view .alert{fill:#d62728;stroke:#d62728}\
 .anim-controls button{min-width:70px}\
 .anim-seek{flex:1 1 260px}\
 .anim-frame,.anim-time{font-variant-numeric:tabular-nums}\
+.anim-readouts{display:flex;flex-wrap:wrap;gap:4px 16px;margin:2px 0;font-size:13.5px;font-variant-numeric:tabular-nums}\
 ul.anim-legend{list-style:none;margin:2px 0;padding:0;display:flex;flex-wrap:wrap;gap:4px 16px;font-size:13px}\
 ul.anim-legend .swatch{display:inline-block;width:14px;height:10px;margin-right:5px;border:1px solid #999}\
 details{margin:6px 0 14px}\

@@ -90,7 +90,7 @@ pub mod timeline;
 pub mod timeseries;
 pub mod xy;
 
-pub use animation::{AnimShape, Animation, ShapeKind};
+pub use animation::{AnimShape, Animation, Readout, ShapeKind};
 pub use atomic::{
     AtomicFile, Durability, write_atomic, write_bytes_atomic, write_bytes_atomic_with,
 };

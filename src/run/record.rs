@@ -59,6 +59,11 @@ pub struct SceneFrames {
     pub load_line: Vec<Vec<(f64, f64)>>,
     /// The slung load's CG, or the cart's square.
     pub load_body: Vec<Vec<(f64, f64)>>,
+    /// The link from its point on the person to its point on the load
+    /// (when the case has a link).
+    pub link: Vec<Vec<(f64, f64)>>,
+    /// The link's axial force at frame times, N (tension positive).
+    pub link_force: Vec<f64>,
 }
 
 /// Where the scene finds its values in a row (indices after `t`).
@@ -71,6 +76,7 @@ struct Columns {
     load_qi: Option<usize>,
     load_qj: Option<usize>,
     cart_x: Option<usize>,
+    link_force: Option<usize>,
 }
 
 /// The load as drawn.
@@ -78,8 +84,19 @@ struct Columns {
 enum LoadShape {
     /// Suspension point's station and CG (LO, m).
     Slung(StationFrame, Vector3<f64>),
-    /// The cart's station.
-    Cart(StationFrame),
+    /// The cart's station and its lower body's CG at zero travel (MO from
+    /// A, m).
+    Cart(StationFrame, Vector3<f64>),
+}
+
+/// Where the link is drawn: its point on the person (MO from A for a
+/// Graham block, LO for a pendulum, m) and on the load (LO from the pivot
+/// for a slung load, m; a cart's is drawn at its lower body's CG, the
+/// upper body's turn not being drawn).
+#[derive(Clone, Copy, Debug)]
+struct LinkShape {
+    person_point: Vector3<f64>,
+    load_point: Vector3<f64>,
 }
 
 /// The plotting record of a run (see the module docs).
@@ -103,6 +120,7 @@ pub struct RunRecord<'a> {
     view: Option<View>,
     person: Option<(f64, f64)>,
     load: Option<LoadShape>,
+    link: Option<LinkShape>,
 }
 
 /// The finished record: every column reduced, and the frames.
@@ -130,6 +148,7 @@ impl<'a> RunRecord<'a> {
             load_qi: at("load_qi"),
             load_qj: at("load_qj"),
             cart_x: at("cart_x"),
+            link_force: at("link_force"),
         };
         let person = case.person.as_ref().map(|p| {
             let width = p
@@ -154,7 +173,11 @@ impl<'a> RunRecord<'a> {
         });
         let load = case.load.as_ref().map(|l| match l {
             LoadConfig::Slung(s) => LoadShape::Slung(s.station, s.cg.into_raw()),
-            LoadConfig::Cart(c) => LoadShape::Cart(c.station),
+            LoadConfig::Cart(c) => LoadShape::Cart(c.station, c.cg_lower.into_raw()),
+        });
+        let link = case.link.as_ref().map(|l| LinkShape {
+            person_point: Vector3::from(l.person_point),
+            load_point: Vector3::from(l.load_point),
         });
         Self {
             source,
@@ -174,6 +197,7 @@ impl<'a> RunRecord<'a> {
             view: None,
             person,
             load,
+            link,
         }
     }
 
@@ -211,11 +235,12 @@ impl<'a> RunRecord<'a> {
         }
         let deck_len = self.person.map_or(2.0, |(w, _)| (4.0 * w).max(2.0));
         self.scene.deck.push(scene::deck_line(&view, &st, deck_len));
+        // LO to MO of the person (identity for the block).
+        let s = match (self.idx.qi, self.idx.qj) {
+            (None, None) => Matrix3::identity(),
+            _ => scene::joint_rotation(get(self.idx.qi), get(self.idx.qj)),
+        };
         if let Some((width, height)) = self.person {
-            let s = match (self.idx.qi, self.idx.qj) {
-                (None, None) => Matrix3::identity(),
-                _ => scene::joint_rotation(get(self.idx.qi), get(self.idx.qj)),
-            };
             self.scene
                 .person
                 .push(scene::person_outline(&view, &st, &s, width, height));
@@ -228,23 +253,30 @@ impl<'a> RunRecord<'a> {
                 .cop
                 .push(vec![view.point(&st, Vector3::new(cop.0, cop.1, 0.0))]);
         }
-        match &self.load {
+        let load_end = match &self.load {
             Some(LoadShape::Slung(frame, cg)) => {
                 let ls = ship.station(frame);
-                let s = scene::joint_rotation(get(self.idx.load_qi), get(self.idx.load_qj));
+                let sl = scene::joint_rotation(get(self.idx.load_qi), get(self.idx.load_qj));
                 let pivot = view.point(&ls, Vector3::zeros());
-                let bob = view.point(&ls, s * cg);
+                let bob = view.point(&ls, sl * cg);
                 self.scene.load_line.push(vec![pivot, bob]);
                 self.scene.load_body.push(vec![bob]);
+                self.link.map(|l| view.point(&ls, sl * l.load_point))
             }
-            Some(LoadShape::Cart(frame)) => {
+            Some(LoadShape::Cart(frame, cg_lower)) => {
                 let ls = ship.station(frame);
+                let x = get(self.idx.cart_x);
                 self.scene.load_line.push(scene::deck_line(&view, &ls, 2.0));
-                self.scene
-                    .load_body
-                    .push(scene::cart_square(&view, &ls, get(self.idx.cart_x)));
+                self.scene.load_body.push(scene::cart_square(&view, &ls, x));
+                Some(view.point(&ls, cg_lower + Vector3::new(x, 0.0, 0.0)))
             }
-            None => {}
+            None => None,
+        };
+        if let (Some(l), Some(end)) = (self.link, load_end) {
+            self.scene
+                .link
+                .push(vec![view.point(&st, s * l.person_point), end]);
+            self.scene.link_force.push(get(self.idx.link_force));
         }
     }
 

@@ -11,8 +11,8 @@ use crate::error::{Error, Result};
 use crate::outdir::OutputDir;
 use criteria::events::{MiiEvent, Mode};
 use reports::{
-    AnimShape, Animation, Column, Level, Line, Outline, Panel, PlanPlot, PointSet, ReportPage, Rgb,
-    ShapeKind, SummaryItem, Table, TimeSeriesPlot,
+    AnimShape, Animation, Column, Level, Line, Outline, Panel, PlanPlot, PointSet, Readout,
+    ReportPage, Rgb, ShapeKind, SummaryItem, Table, TimeSeriesPlot,
 };
 
 /// Rows of `events.csv` shown in the report.
@@ -284,6 +284,8 @@ pub fn run_animation(record: &RunRecord<'_>, events: &[MiiEvent]) -> Result<Opti
         cop,
         load_line,
         load_body,
+        link,
+        link_force,
     } = &record.scene;
     let alert: Vec<bool> = t.iter().map(|&t| in_event(events, t)).collect();
     let mut shapes = vec![AnimShape {
@@ -337,11 +339,30 @@ pub fn run_animation(record: &RunRecord<'_>, events: &[MiiEvent]) -> Result<Opti
             alert: vec![],
         });
     }
-    Ok(Some(Animation::new(
+    let linked = link.len() == t.len();
+    if linked {
+        shapes.push(AnimShape {
+            label: "link: person to load (force in the readout)".into(),
+            kind: ShapeKind::Line,
+            colour: Rgb(148, 103, 189),
+            frames: link.clone(),
+            alert: vec![],
+        });
+    }
+    let mut anim = Animation::new(
         "The deck at the station, seen along MO x (MO +y to the right)",
         t.clone(),
         shapes,
-    )?))
+    )?;
+    if linked {
+        anim = anim.with_readout(Readout {
+            label: "link force".into(),
+            unit: "N".into(),
+            decimals: 0,
+            values: link_force.clone(),
+        })?;
+    }
+    Ok(Some(anim))
 }
 
 /// The rates of `summary.json` (`mii_per_min`) as a table.

@@ -107,8 +107,13 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
             .sum();
         per_condition += seeds * (TIME_RECORD_S + per_record);
     }
+    // One polar per case (station, person, footprint, load) over all
+    // criteria and one per criterion.
     let polars = if study.plots {
-        (study.stations.len() * (1 + study.criteria.criteria.len())) as f64
+        let mut distinct = cases.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        (distinct.len() * (1 + study.criteria.criteria.len())) as f64
     } else {
         0.0
     };

@@ -106,6 +106,7 @@ impl<'a> Pipeline<'a> {
         } else {
             vec![]
         };
+        let groups_keys = groups.keys.clone();
         groups.remove()?;
         write_report(
             study,
@@ -113,6 +114,7 @@ impl<'a> Pipeline<'a> {
             op.rows,
             &summary,
             &plots,
+            &groups_keys,
             &dir.file("report.html"),
         )?;
         // Timings in their own file: every other file is the same, byte for

@@ -5,9 +5,29 @@ use super::*;
 /// Stations whose polars are drawn at once.
 pub(crate) const POLAR_STATIONS_PER_BATCH: usize = 8;
 
-/// One polar to draw: station, criterion (`None`: all), cells, caption
-/// note, the case's label.
-type PolarJob<'a> = (usize, Option<u16>, Vec<Option<f64>>, &'a str, CaseLabel);
+/// One polar to draw: case (position in the folded groups' keys),
+/// station, criterion (`None`: all), cells, caption note, the case's label.
+type PolarJob<'a> = (
+    usize,
+    usize,
+    Option<u16>,
+    Vec<Option<f64>>,
+    &'a str,
+    CaseLabel,
+);
+
+/// A polar drawn, for the report.
+#[derive(Clone, Debug)]
+pub(crate) struct PolarFigure {
+    /// Its caption: station, case label, criterion.
+    pub(crate) caption: String,
+    /// Its SVG file.
+    pub(crate) svg: PathBuf,
+    /// The case (position in the folded groups' sorted keys).
+    pub(crate) case: usize,
+    /// The criterion (index into the study's), `None` for all criteria.
+    pub(crate) criterion: Option<u16>,
+}
 
 /// How a case of a station is named in polar titles and file names: by
 /// the person, footprint and load among several the study lists (nothing
@@ -53,11 +73,6 @@ impl CaseLabel {
     }
 }
 
-/// Draw the polars: per station (its first case: first person, footprint
-/// and load), the limiting Hs over all criteria and per criterion of
-/// `criteria`. Returns (caption, SVG file) of the all-criteria polars, for
-/// the report. Stations are drawn a few at a time, so memory does not grow
-/// with their number.
 /// The station whose results at heading `mu` a symmetric ship shows at
 /// `360 - mu` for station `si`: the station itself when it is on the
 /// centreline with its model axes along or against the ship's (`y = 0`,
@@ -112,19 +127,51 @@ pub(crate) fn polar_headings(study: &Study) -> Vec<(f64, usize, bool)> {
     out
 }
 
+/// The criteria with a limit in some (speed, heading) group of case `p`
+/// (its rows in `rows`), sorted by name; `fallback` (the first group's)
+/// when none has.
+pub(crate) fn case_criteria(
+    study: &Study,
+    groups: &FoldedGroups,
+    rows: &CaseRows,
+    p: usize,
+    fallback: &[u16],
+) -> Vec<u16> {
+    let n = study.criteria.criteria.len();
+    let mut present = vec![false; n];
+    for speed in 0..study.speeds.len() {
+        for heading in 0..study.headings.len() {
+            if let Some(g) = groups.row(rows, p, speed, heading) {
+                for (i, c) in g.per_criterion.iter().enumerate() {
+                    present[i] |= c.is_some();
+                }
+            }
+        }
+    }
+    let mut out: Vec<u16> = (0..n).filter(|&i| present[i]).map(|i| i as u16).collect();
+    if out.is_empty() {
+        return fallback.to_vec();
+    }
+    out.sort_by(|a, b| {
+        let name = |i: &u16| &study.criteria.criteria[*i as usize].name;
+        name(a).cmp(name(b))
+    });
+    out
+}
+
 /// Draw the polars: per case of each station (person, footprint, load),
-/// the limiting Hs over all criteria, and for the station's first case also
-/// per criterion of `criteria`. A symmetric study's polars draw the mirrored headings from
+/// the limiting Hs over all criteria and per criterion that applies to the
+/// case ([`case_criteria`]). A symmetric study's polars draw the mirrored headings from
 /// [`mirror_source`] (left blank, and said in the caption, when the station
-/// has no mirror). Returns (caption, SVG file) of the all-criteria polars,
-/// for the report. Stations are drawn a few at a time, so memory does not
+/// has no mirror). Returns every polar drawn ([`PolarFigure`], the
+/// all-criteria one of each case first), for the report. Stations are drawn a few at a time, so memory does not
 /// grow with their number.
 pub(crate) fn draw_polars(
     study: &Study,
     groups: &mut FoldedGroups,
     criteria: &[u16],
     dir: &Path,
-) -> Result<Vec<(String, PathBuf)>> {
+) -> Result<Vec<PolarFigure>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::io(dir, source))?;
     use rayon::prelude::*;
     let hs_max = study.conditions.iter().map(|c| c.hs).fold(0.0, f64::max);
@@ -168,14 +215,16 @@ pub(crate) fn draw_polars(
                             && q.load == k.load
                     })
                 });
-                // Per-criterion polars of the station's first case only.
-                let crits: &[u16] = if ordinal == 0 { criteria } else { &[] };
-                let mut all = vec![None; nd * nv];
-                let mut per: Vec<Vec<Option<f64>>> = vec![vec![None; nd * nv]; crits.len()];
                 groups.read(p, 1, &mut rows)?;
                 if let Some(pm) = pm {
                     groups.read(pm, 1, &mut mirror_rows)?;
                 }
+                // Per-criterion polars of every case: the criteria that
+                // apply to it (a station's role selects its own), by name.
+                let crits = case_criteria(study, groups, &rows, p, criteria);
+                let crits = crits.as_slice();
+                let mut all = vec![None; nd * nv];
+                let mut per: Vec<Vec<Option<f64>>> = vec![vec![None; nd * nv]; crits.len()];
                 for (d, &(_, heading, mirrored)) in drawn_headings.iter().enumerate() {
                     let (case, buf) = if mirrored {
                         (pm, &mirror_rows)
@@ -196,19 +245,19 @@ pub(crate) fn draw_polars(
                     }
                 }
                 let case = CaseLabel::of(study, &k, ordinal == 0);
-                jobs.push((si, None, all, note, case.clone()));
+                jobs.push((p, si, None, all, note, case.clone()));
                 jobs.extend(
                     crits
                         .iter()
                         .zip(per)
-                        .map(|(&ci, cells)| (si, Some(ci), cells, note, case.clone())),
+                        .map(|(&ci, cells)| (p, si, Some(ci), cells, note, case.clone())),
                 );
             }
         }
         let headings_deg: Vec<f64> = drawn_headings.iter().map(|d| d.0).collect();
-        let drawn: Vec<Result<Option<(String, PathBuf)>>> = jobs
+        let drawn: Vec<Result<PolarFigure>> = jobs
             .into_par_iter()
-            .map(|(si, crit, cells, note, case)| {
+            .map(|(p, si, crit, cells, note, case)| {
                 let st = &study.stations[si];
                 let crit_name = crit.map(|i| study.criteria.criteria[i as usize].name.as_str());
                 let what = crit_name.unwrap_or("all criteria");
@@ -236,18 +285,18 @@ pub(crate) fn draw_polars(
                 ));
                 // Inside the run's staging folder, published as a whole.
                 plot.write_png_and_svg_with(&stem, reports::Durability::Staged)?;
-                Ok(crit.is_none().then(|| {
-                    let mut svg = stem.into_os_string();
-                    svg.push(".svg");
-                    (
-                        format!("{}{}: limiting Hs, {what}{note}", st.name, case.title),
-                        PathBuf::from(svg),
-                    )
-                }))
+                let mut svg = stem.into_os_string();
+                svg.push(".svg");
+                Ok(PolarFigure {
+                    caption: format!("{}{}: limiting Hs, {what}{note}", st.name, case.title),
+                    svg: PathBuf::from(svg),
+                    case: p,
+                    criterion: crit,
+                })
             })
             .collect();
         for d in drawn {
-            figures.extend(d?);
+            figures.push(d?);
         }
     }
     Ok(figures)

@@ -7,7 +7,8 @@ pub(crate) fn write_report(
     op_head: &Table,
     op_rows: usize,
     summary: &serde_json::Value,
-    plots: &[(String, PathBuf)],
+    plots: &[PolarFigure],
+    keys: &[CaseKey],
     path: &Path,
 ) -> Result<()> {
     let mut page = ReportPage::new(&study.title);
@@ -45,10 +46,11 @@ pub(crate) fn write_report(
     );
     page.section("Operability polars");
     page.begin_figures();
-    for (caption, svg) in plots {
-        page.figure_svg_file(caption, svg)?;
+    for f in plots.iter().filter(|f| f.criterion.is_none()) {
+        page.figure_svg_file(&f.caption, &f.svg)?;
     }
     page.end_figures();
+    per_criterion_polars(&mut page, study, plots, keys)?;
     page.section("Operability");
     page.paragraph(
         "limiting_hs_m: the lowest Hs at which the worst criterion ratio reaches 1, interpolated \
@@ -187,4 +189,92 @@ fn criteria_table(study: &Study) -> Result<Table> {
         reports::Column::str("source", c.iter().map(|c| c.source.as_str()).collect()),
         reports::Column::bool("confirmed", c.iter().map(|c| c.confirmed).collect()),
     ])?)
+}
+
+/// Per-criterion polars inlined in the report when there are at most this
+/// many (else listed with their files only, to keep the page light).
+pub(crate) const PER_CRITERION_INLINE: usize = 60;
+
+/// The per-criterion polars: a table naming each (station, person,
+/// footprint, load, criterion) and its file, and, for a study with at most
+/// [`PER_CRITERION_INLINE`] of them, the figures of each case in a
+/// collapsible block.
+fn per_criterion_polars(
+    page: &mut ReportPage,
+    study: &Study,
+    plots: &[PolarFigure],
+    keys: &[CaseKey],
+) -> Result<()> {
+    let per: Vec<&PolarFigure> = plots.iter().filter(|f| f.criterion.is_some()).collect();
+    if per.is_empty() {
+        return Ok(());
+    }
+    page.subheading("Per-criterion polars");
+    let col = |f: &dyn Fn(&PolarFigure) -> String| per.iter().map(|p| f(p)).collect::<Vec<_>>();
+    let key = |p: &PolarFigure| keys[p.case];
+    let table = Table::new(vec![
+        reports::Column::str(
+            "station",
+            col(&|p| study.stations[key(p).station].name.clone()),
+        ),
+        reports::Column::str(
+            "person",
+            col(&|p| study.persons[key(p).person].name.clone()),
+        ),
+        reports::Column::str(
+            "footprint",
+            col(&|p| study.footprints[key(p).footprint].name.clone()),
+        ),
+        reports::Column::str("load", col(&|p| study.loads[key(p).load].name.clone())),
+        reports::Column::str(
+            "criterion",
+            col(&|p| {
+                study.criteria.criteria[p.criterion.unwrap_or(0) as usize]
+                    .name
+                    .clone()
+            }),
+        ),
+        reports::Column::str(
+            "file",
+            col(&|p| {
+                format!(
+                    "plots/{}",
+                    p.svg.file_name().unwrap_or_default().to_string_lossy()
+                )
+            }),
+        ),
+    ])?;
+    page.begin_details(&format!(
+        "Per-criterion polar files ({} polars: limiting Hs of each criterion alone)",
+        per.len()
+    ));
+    page.table("Per-criterion polars", &table, None);
+    page.end_details();
+    if per.len() > PER_CRITERION_INLINE {
+        page.paragraph(&format!(
+            "{} per-criterion polars: more than {PER_CRITERION_INLINE}, so they are in plots/ \
+             (PNG and SVG) and not inlined here.",
+            per.len()
+        ));
+        return Ok(());
+    }
+    let mut at = 0;
+    while at < per.len() {
+        let case = per[at].case;
+        let n = per[at..].iter().take_while(|p| p.case == case).count();
+        let k = keys[case];
+        let label = CaseLabel::of(study, &k, true);
+        page.begin_details(&format!(
+            "{}{}: limiting Hs per criterion ({n} polars)",
+            study.stations[k.station].name, label.title
+        ));
+        page.begin_figures();
+        for p in &per[at..at + n] {
+            page.figure_svg_file(&p.caption, &p.svg)?;
+        }
+        page.end_figures();
+        page.end_details();
+        at += n;
+    }
+    Ok(())
 }
