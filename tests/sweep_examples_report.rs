@@ -163,6 +163,64 @@ fn every_example_study_writes_a_report_and_consistent_limits() {
         );
     }
 
+    // The scatter-diagram study: the envelope, one row per peak period of
+    // every operability row, each limit within its period's cells, drawn
+    // and tabulated in the report.
+    let out = dir.path().join("scatter-study");
+    let (oh, orows) = csv(&out.join("operability.csv"));
+    let (eh, erows) = csv(&out.join("envelope.csv"));
+    let at = |h: &[String], n: &str| h.iter().position(|c| c == n).unwrap();
+    let tps = [6.0, 8.0, 10.0, 12.0, 14.0];
+    assert_eq!(erows.len(), orows.len() * tps.len());
+    let keys = at(&oh, "limiting_sea_state");
+    assert_eq!(&eh[..keys], &oh[..keys]);
+    // The highest Hs of each period's cells in the scatter file.
+    let top = |tp: f64| match tp {
+        6.0 => 3.0,
+        8.0 => 5.0,
+        10.0 | 12.0 => 6.0,
+        _ => 7.0,
+    };
+    let mut within = 0;
+    for (i, r) in erows.iter().enumerate() {
+        assert_eq!(&r[..keys], &orows[i / tps.len()][..keys], "{r:?}");
+        let tp: f64 = r[at(&eh, "tp_s")].parse().unwrap();
+        assert_eq!(tp, tps[i % tps.len()]);
+        let hs: Option<f64> = r[at(&eh, "limiting_hs_m")].parse().ok();
+        let status = &r[at(&eh, "limiting_hs_status")];
+        assert_eq!(hs.is_some(), status == "within_studied", "{r:?}");
+        if let Some(h) = hs {
+            assert!(h > 0.0 && h <= top(tp) + 1e-9, "{r:?}");
+            assert!(!r[at(&eh, "limiting_criterion")].is_empty());
+            within += 1;
+        }
+    }
+    assert!(within > 0);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("Limiting Hs against Tp"));
+    assert!(html.contains(&format!(
+        "Limiting Hs per peak period, speed and heading ({} rows)",
+        erows.len()
+    )));
+    for station in ["bridge", "flight-deck"] {
+        for v in ["0", "15"] {
+            let title = format!("{station}: limiting Hs against Tp at {v} kn");
+            assert!(html.contains(&title), "{title}");
+            let svg =
+                std::fs::read_to_string(out.join(format!("plots/{station}__envelope_{v}kn.svg")))
+                    .unwrap();
+            assert!(
+                html.contains(svg[svg.find("<svg").unwrap()..].trim_end()),
+                "{title} inlined"
+            );
+        }
+    }
+    assert!(html.contains("peak period Tp (s)") && html.contains("heading 90 deg"));
+    assert!(
+        !dir.path().join("default-study/envelope.csv").exists(),
+        "no envelope for an area's table"
+    );
+
     // The crew-handling study: every person and load of every station,
     // labelled, side by side.
     let html = std::fs::read_to_string(dir.path().join("crew-handling-study/report.html")).unwrap();
@@ -171,6 +229,10 @@ fn every_example_study_writes_a_report_and_consistent_limits() {
             for load in ["none", "slung-20kg"] {
                 let title =
                     format!("{station} (person {person}, load {load}): limiting Hs (all criteria)");
+                assert!(html.contains(&title), "{title}");
+                // Its per-criterion polars, labelled and inlined.
+                let title =
+                    format!("{station} (person {person}, load {load}): limiting Hs (mii_rate)");
                 assert!(html.contains(&title), "{title}");
             }
         }

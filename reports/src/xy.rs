@@ -121,6 +121,18 @@ impl XyPlot {
         })
     }
 
+    /// The title.
+    pub fn title(&self) -> &str {
+        &self.title
+    }
+
+    /// Writes `<stem>.png` and `<stem>.svg` (same drawing), each atomically
+    /// with `durability` ([`Durability::Staged`] inside a folder published as a
+    /// whole).
+    pub fn write_png_and_svg_with(&self, stem: &Path, durability: Durability) -> Result<()> {
+        write_rendered(stem, &self.render_svg()?, &self.render_png()?, durability)
+    }
+
     /// The lines.
     pub fn lines(&self) -> &[XyLine] {
         &self.lines

@@ -21,6 +21,8 @@ pub(crate) struct OperabilityFold<'a> {
     pub(crate) n_columns: usize,
     pub(crate) spill: Spill,
     pub(crate) buf: Vec<u8>,
+    /// The envelope's peak periods ([`tp_grid`]).
+    pub(crate) tps: Vec<f64>,
 }
 
 impl<'a> OperabilityFold<'a> {
@@ -38,6 +40,7 @@ impl<'a> OperabilityFold<'a> {
         let mut keys = matrix::cases_of(study);
         keys.sort_unstable();
         keys.dedup();
+        let tps = tp_grid(study);
         Ok(Self {
             study,
             entries: vec![Vec::new(); keys.len()],
@@ -45,8 +48,12 @@ impl<'a> OperabilityFold<'a> {
             open: None,
             columns: vec![None; study.speeds.len() * study.headings.len()],
             n_columns: 0,
-            spill: Spill::create(spill, row_bytes(study.criteria.criteria.len()))?,
+            spill: Spill::create(
+                spill,
+                row_bytes_tp(study.criteria.criteria.len(), tps.len()),
+            )?,
             buf: Vec::new(),
+            tps,
         })
     }
 
@@ -108,7 +115,7 @@ impl<'a> OperabilityFold<'a> {
             return Ok(());
         };
         for e in &mut self.entries {
-            let row = GroupRow::compute(self.study, e)?;
+            let row = GroupRow::compute(self.study, e, &self.tps)?;
             self.buf.clear();
             row.encode(&mut self.buf);
             self.spill.push(&self.buf)?;
@@ -124,6 +131,7 @@ impl<'a> OperabilityFold<'a> {
         self.close()?;
         self.spill.finish_writing()?;
         Ok(FoldedGroups {
+            tps: self.tps,
             read_budget: READ_BUDGET_BYTES,
             n_criteria: self.study.criteria.criteria.len(),
             n_headings: self.study.headings.len(),
@@ -140,6 +148,8 @@ pub(crate) const READ_BUDGET_BYTES: usize = 1 << 20;
 
 /// Every group's row, on disk: read back one case (or a few) at a time.
 pub(crate) struct FoldedGroups {
+    /// The envelope's peak periods ([`tp_grid`]), s.
+    pub(crate) tps: Vec<f64>,
     /// Bytes of rows read at once ([`READ_BUDGET_BYTES`]).
     pub(crate) read_budget: usize,
     pub(crate) n_criteria: usize,

@@ -49,6 +49,34 @@ pub(crate) struct GroupRow {
     /// Per criterion of the study: `None` when it has no ratio in any sea
     /// state of the group.
     pub(crate) per_criterion: Vec<Option<CriterionLimit>>,
+    /// Per peak period of a scatter-diagram seaway ([`tp_grid`]): the
+    /// limiting Hs of the group's cells at that Tp (the envelope); empty for
+    /// a study of tabulated sea states.
+    pub(crate) per_tp: Vec<TpLimit>,
+}
+
+/// The limiting Hs of a group at one peak period: over the scatter cells
+/// of that Tp only, on the worst ratio, never extrapolated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct TpLimit {
+    /// `None`: no evaluated cell at that Tp.
+    pub(crate) limit: Option<HsLimit>,
+    /// The criterion limiting there (index into the study's criteria;
+    /// `None` when no criterion reaches its limit or without a limit).
+    pub(crate) criterion: Option<u16>,
+}
+
+/// The peak periods of the envelope (s, ascending, distinct): those of a
+/// scatter-diagram seaway's cells; empty when the sea states are an area's
+/// table (their periods follow from Hs, so there is no envelope).
+pub(crate) fn tp_grid(study: &Study) -> Vec<f64> {
+    if study.conditions.is_empty() || study.conditions.iter().any(|c| c.number.is_some()) {
+        return vec![];
+    }
+    let mut tps: Vec<f64> = study.conditions.iter().map(|c| c.tp).collect();
+    tps.sort_by(f64::total_cmp);
+    tps.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * b.abs().max(1.0));
+    tps
 }
 
 /// One criterion's limit in a group.
@@ -96,9 +124,19 @@ pub(crate) const ROW_FIXED_BYTES: usize = 1 + 4 + 9 + 2 + 9 + 9;
 /// Bytes of one criterion's part: presence, limit, largest ratio.
 pub(crate) const CRITERION_BYTES: usize = 1 + 9 + 8;
 
-/// Bytes of an encoded [`GroupRow`] with `n_criteria` criteria.
+/// Bytes of one peak period's part: limit and criterion.
+pub(crate) const TP_BYTES: usize = 9 + 2;
+
+/// Bytes of an encoded [`GroupRow`] with `n_criteria` criteria (and no
+/// peak periods).
 pub(crate) fn row_bytes(n_criteria: usize) -> usize {
     ROW_FIXED_BYTES + CRITERION_BYTES * n_criteria
+}
+
+/// Bytes of an encoded [`GroupRow`] with `n_criteria` criteria and `n_tp`
+/// peak periods.
+pub(crate) fn row_bytes_tp(n_criteria: usize, n_tp: usize) -> usize {
+    row_bytes(n_criteria) + TP_BYTES * n_tp
 }
 
 pub(crate) fn put_opt(out: &mut Vec<u8>, v: Option<f64>, tag: u8) {
@@ -141,7 +179,14 @@ fn get_limit(b: &[u8]) -> Option<HsLimit> {
 
 impl GroupRow {
     /// The row of a group without any evaluated case.
+    #[cfg(test)]
     pub(crate) fn empty(n_criteria: usize) -> Self {
+        Self::empty_tp(n_criteria, 0)
+    }
+
+    /// The row of a group without any evaluated case, with `n_tp` peak
+    /// periods.
+    pub(crate) fn empty_tp(n_criteria: usize, n_tp: usize) -> Self {
         Self {
             limiting: None,
             limiting_hs: None,
@@ -150,6 +195,13 @@ impl GroupRow {
             all_pass: false,
             pto: None,
             per_criterion: vec![None; n_criteria],
+            per_tp: vec![
+                TpLimit {
+                    limit: None,
+                    criterion: None,
+                };
+                n_tp
+            ],
         }
     }
 
@@ -166,10 +218,17 @@ impl GroupRow {
             put_limit(out, c.and_then(|c| c.limit));
             out.extend_from_slice(&c.map_or(0.0, |c| c.max_ratio).to_le_bytes());
         }
+        for t in &self.per_tp {
+            put_limit(out, t.limit);
+            out.extend_from_slice(&t.criterion.unwrap_or(u16::MAX).to_le_bytes());
+        }
     }
 
-    /// The row encoded in `b` (exactly [`row_bytes`] long).
+    /// The row encoded in `b` (exactly [`row_bytes_tp`] long: the number of
+    /// peak periods follows from the length).
     pub(crate) fn decode(b: &[u8], n_criteria: usize) -> Self {
+        let tp_at = row_bytes(n_criteria);
+        let n_tp = b.len().saturating_sub(tp_at) / TP_BYTES;
         let opt = |at: usize| (b[at] != 0).then(|| get_f64(&b[at + 1..]));
         let limiting = u32::from_le_bytes([b[1], b[2], b[3], b[4]]);
         let criterion = u16::from_le_bytes([b[14], b[15]]);
@@ -189,14 +248,29 @@ impl GroupRow {
                     })
                 })
                 .collect(),
+            per_tp: (0..n_tp)
+                .map(|i| {
+                    let at = tp_at + TP_BYTES * i;
+                    let c = u16::from_le_bytes([b[at + 9], b[at + 10]]);
+                    TpLimit {
+                        limit: get_limit(&b[at..]),
+                        criterion: (c != u16::MAX).then_some(c),
+                    }
+                })
+                .collect(),
         }
     }
 
-    /// The operability of a group from its evaluated sea conditions.
-    pub(crate) fn compute(study: &Study, entries: &[(usize, Vec<(u16, f64)>)]) -> Result<Self> {
+    /// The operability of a group from its evaluated sea conditions; `tps`
+    /// the envelope's peak periods ([`tp_grid`]).
+    pub(crate) fn compute(
+        study: &Study,
+        entries: &[(usize, Vec<(u16, f64)>)],
+        tps: &[f64],
+    ) -> Result<Self> {
         let n = study.criteria.criteria.len();
         if entries.is_empty() {
-            return Ok(Self::empty(n));
+            return Ok(Self::empty_tp(n, tps.len()));
         }
         let outcomes: Vec<SeaStateOutcome> = entries
             .iter()
@@ -243,6 +317,29 @@ impl GroupRow {
                 c.max_ratio = c.max_ratio.max(r);
             }
         }
+        let per_tp = tps
+            .iter()
+            .map(|&tp| {
+                let at_tp = |sea: usize| {
+                    let t = study.conditions[sea].tp;
+                    (t - tp).abs() <= 1e-9 * tp.abs().max(1.0)
+                };
+                let (mut present, mut estimates) = (vec![], vec![]);
+                for (i, c) in per_criterion.iter().enumerate() {
+                    if c.is_some()
+                        && let Some(e) = limiting_hs_where(study, entries, i as u16, &at_tp)
+                    {
+                        present.push(i as u16);
+                        estimates.push(e);
+                    }
+                }
+                let worst = limiting_hs_worst(&estimates);
+                TpLimit {
+                    limit: worst.map(|w| w.0),
+                    criterion: worst.and_then(|w| w.1).map(|k| present[k]),
+                }
+            })
+            .collect();
         let mut present = vec![];
         let mut estimates = vec![];
         for (i, c) in per_criterion.iter_mut().enumerate() {
@@ -276,6 +373,7 @@ impl GroupRow {
             all_pass: ls.first_failing.is_none(),
             pto: Some(pto.percent),
             per_criterion,
+            per_tp,
         })
     }
 }
@@ -304,8 +402,20 @@ pub(crate) fn limiting_hs_of(
     entries: &[(usize, Vec<(u16, f64)>)],
     criterion: u16,
 ) -> Option<HsLimitEstimate> {
+    limiting_hs_where(study, entries, criterion, &|_| true)
+}
+
+/// [`limiting_hs_of`] over the sea conditions `keep` accepts (index into
+/// `Study::conditions`).
+pub(crate) fn limiting_hs_where(
+    study: &Study,
+    entries: &[(usize, Vec<(u16, f64)>)],
+    criterion: u16,
+    keep: &dyn Fn(usize) -> bool,
+) -> Option<HsLimitEstimate> {
     let mut pts: Vec<(f64, f64)> = entries
         .iter()
+        .filter(|(sea, _)| keep(*sea))
         .filter_map(|(sea, ratios)| {
             ratios
                 .iter()

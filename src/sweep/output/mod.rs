@@ -6,6 +6,7 @@
 //! everything succeeded.
 
 mod cases;
+mod envelope;
 mod fold;
 mod groups;
 mod merge;
@@ -19,6 +20,7 @@ pub(crate) mod summary;
 
 use cases::*;
 pub use cases::{case_schema, case_units};
+use envelope::*;
 use fold::*;
 use groups::*;
 pub use merge::merge_parts;
@@ -49,7 +51,7 @@ use criteria::operability::{
 };
 use reports::{
     Colormap, ColumnKind, ColumnSpec, CsvAppender, PolarPlot, PolarSpec, PolarValues, ReportPage,
-    SummaryItem, Table, TableBuilder, TableSchema, Value,
+    SummaryItem, Table, TableBuilder, TableSchema, Value, XyLine, XyPlot,
 };
 use serde_json::json;
 use std::fs::File;
@@ -594,6 +596,7 @@ mod tests {
                     lim(Some(HsLimit::Finite(-0.0)), 7.0),
                     lim(Some(HsLimit::NotReached { up_to: 6.0 }), 0.75),
                 ],
+                per_tp: vec![],
             },
             GroupRow {
                 limiting: None,
@@ -603,12 +606,22 @@ mod tests {
                 all_pass: false,
                 pto: Some(0.0),
                 per_criterion: vec![lim(Some(HsLimit::Finite(1e-300)), 1e-300); n],
+                per_tp: vec![
+                    TpLimit {
+                        limit: Some(HsLimit::FailsFrom { from: 0.5 }),
+                        criterion: Some(2),
+                    },
+                    TpLimit {
+                        limit: None,
+                        criterion: None,
+                    },
+                ],
             },
         ];
         for r in &rows {
             let mut b = vec![];
             r.encode(&mut b);
-            assert_eq!(b.len(), row_bytes(n));
+            assert_eq!(b.len(), row_bytes_tp(n, r.per_tp.len()));
             let d = GroupRow::decode(&b, n);
             assert_eq!(&d, r);
             // Bit for bit (-0.0 == 0.0 would not tell).
@@ -899,6 +912,161 @@ mod tests {
         s.stations = (0..2000).map(|_| st.clone()).collect();
         assert_eq!(crate::sweep::default_block(&s, 2), 4);
         assert_eq!(crate::sweep::default_block(&s, 3), 6);
+    }
+
+    /// `small_study` over a made-up scatter diagram: Hs 1 to 4 m at Tp 8
+    /// and 11 s, and Hs 2 m alone at Tp 14 s.
+    fn scatter_study() -> Study {
+        let mut s = small_study();
+        let base = s.conditions[0].clone();
+        let mut cells = vec![];
+        for (hs, tp) in [
+            (1.0, 8.0),
+            (2.0, 8.0),
+            (3.0, 8.0),
+            (4.0, 8.0),
+            (1.0, 11.0),
+            (2.5, 11.0),
+            (4.0, 11.0),
+            (2.0, 14.0),
+        ] {
+            let mut c = base.clone();
+            c.label = format!("Hs{hs}-Tp{tp}");
+            c.number = None;
+            c.hs = hs;
+            c.tp = tp;
+            c.probability = 0.125;
+            cells.push(c);
+        }
+        s.conditions = cells;
+        s
+    }
+
+    #[test]
+    fn the_envelope_is_the_limiting_hs_of_each_periods_cells() {
+        let s = scatter_study();
+        assert_eq!(tp_grid(&s), [8.0, 11.0, 14.0]);
+        assert!(
+            tp_grid(&small_study()).is_empty(),
+            "an area's table: no envelope"
+        );
+        let rs = results(&s, None, 13);
+        let reference = reference_groups(&s, &rs);
+        let dir = tempfile::tempdir().unwrap();
+        let (_, out) = fold_and_write(&s, &rs, dir.path(), 1 << 20);
+        let env = out.envelope.as_ref().expect("an envelope");
+        let text = std::fs::read_to_string(dir.path().join("envelope.csv")).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "station,person,footprint,speed_kn,heading_deg,tp_s,limiting_hs_m,limiting_hs_status,limiting_criterion"
+        );
+        let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+        assert_eq!(rows.len(), env.rows);
+        assert_eq!(rows.len(), reference.len() * 3);
+        let tp_of = |label: &str| s.conditions.iter().find(|c| c.label == label).unwrap().tp;
+        let (mut finite, mut above, mut below) = (0, 0, 0);
+        // Rows in operability.csv order: case, speed, heading, then Tp.
+        for (g, ((k, speed, heading), o)) in reference.iter().enumerate() {
+            for (i, tp) in [8.0, 11.0, 14.0].into_iter().enumerate() {
+                let r = &rows[3 * g + i];
+                assert_eq!(r[0], s.stations[k.station].name);
+                assert_eq!(r[3].parse::<f64>().unwrap(), s.speeds_kn[*speed]);
+                assert_eq!(r[4].parse::<f64>().unwrap(), s.headings_deg[*heading]);
+                assert_eq!(r[5].parse::<f64>().unwrap(), tp);
+                let at: Vec<SeaStateOutcome> = o
+                    .iter()
+                    .filter(|o| (tp_of(&o.label) - tp).abs() < 1e-9)
+                    .cloned()
+                    .collect();
+                let limits: Vec<(String, HsLimit)> = s
+                    .criteria
+                    .criteria
+                    .iter()
+                    .filter_map(|c| {
+                        reference_limiting_hs(&s, &at, &c.name).map(|l| (c.name.clone(), l))
+                    })
+                    .collect();
+                let est: Vec<HsLimitEstimate> = limits
+                    .iter()
+                    .map(|l| HsLimitEstimate {
+                        limit: l.1,
+                        monotone: true,
+                    })
+                    .collect();
+                match limiting_hs_worst(&est) {
+                    None => assert_eq!(&r[6..], ["", "", ""], "{r:?}"),
+                    Some((HsLimit::Finite(h), Some(c))) => {
+                        let got: f64 = r[6].parse().unwrap();
+                        approx::assert_relative_eq!(got, h, max_relative = 1e-12);
+                        // Within the period's cells, never beyond them.
+                        let his = at.iter().map(|o| o.hs).fold(0.0, f64::max);
+                        assert!(got <= his + 1e-12, "{got} above {his}");
+                        assert_eq!((r[7], r[8]), ("within_studied", limits[c].0.as_str()));
+                        finite += 1;
+                    }
+                    Some((HsLimit::FailsFrom { .. }, Some(c))) => {
+                        assert_eq!(
+                            (r[6], r[7], r[8]),
+                            ("", "below_lowest_studied", limits[c].0.as_str())
+                        );
+                        below += 1;
+                    }
+                    Some((HsLimit::NotReached { .. }, _)) => {
+                        assert_eq!((r[6], r[7], r[8]), ("", "above_highest_studied", ""));
+                        above += 1;
+                    }
+                    Some(w) => panic!("{w:?}"),
+                }
+            }
+        }
+        assert!(
+            finite > 0 && above > 0 && below > 0,
+            "{finite} {above} {below}"
+        );
+        // The plot of the first case at speed 0 draws the table's values:
+        // one line per heading with at least two drawn periods.
+        let keys: Vec<CaseKey> = reference
+            .keys()
+            .map(|k| k.0)
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let c = &env.plot_cases[0];
+        let plot = envelope_plot(&s, &keys, env, c, 0).unwrap().unwrap();
+        assert!(plot.title().starts_with(&s.stations[keys[0].station].name));
+        for line in plot.lines() {
+            let h: f64 = line
+                .name
+                .trim_start_matches("heading ")
+                .trim_end_matches(" deg")
+                .parse()
+                .unwrap();
+            for &(tp, hs) in &line.points {
+                let r = rows
+                    .iter()
+                    .find(|r| {
+                        r[0] == s.stations[keys[0].station].name
+                            && r[3] == "0.0"
+                            && r[4].parse::<f64>().unwrap() == h
+                            && r[5].parse::<f64>().unwrap() == tp
+                    })
+                    .unwrap();
+                let want = match r[7] {
+                    "within_studied" => r[6].parse().unwrap(),
+                    "below_lowest_studied" => 0.0,
+                    // Drawn at the period's highest studied Hs.
+                    _ => s
+                        .conditions
+                        .iter()
+                        .filter(|c| c.tp == tp)
+                        .map(|c| c.hs)
+                        .fold(0.0, f64::max),
+                };
+                approx::assert_relative_eq!(hs, want, max_relative = 1e-12);
+            }
+        }
+        assert!(!plot.lines().is_empty());
     }
 
     #[test]

@@ -16,6 +16,36 @@ pub(crate) struct OperabilityOut {
     pub(crate) index: Vec<Option<f64>>,
     /// The criteria of the first group (the polars per criterion), sorted by name.
     pub(crate) criteria: Vec<u16>,
+    /// Percent time operable per case and speed (rows) and heading
+    /// (columns), the first [`REPORT_ROWS`] rows.
+    pub(crate) pto: Table,
+    /// `envelope.csv`, when the seaway is a scatter diagram.
+    pub(crate) envelope: Option<EnvelopeOut>,
+}
+
+/// The schema of the percent-time-operable table: the case's keys, the
+/// speed, then one column per heading.
+fn pto_schema(study: &Study) -> Result<TableSchema> {
+    use ColumnKind::*;
+    let mut cols = vec![
+        ColumnSpec::new("station", Str),
+        ColumnSpec::new("person", Str),
+        ColumnSpec::new("footprint", Str),
+    ];
+    if study.loads_given {
+        cols.push(ColumnSpec::new("load", Str));
+    }
+    cols.push(ColumnSpec::new("speed_kn", F64));
+    for h in &study.headings_deg {
+        cols.push(ColumnSpec::nullable(
+            &format!(
+                "pto_percent_at_{}_deg",
+                reports::render::format_number(*h, 4)
+            ),
+            F64,
+        ));
+    }
+    Ok(TableSchema::new(cols)?)
 }
 
 /// The schema of `operability.csv` (a `load` column when the study lists loads).
@@ -90,6 +120,10 @@ pub(crate) fn write_operability(
             .cmp(&study.criteria.criteria[b].name)
     });
     let mut head = TableBuilder::new(schema);
+    let mut pto = TableBuilder::new(pto_schema(study)?);
+    let tps = groups.tps.clone();
+    let mut envelope =
+        EnvelopeWriter::create(study, tps.len(), &path.with_file_name("envelope.csv"))?;
     let mut index = Vec::with_capacity(groups.keys.len());
     let mut first_criteria: Option<Vec<u16>> = None;
     let (nv, nh) = (study.speeds.len(), study.headings.len());
@@ -109,10 +143,21 @@ pub(crate) fn write_operability(
             let mut grid = vec![vec![0.0; nh]; nv];
             let mut complete = true;
             for (speed, grid_row) in grid.iter_mut().enumerate() {
+                let mut pto_row: Vec<Value<'_>> = vec![
+                    Value::Str(&study.stations[k.station].name),
+                    Value::Str(&study.persons[k.person].name),
+                    Value::Str(&study.footprints[k.footprint].name),
+                ];
+                if study.loads_given {
+                    pto_row.push(Value::Str(&study.loads[k.load].name));
+                }
+                pto_row.push(Value::F64(study.speeds_kn[speed]));
                 for (heading, cell) in grid_row.iter_mut().enumerate() {
                     let Some(g) = groups.row(&rows, p, speed, heading) else {
+                        pto_row.push(Value::Null);
                         continue;
                     };
+                    pto_row.push(opt(g.pto));
                     if first_criteria.is_none() {
                         let mut names: Vec<u16> = (0..g.per_criterion.len())
                             .filter(|&i| g.per_criterion[i].is_some())
@@ -151,6 +196,9 @@ pub(crate) fn write_operability(
                     ]);
                     csv.append_row(&row)?;
                     let keys = if study.loads_given { 6 } else { 5 };
+                    if let Some(e) = envelope.as_mut() {
+                        e.push(study, p, speed, heading, &row[..keys], &tps, &g)?;
+                    }
                     for &ci in &by_name {
                         let Some(c) = g.per_criterion[ci] else {
                             continue;
@@ -174,6 +222,9 @@ pub(crate) fn write_operability(
                         None => complete = false,
                     }
                 }
+                if pto.n_rows() < REPORT_ROWS {
+                    pto.push_row(&pto_row)?;
+                }
             }
             index.push(if complete {
                 Some(operability_index(&grid, Some(&speed_w), Some(&heading_w))?)
@@ -190,5 +241,7 @@ pub(crate) fn write_operability(
         rows,
         index,
         criteria: first_criteria.unwrap_or_default(),
+        pto: pto.finish(),
+        envelope: envelope.map(|e| e.finish(tps)).transpose()?,
     })
 }

@@ -106,15 +106,21 @@ impl<'a> Pipeline<'a> {
         } else {
             vec![]
         };
-        let groups_keys = groups.keys.clone();
+        let envelope_plots = match (&op.envelope, study.plots) {
+            (Some(env), true) => draw_envelopes(study, &groups.keys, env, &dir.file("plots"))?,
+            _ => vec![],
+        };
+        let keys = groups.keys.clone();
         groups.remove()?;
         write_report(
             study,
-            &op.head,
-            op.rows,
-            &summary,
-            &plots,
-            &groups_keys,
+            &ReportParts {
+                op: &op,
+                summary: &summary,
+                plots: &plots,
+                envelope_plots: &envelope_plots,
+                keys: &keys,
+            },
             &dir.file("report.html"),
         )?;
         // Timings in their own file: every other file is the same, byte for

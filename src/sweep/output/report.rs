@@ -2,15 +2,29 @@
 
 use super::*;
 
-pub(crate) fn write_report(
-    study: &Study,
-    op_head: &Table,
-    op_rows: usize,
-    summary: &serde_json::Value,
-    plots: &[PolarFigure],
-    keys: &[CaseKey],
-    path: &Path,
-) -> Result<()> {
+/// What `report.html` shows besides the study.
+pub(crate) struct ReportParts<'a> {
+    /// `operability.csv`'s head, the percent-time-operable table and the
+    /// envelope.
+    pub(crate) op: &'a OperabilityOut,
+    /// `summary.json`.
+    pub(crate) summary: &'a serde_json::Value,
+    /// The polars drawn.
+    pub(crate) plots: &'a [PolarFigure],
+    /// The envelope plots drawn: (caption, SVG file).
+    pub(crate) envelope_plots: &'a [(String, PathBuf)],
+    /// The cases (the folded groups' sorted keys).
+    pub(crate) keys: &'a [CaseKey],
+}
+
+pub(crate) fn write_report(study: &Study, parts: &ReportParts<'_>, path: &Path) -> Result<()> {
+    let (op_head, op_rows, summary, plots, keys) = (
+        &parts.op.head,
+        parts.op.rows,
+        parts.summary,
+        parts.plots,
+        parts.keys,
+    );
     let mut page = ReportPage::new(&study.title);
     page.subtitle(format!(
         "mii {} sweep, {} method",
@@ -67,6 +81,19 @@ pub(crate) fn write_report(
         op_rows,
     );
     page.end_details();
+    page.begin_details(&format!(
+        "Percent time operable per station, case, speed (rows) and heading (columns) ({} rows)",
+        parts.op.pto.n_rows()
+    ));
+    page.table(
+        "Percent time operable (%) per station, speed and heading",
+        &parts.op.pto,
+        None,
+    );
+    page.end_details();
+    if let Some(env) = &parts.op.envelope {
+        envelope_section(&mut page, env, parts.envelope_plots)?;
+    }
     page.section("Stations, persons and loads");
     page.table("Stations", &station_table(study)?, None);
     let cases = case_table(study)?;
@@ -276,5 +303,36 @@ fn per_criterion_polars(
         page.end_details();
         at += n;
     }
+    Ok(())
+}
+
+/// The "limiting Hs against Tp" envelope of a scatter-diagram seaway: the
+/// plots and the head of `envelope.csv`.
+fn envelope_section(
+    page: &mut ReportPage,
+    env: &EnvelopeOut,
+    plots: &[(String, PathBuf)],
+) -> Result<()> {
+    page.section("Limiting Hs against Tp");
+    page.paragraph(&format!(
+        "The seaway is a scatter diagram: per peak period Tp ({} periods, {} s to {} s), the \
+         limiting Hs over that period's cells alone, on the worst criterion ratio, interpolated \
+         between the cells' Hs and never extrapolated (envelope.csv: empty limiting_hs_m with \
+         limiting_hs_status above_highest_studied or below_lowest_studied when outside them).",
+        env.tps.len(),
+        reports::render::format_number(env.tps.first().copied().unwrap_or(0.0), 4),
+        reports::render::format_number(env.tps.last().copied().unwrap_or(0.0), 4),
+    ));
+    page.begin_figures();
+    for (caption, svg) in plots {
+        page.figure_svg_file(caption, svg)?;
+    }
+    page.end_figures();
+    page.begin_details(&format!(
+        "Limiting Hs per peak period, speed and heading ({} rows)",
+        env.rows
+    ));
+    page.table_head("Limiting Hs against Tp (envelope.csv)", &env.head, env.rows);
+    page.end_details();
     Ok(())
 }
