@@ -175,22 +175,17 @@ fn every_example_study_writes_a_report_and_consistent_limits() {
     let keys = at(&oh, "limiting_sea_state");
     assert_eq!(&eh[..keys], &oh[..keys]);
     // The highest Hs of each period's cells in the scatter file.
-    let top = |tp: f64| match tp {
-        6.0 => 3.0,
-        8.0 => 5.0,
-        10.0 | 12.0 => 6.0,
-        _ => 7.0,
-    };
+    let top = [3.0, 5.0, 6.0, 6.0, 7.0];
     let mut within = 0;
     for (i, r) in erows.iter().enumerate() {
         assert_eq!(&r[..keys], &orows[i / tps.len()][..keys], "{r:?}");
         let tp: f64 = r[at(&eh, "tp_s")].parse().unwrap();
-        assert_eq!(tp, tps[i % tps.len()]);
+        approx::assert_abs_diff_eq!(tp, tps[i % tps.len()]);
         let hs: Option<f64> = r[at(&eh, "limiting_hs_m")].parse().ok();
         let status = &r[at(&eh, "limiting_hs_status")];
         assert_eq!(hs.is_some(), status == "within_studied", "{r:?}");
         if let Some(h) = hs {
-            assert!(h > 0.0 && h <= top(tp) + 1e-9, "{r:?}");
+            assert!(h > 0.0 && h <= top[i % tps.len()] + 1e-9, "{r:?}");
             assert!(!r[at(&eh, "limiting_criterion")].is_empty());
             within += 1;
         }
@@ -237,6 +232,40 @@ fn every_example_study_writes_a_report_and_consistent_limits() {
             }
         }
     }
+    // Side by side: per station the four variants (block and pendulum,
+    // without and with the load) against the reference (block, none), in
+    // the comparison table, the headings and the overlaid plots.
+    assert!(html.contains("Comparisons: persons and loads side by side"));
+    for station in ["flight-deck-centre", "flight-deck-edge"] {
+        let heading = format!(
+            "{station}: 4 variants (person block, load none; person block, load slung-20kg; \
+             person pendulum, load none; person pendulum, load slung-20kg)"
+        );
+        assert!(html.contains(&heading), "{heading}");
+        for v in ["0", "15"] {
+            let title = format!("{station}: limiting Hs by variant at {v} kn");
+            assert!(html.contains(&title), "{title}");
+        }
+    }
+    let (ch, crows) = csv(&dir.path().join("crew-handling-study/comparison.csv"));
+    let at = |h: &[String], n: &str| h.iter().position(|c| c == n).unwrap();
+    // 2 stations x 3 variants besides the reference x 2 speeds x 5 headings.
+    assert_eq!(crows.len(), 2 * 3 * 2 * 5);
+    for r in &crows {
+        assert_eq!(
+            (
+                r[at(&ch, "reference_person")].as_str(),
+                r[at(&ch, "reference_load")].as_str()
+            ),
+            ("block", "none")
+        );
+    }
+    // The calibration study: default against tuned thresholds.
+    let cal = std::fs::read_to_string(dir.path().join("calibration-study/report.html")).unwrap();
+    assert!(cal.contains(
+        "bridge: 2 variants (person table1-default, load none; person tuned-trials, load none)"
+    ));
+
     // The station, case and criteria tables.
     for cell in [
         "<td>flight-deck-edge</td>",

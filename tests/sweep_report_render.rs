@@ -131,12 +131,32 @@ fn sweep_report_renders_in_headless_chromium() {
 
     // The polars: one inline SVG figure per station (all criteria), drawn
     // in the colours of the sweep's plots/<station>__all.svg.
+    // Every polar inlined: per station, all criteria and each criterion
+    // (fewer than 60 per-criterion polars).
+    let svg_files = std::fs::read_dir(out.join("plots"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "svg")
+        })
+        .count();
+    assert!(svg_files > 2 * STATIONS.len(), "{svg_files} polars");
     assert_eq!(
         dom.matches("<svg").count(),
-        STATIONS.len(),
-        "one inline polar SVG per station"
+        svg_files,
+        "one inline SVG per polar"
     );
-    assert_eq!(dom.matches("<figure").count(), STATIONS.len());
+    assert_eq!(dom.matches("<figure").count(), svg_files);
+    for st in STATIONS {
+        let title = format!("{st}: limiting Hs (mii_rate)");
+        assert!(
+            dom.contains(&title),
+            "per-criterion polar {title:?} in the DOM"
+        );
+    }
     let fills = polygon_fills(&dom);
     assert!(fills.len() >= 2, "polar cells in the DOM: {fills:?}");
     for st in STATIONS {
@@ -169,7 +189,9 @@ fn sweep_report_renders_in_headless_chromium() {
         "{rows} operability rows"
     );
     assert!(dom.contains("<table"), "no table in the DOM");
-    let table = &dom[dom.find("<table").unwrap()..];
+    let table = &dom[dom
+        .find("<caption>Limiting sea state, criterion and percent time operable</caption>")
+        .expect("the operability table")..];
     let table = &table[..table.find("</table>").expect("a closed table")];
     for name in &header {
         assert!(
@@ -216,5 +238,125 @@ fn sweep_report_renders_in_headless_chromium() {
     assert!(
         cell_pixels > 20_000,
         "polar cells on screen: {cell_pixels} pixels of the cells' colours"
+    );
+}
+
+/// Two persons (default and tuned thresholds) at one station over an
+/// Hs x Tp scatter diagram: the comparison and the envelope.
+const COMPARE_STUDY: &str = r#"
+title = "Render check: comparison and envelope"
+headings_deg = { from = 0.0, to = 180.0, step = 45.0 }
+method = "spectral"
+seed = 3
+
+[ship]
+rao = "builtin:frigate"
+lpp = 124.5
+speeds_kn = [0.0]
+symmetric = true
+
+[seaway]
+scatter = "scatter.csv"
+
+[[stations]]
+name = "flight-deck"
+position = [-50.0, 0.0, 5.5]
+
+[[persons]]
+name = "default"
+model = "graham"
+mass = 78.0
+inertia = [47.2, 47.2, 1.0]
+cg = [0.0, 0.0, 0.9]
+gravity = 9.81
+
+[[persons]]
+name = "tuned"
+model = "graham"
+mass = 78.0
+inertia = [47.2, 47.2, 1.0]
+cg = [0.0, 0.0, 0.9]
+gravity = 9.81
+thresholds = { slide = 0.7, tip_frontal = 0.17, tip_sagittal = 0.12, yaw = 0.1575 }
+
+[criteria]
+set = "stanag4154"
+
+[output]
+dir = "study-out"
+"#;
+
+const SCATTER: &str = "# cells: count
+hs_m\\tp_s, 6, 9, 12
+1.0, 100, 200, 80
+2.5, 40, 200, 150
+4.0, 0, 60, 120
+5.5, 0, 10, 50
+";
+
+#[test]
+fn sweep_comparison_and_envelope_render_in_headless_chromium() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("study.toml"), COMPARE_STUDY).unwrap();
+    std::fs::write(dir.path().join("scatter.csv"), SCATTER).unwrap();
+    let out = dir.path().join("result");
+    let o = Command::new(env!("CARGO_BIN_EXE_mii-sweep"))
+        .arg(dir.path().join("study.toml"))
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .expect("mii-sweep starts");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let page = out.join("report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    let figures = [
+        "flight-deck: limiting Hs by variant at 0 kn",
+        "flight-deck (person default): limiting Hs against Tp at 0 kn",
+        "flight-deck (person tuned): limiting Hs against Tp at 0 kn",
+    ];
+    for f in figures {
+        assert!(html.contains(f), "{f}");
+    }
+    let Some(browser) =
+        chromium::find_or_skip("sweep_comparison_and_envelope_render_in_headless_chromium")
+    else {
+        return;
+    };
+    let dom = chromium::dump_dom(&browser, &page, WINDOW, dir.path());
+    for text in figures.iter().copied().chain([
+        "Comparisons: persons and loads side by side",
+        "flight-deck: 2 variants (person default, load none; person tuned, load none)",
+        "person tuned, load none",
+        "heading (deg)",
+        "Limiting Hs against Tp",
+        "peak period Tp (s)",
+        "heading 90 deg",
+        "<td>index_difference_pp</td>",
+    ]) {
+        assert!(
+            dom.contains(text)
+                || dom.contains(&text.replace("<td>", "<th>").replace("</td>", "</th>")),
+            "{text:?} in the DOM"
+        );
+    }
+    // The comparison's and the envelopes' lines are on screen in the first
+    // two line colours (blue and red) of the line plots, which the polars'
+    // colour scale does not use.
+    let shot = chromium::screenshot(&browser, &page, (1280, 4000), dir.path());
+    let near = |c: [u8; 3]| {
+        shot.pixels()
+            .filter(|p| p.iter().zip(c).all(|(a, b)| a.abs_diff(b) <= 3))
+            .count()
+    };
+    assert!(
+        near([31, 119, 180]) > 150,
+        "blue lines: {}",
+        near([31, 119, 180])
+    );
+    assert!(
+        near([214, 39, 40]) > 150,
+        "red lines: {}",
+        near([214, 39, 40])
     );
 }

@@ -6,6 +6,7 @@
 //! everything succeeded.
 
 mod cases;
+mod compare;
 mod envelope;
 mod fold;
 mod groups;
@@ -20,6 +21,7 @@ pub(crate) mod summary;
 
 use cases::*;
 pub use cases::{case_schema, case_units};
+use compare::*;
 use envelope::*;
 use fold::*;
 use groups::*;
@@ -971,9 +973,10 @@ mod tests {
             for (i, tp) in [8.0, 11.0, 14.0].into_iter().enumerate() {
                 let r = &rows[3 * g + i];
                 assert_eq!(r[0], s.stations[k.station].name);
-                assert_eq!(r[3].parse::<f64>().unwrap(), s.speeds_kn[*speed]);
-                assert_eq!(r[4].parse::<f64>().unwrap(), s.headings_deg[*heading]);
-                assert_eq!(r[5].parse::<f64>().unwrap(), tp);
+                let num = |f: &str| f.parse::<f64>().unwrap();
+                approx::assert_abs_diff_eq!(num(r[3]), s.speeds_kn[*speed]);
+                approx::assert_abs_diff_eq!(num(r[4]), s.headings_deg[*heading]);
+                approx::assert_abs_diff_eq!(num(r[5]), tp);
                 let at: Vec<SeaStateOutcome> = o
                     .iter()
                     .filter(|o| (tp_of(&o.label) - tp).abs() < 1e-9)
@@ -1048,8 +1051,8 @@ mod tests {
                     .find(|r| {
                         r[0] == s.stations[keys[0].station].name
                             && r[3] == "0.0"
-                            && r[4].parse::<f64>().unwrap() == h
-                            && r[5].parse::<f64>().unwrap() == tp
+                            && (r[4].parse::<f64>().unwrap() - h).abs() < 1e-9
+                            && (r[5].parse::<f64>().unwrap() - tp).abs() < 1e-9
                     })
                     .unwrap();
                 let want = match r[7] {
@@ -1059,7 +1062,7 @@ mod tests {
                     _ => s
                         .conditions
                         .iter()
-                        .filter(|c| c.tp == tp)
+                        .filter(|c| (c.tp - tp).abs() < 1e-9)
                         .map(|c| c.hs)
                         .fold(0.0, f64::max),
                 };
@@ -1067,6 +1070,116 @@ mod tests {
             }
         }
         assert!(!plot.lines().is_empty());
+    }
+
+    #[test]
+    fn a_comparison_is_each_variant_against_its_stations_reference() {
+        let mut s = small_study();
+        s.stations.truncate(3);
+        let mut tuned = s.persons[0].clone();
+        tuned.name = "tuned".into();
+        s.persons.push(tuned);
+        for st in &mut s.stations[..2] {
+            st.persons = vec![0, 1];
+        }
+        let rs = results(&s, None, 17);
+        let dir = tempfile::tempdir().unwrap();
+        let (op_text, _) = fold_and_write(&s, &rs, dir.path(), 1 << 20);
+        let mut fold = OperabilityFold::new(&s, &dir.path().join(SPILL_NAME)).unwrap();
+        for r in &rs {
+            fold.push(r).unwrap();
+        }
+        let mut groups = fold.finish().unwrap();
+        let path = dir.path().join("comparison.csv");
+        let cmp = write_comparison(&s, &mut groups, &path).unwrap().unwrap();
+        // Stations 0 and 1 have two persons; station 2 one: no group.
+        assert_eq!(cmp.total_groups, 2);
+        assert_eq!(cmp.groups.len(), 2);
+        let (nv, nh) = (s.speeds.len(), s.headings.len());
+        assert_eq!(cmp.rows, 2 * nv * nh);
+        // operability.csv by (station, person, speed, heading).
+        let mut op = BTreeMap::new();
+        let mut lines = op_text.lines();
+        let oh: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let at = |h: &[&str], n: &str| h.iter().position(|c| *c == n).unwrap();
+        for l in lines {
+            let r: Vec<String> = l.split(',').map(String::from).collect();
+            op.insert(
+                (r[0].clone(), r[1].clone(), r[3].clone(), r[4].clone()),
+                (
+                    r[at(&oh, "pto_percent")].parse::<f64>().ok(),
+                    r[at(&oh, "limiting_hs_m")].parse::<f64>().ok(),
+                    r[at(&oh, "limiting_hs_status")].clone(),
+                ),
+            );
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut lines = text.lines();
+        let ch: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let (mut diffs, mut hs_diffs) = (0, 0);
+        for l in lines {
+            let r: Vec<&str> = l.split(',').collect();
+            assert_eq!((r[2], r[4]), ("tuned", s.persons[0].name.as_str()));
+            let key = |person: &str| {
+                (
+                    r[0].to_string(),
+                    person.to_string(),
+                    r[6].to_string(),
+                    r[7].to_string(),
+                )
+            };
+            let v = &op[&key(r[2])];
+            let rf = &op[&key(r[4])];
+            let num = |n: &str| r[at(&ch, n)].parse::<f64>().ok();
+            assert_eq!(num("pto_percent"), v.0);
+            assert_eq!(num("reference_pto_percent"), rf.0);
+            match (v.0, rf.0) {
+                (Some(a), Some(b)) => {
+                    approx::assert_abs_diff_eq!(
+                        num("pto_difference_pp").unwrap(),
+                        a - b,
+                        epsilon = 1e-12
+                    );
+                    diffs += usize::from((a - b).abs() > 1e-9);
+                }
+                _ => assert_eq!(num("pto_difference_pp"), None),
+            }
+            assert_eq!(num("limiting_hs_m"), v.1);
+            assert_eq!(r[at(&ch, "limiting_hs_status")], v.2);
+            assert_eq!(num("reference_limiting_hs_m"), rf.1);
+            match (v.1, rf.1) {
+                (Some(a), Some(b)) => {
+                    approx::assert_abs_diff_eq!(
+                        num("limiting_hs_difference_m").unwrap(),
+                        a - b,
+                        epsilon = 1e-12
+                    );
+                    hs_diffs += 1;
+                }
+                _ => assert_eq!(num("limiting_hs_difference_m"), None),
+            }
+        }
+        assert!(diffs > 0 && hs_diffs > 0, "{diffs} {hs_diffs}");
+        // The overlay: one line per variant, the drawn limits of each.
+        let g = &cmp.groups[0];
+        let plot = comparison_plot(&s, &groups.keys, g, 0).unwrap().unwrap();
+        assert_eq!(plot.lines().len(), 2);
+        for (line, v) in plot.lines().iter().zip(&g.variants) {
+            assert_eq!(line.name, variant_label(&s, &groups.keys[v.case]));
+            for &(h, hs) in &line.points {
+                let i = s
+                    .headings_deg
+                    .iter()
+                    .position(|d| (d.rem_euclid(360.0) - h).abs() < 1e-9)
+                    .unwrap();
+                approx::assert_abs_diff_eq!(hs, plot_hs(v.limit[i]).unwrap());
+            }
+        }
+        let table =
+            comparison_summary(&s, &groups.keys, &cmp, &vec![Some(50.0); groups.keys.len()])
+                .unwrap();
+        assert_eq!(table.n_rows(), 4, "two variants of two groups");
+        groups.remove().unwrap();
     }
 
     #[test]

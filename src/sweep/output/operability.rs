@@ -38,7 +38,7 @@ fn pto_schema(study: &Study) -> Result<TableSchema> {
     cols.push(ColumnSpec::new("speed_kn", F64));
     for h in &study.headings_deg {
         cols.push(ColumnSpec::nullable(
-            &format!(
+            format!(
                 "pto_percent_at_{}_deg",
                 reports::render::format_number(*h, 4)
             ),

@@ -101,6 +101,7 @@ impl<'a> Pipeline<'a> {
         let op = write_operability(study, &mut groups, &dir.file("operability.csv"))?;
         let summary = summary_json(study, &self.digest, &groups.keys, &op.index, cases, failed)?;
         write_json(&dir.file("summary.json"), &summary)?;
+        let comparison = write_comparison(study, &mut groups, &dir.file("comparison.csv"))?;
         let plots = if study.plots {
             draw_polars(study, &mut groups, &op.criteria, &dir.file("plots"))?
         } else {
@@ -108,6 +109,10 @@ impl<'a> Pipeline<'a> {
         };
         let envelope_plots = match (&op.envelope, study.plots) {
             (Some(env), true) => draw_envelopes(study, &groups.keys, env, &dir.file("plots"))?,
+            _ => vec![],
+        };
+        let comparison_plots = match (&comparison, study.plots) {
+            (Some(c), true) => draw_comparisons(study, &groups.keys, c, &dir.file("plots"))?,
             _ => vec![],
         };
         let keys = groups.keys.clone();
@@ -119,6 +124,8 @@ impl<'a> Pipeline<'a> {
                 summary: &summary,
                 plots: &plots,
                 envelope_plots: &envelope_plots,
+                comparison: comparison.as_ref(),
+                comparison_plots: &comparison_plots,
                 keys: &keys,
             },
             &dir.file("report.html"),

@@ -13,6 +13,10 @@ pub(crate) struct ReportParts<'a> {
     pub(crate) plots: &'a [PolarFigure],
     /// The envelope plots drawn: (caption, SVG file).
     pub(crate) envelope_plots: &'a [(String, PathBuf)],
+    /// `comparison.csv`, when a station has several persons or loads.
+    pub(crate) comparison: Option<&'a ComparisonOut>,
+    /// Per comparison group shown, its plots: (caption, SVG file).
+    pub(crate) comparison_plots: &'a [Vec<(String, PathBuf)>],
     /// The cases (the folded groups' sorted keys).
     pub(crate) keys: &'a [CaseKey],
 }
@@ -65,6 +69,9 @@ pub(crate) fn write_report(study: &Study, parts: &ReportParts<'_>, path: &Path) 
     }
     page.end_figures();
     per_criterion_polars(&mut page, study, plots, keys)?;
+    if let Some(cmp) = parts.comparison {
+        comparison_section(&mut page, study, parts, cmp)?;
+    }
     page.section("Operability");
     page.paragraph(
         "limiting_hs_m: the lowest Hs at which the worst criterion ratio reaches 1, interpolated \
@@ -333,6 +340,81 @@ fn envelope_section(
         env.rows
     ));
     page.table_head("Limiting Hs against Tp (envelope.csv)", &env.head, env.rows);
+    page.end_details();
+    Ok(())
+}
+
+/// The side-by-side comparisons: the variants' operability indices and
+/// their differences, per group the variants' polars side by side and the
+/// limiting Hs against heading with the variants overlaid, and the head of
+/// `comparison.csv`.
+fn comparison_section(
+    page: &mut ReportPage,
+    study: &Study,
+    parts: &ReportParts<'_>,
+    cmp: &ComparisonOut,
+) -> Result<()> {
+    page.section("Comparisons: persons and loads side by side");
+    page.paragraph(&format!(
+        "Each station and footprint with more than one person or load ({} groups{}): the \
+         variants (person and load) against the group's reference, its first person and load \
+         (e.g. default against tuned thresholds, block against pendulum, without and with a \
+         load). Differences are the variant's value minus the reference's: percentage points \
+         (pp) of time operable, metres of limiting Hs (comparison.csv; a limiting Hs outside \
+         the studied sea states has no difference).",
+        cmp.total_groups,
+        if cmp.total_groups > cmp.groups.len() {
+            format!(", the first {} shown here", cmp.groups.len())
+        } else {
+            String::new()
+        }
+    ));
+    page.table(
+        "Operability index and mean percent time operable by variant, with the difference from \
+         the reference (first row of each group)",
+        &comparison_summary(study, parts.keys, cmp, &parts.op.index)?,
+        None,
+    );
+    for (gi, g) in cmp.groups.iter().enumerate() {
+        let fp = if study.footprints.len() > 1 {
+            format!(", footprint {}", study.footprints[g.footprint].name)
+        } else {
+            String::new()
+        };
+        page.subheading(&format!(
+            "{}{fp}: {} variants ({})",
+            study.stations[g.station].name,
+            g.variants.len(),
+            g.variants
+                .iter()
+                .map(|v| variant_label(study, &parts.keys[v.case]))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+        page.begin_figures();
+        for v in &g.variants {
+            if let Some(f) = parts
+                .plots
+                .iter()
+                .find(|f| f.case == v.case && f.criterion.is_none())
+            {
+                page.figure_svg_file(&f.caption, &f.svg)?;
+            }
+        }
+        for (caption, svg) in parts.comparison_plots.get(gi).into_iter().flatten() {
+            page.figure_svg_file(caption, svg)?;
+        }
+        page.end_figures();
+    }
+    page.begin_details(&format!(
+        "Differences per variant, speed and heading (comparison.csv, {} rows)",
+        cmp.rows
+    ));
+    page.table_head(
+        "Differences from the reference variant",
+        &cmp.head,
+        cmp.rows,
+    );
     page.end_details();
     Ok(())
 }
