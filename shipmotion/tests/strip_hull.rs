@@ -69,6 +69,8 @@ fn sections_out_of_order_named() {
         m.contains("`S2`") && m.contains("out of order") && m.contains("S1"),
         "{m}"
     );
+    // The file and the line of the section's first row.
+    assert!(m.starts_with("hull.csv:6: "), "{m}");
 }
 
 #[test]
@@ -93,6 +95,11 @@ fn crossing_points_named() {
         "{m}"
     );
     assert!(m.contains("point 4") || m.contains("point 5"), "{m}");
+    // The file and the line of that point (S0's points on lines 2 to 6).
+    assert!(
+        m.starts_with("hull.csv:5: ") || m.starts_with("hull.csv:6: "),
+        "{m}"
+    );
 }
 
 #[test]
@@ -105,6 +112,7 @@ fn waterline_above_points_named() {
         m.contains("section `S1`, point 2") && m.contains("waterline"),
         "{m}"
     );
+    assert!(m.starts_with("hull.csv:5: "), "{m}");
 }
 
 #[test]

@@ -116,6 +116,25 @@ pub struct RawSection {
     pub x: f64,
     /// `(point label, y, z)` from the keel up, m.
     pub points: Vec<(String, f64, f64)>,
+    /// The input line of each point (1-based), when read from a file; empty
+    /// otherwise. Errors then name `file:line`.
+    pub lines: Vec<usize>,
+}
+
+impl RawSection {
+    /// `src:line` of point `k` (the section's first line when `k` is
+    /// `None`), or `src` when no lines are known.
+    fn at(&self, src: &str, k: Option<usize>) -> String {
+        match self.lines.get(k.unwrap_or(0)) {
+            Some(l) => format!("{src}:{l}"),
+            None => src.to_string(),
+        }
+    }
+
+    /// Index of the point labelled `label`.
+    fn index_of(&self, label: &str) -> Option<usize> {
+        self.points.iter().position(|p| p.0 == label)
+    }
 }
 
 fn hull_err(src: &str, section: &str, point: Option<&str>, message: String) -> Error {
@@ -172,7 +191,7 @@ impl Hull {
         for (i, r) in raw.iter().enumerate() {
             if !r.x.is_finite() {
                 return Err(hull_err(
-                    src,
+                    &r.at(src, None),
                     &r.label,
                     None,
                     format!("x_m = {} is not finite", r.x),
@@ -180,7 +199,7 @@ impl Hull {
             }
             if i > 0 && r.x <= raw[i - 1].x {
                 return Err(hull_err(
-                    src,
+                    &r.at(src, None),
                     &r.label,
                     None,
                     format!(
@@ -197,22 +216,19 @@ impl Hull {
     }
 
     fn validate_section(r: &RawSection, src: &str) -> Result<HullSection> {
+        let err = |point: Option<&str>, message: String| {
+            let k = point.and_then(|p| r.index_of(p));
+            hull_err(&r.at(src, k), &r.label, point, message)
+        };
         if r.points.is_empty() {
-            return Err(hull_err(src, &r.label, None, "has no points".into()));
+            return Err(err(None, "has no points".into()));
         }
         for (lab, y, z) in &r.points {
             if !y.is_finite() || !z.is_finite() {
-                return Err(hull_err(
-                    src,
-                    &r.label,
-                    Some(lab),
-                    format!("y_m = {y}, z_m = {z}: not finite"),
-                ));
+                return Err(err(Some(lab), format!("y_m = {y}, z_m = {z}: not finite")));
             }
             if *y < -TOL {
-                return Err(hull_err(
-                    src,
-                    &r.label,
+                return Err(err(
                     Some(lab),
                     format!("y_m = {y} m: half-sections are on the port side, y >= 0"),
                 ));
@@ -229,9 +245,7 @@ impl Hull {
                 .iter()
                 .max_by(|a, b| a.2.total_cmp(&b.2))
                 .expect("non-empty");
-            return Err(hull_err(
-                src,
-                &r.label,
+            return Err(err(
                 Some(lab),
                 format!(
                     "the waterline z = 0 is above the highest point (z_m = {z} m): the offsets must reach the waterline"
@@ -277,9 +291,7 @@ impl Hull {
         for i in 0..n - 1 {
             for j in i + 2..n - 1 {
                 if segments_intersect(pts[i].0, pts[i + 1].0, pts[j].0, pts[j + 1].0) {
-                    return Err(hull_err(
-                        src,
-                        &r.label,
+                    return Err(err(
                         Some(&pts[j + 1].1),
                         format!(
                             "the contour crosses itself: segment to point {} ({:.4}, {:.4}) meets the segment from point {} to point {}",
@@ -299,10 +311,7 @@ impl Hull {
             let before = pts[..k].iter().any(|q| q.0[0] > TOL);
             let after = pts[k + 1..].iter().any(|q| q.0[0] > TOL);
             if pts[k].0[0] <= TOL && before && after {
-                return Err(hull_err(
-                    src,
-                    &r.label,
-                    Some(&pts[k].1),
+                return Err(err(Some(&pts[k].1),
                     "the contour returns to the centreline between keel and waterline (it would cross its mirror)".into(),
                 ));
             }
@@ -313,9 +322,7 @@ impl Hull {
             points: pts.into_iter().map(|p| p.0).collect(),
         };
         if section.half_area_and_moment().0 < -TOL {
-            return Err(hull_err(
-                src,
-                &r.label,
+            return Err(err(
                 None,
                 "the contour runs the wrong way (points must go from the keel up to the waterline)"
                     .into(),
@@ -391,6 +398,7 @@ impl Hull {
                     label: sec,
                     x,
                     points: Vec::new(),
+                    lines: Vec::new(),
                 });
             }
             let r = raw.last_mut().expect("pushed");
@@ -418,6 +426,7 @@ impl Hull {
                 }
             }
             r.points.push((point, y, z));
+            r.lines.push(lineno);
         }
         if cols.is_none() {
             return Err(Error::parse(
