@@ -15,6 +15,7 @@ pub mod case;
 pub mod cli;
 pub mod detect;
 pub mod error;
+pub mod hull;
 pub mod import;
 pub mod models;
 pub mod outdir;

@@ -1530,3 +1530,95 @@ fn hostile_every_case_fails() {
         problems.join("\n")
     );
 }
+
+// ---------------------------------------------------------------------------
+// Hull files (`mii rao`).
+
+/// A box barge (L 50 m, B 10 m, T 3 m, 1 537.5 t) at 5 stations, 3 points
+/// each (the flat bottom joined to the centreline by the reader).
+fn box_sections() -> String {
+    let mut s = String::from("section,x_m,point,y_m,z_m\n");
+    for (i, x) in [-25.0, -12.5, 0.0, 12.5, 25.0].iter().enumerate() {
+        for (k, z) in [-3.0, -1.5, 0.0].iter().enumerate() {
+            s.push_str(&format!("S{i},{x},{},5.0,{z}\n", k + 1));
+        }
+    }
+    s
+}
+
+const HULL: &str = r#"title = "hostile box"
+[hull]
+offsets = "sections.csv"
+[mass]
+mass_kg = 1537500.0
+cog = [0.0, 0.0, 0.0]
+radii_of_gyration = [4.0, 12.5, 12.5]
+[roll_damping]
+fraction_of_critical = 0.05
+[conditions]
+speeds_kn = [0.0, 10.0]
+headings_deg = [90.0, 180.0]
+omega_rad_s = { from = 0.3, to = 1.5, step = 0.1 }
+"#;
+
+fn hull_row(name: &str, text: &str, sections: &str, expect: Expect) -> Row {
+    Row::new(
+        name,
+        Bin::Mii,
+        &["rao", "hull.toml", "--out", "out"],
+        expect,
+    )
+    .file("hull.toml", text)
+    .file("sections.csv", sections)
+    .out("out")
+}
+
+// One row per line: the table reads as a table.
+#[rustfmt::skip]
+#[test]
+fn hostile_hull_inputs() {
+    let sec = box_sections();
+    // Rows of S2 are lines 8 to 10 (header on line 1).
+    let out_of_order = sec.replace("S2,0,", "S2,-30,");
+    // S1 point 2 pulled inboard below the keel: its segments cross.
+    let crossing = sec.replace("S1,-12.5,2,5.0,-1.5", "S1,-12.5,2,1.0,-4.0");
+    // S3's points stop 0.5 m below the waterline.
+    let short = sec.replace("S3,12.5,3,5.0,0", "S3,12.5,3,5.0,-0.5");
+    let w0 = 9.80665 / (10.0 * 1852.0 / 3600.0);
+    let rows = vec![
+        hull_row("good_box", HULL, &sec, ok(&["mass 1537500 kg given, +0.00%", "wrote"])),
+        hull_row("mass_within_2_percent", &edit(HULL, "1537500.0", "1552875.0"), &sec, ok(&["+1.00% from rho x displaced volume"])),
+        hull_row("mass_defaulted", &edit(HULL, "mass_kg = 1537500.0\n", ""), &sec, ok(&["= rho x displaced volume"])),
+        hull_row("mass_5_percent_high", &edit(HULL, "1537500.0", "1614375.0"), &sec, fail(&["hull.toml", "mass.mass_kg", "+5.00%", "2% accepted"])),
+        hull_row("mass_5_percent_low", &edit(HULL, "1537500.0", "1460625.0"), &sec, fail(&["hull.toml", "mass.mass_kg", "-5.00%"])),
+        hull_row("sections_out_of_order", HULL, &out_of_order, fail(&["hull.toml", "hull.offsets", "sections.csv:8:", "`S2`", "out of order"])),
+        hull_row("crossing_points", HULL, &crossing, fail(&["hull.offsets", "sections.csv:", "`S1`", "crosses itself"])),
+        hull_row("waterline_above_points", HULL, &short, fail(&["hull.offsets", "sections.csv:13:", "`S3`", "point 3", "waterline"])),
+        hull_row("offsets_missing", &edit(HULL, "sections.csv", "absent.csv"), &sec, fail(&["hull.offsets", "absent.csv"])),
+        hull_row("offsets_not_a_number", HULL, &sec.replacen("5.0,-3", "wide,-3", 1), fail(&["sections.csv:2:", "y_m", "wide"])),
+        hull_row("offsets_no_header", HULL, &sec.replacen("section,x_m,point,y_m,z_m\n", "", 1), fail(&["sections.csv:1", "section"])),
+        hull_row("two_roll_dampings", &edit(HULL, "fraction_of_critical = 0.05", "fraction_of_critical = 0.05\nikeda = { roll_amplitude_deg = 5.0 }"), &sec, fail(&["hull.toml", "[roll_damping]", "exactly one"])),
+        hull_row("no_roll_damping", &edit(HULL, "fraction_of_critical = 0.05", ""), &sec, fail(&["hull.toml", "[roll_damping]", "exactly one"])),
+        hull_row("damping_above_critical", &edit(HULL, "0.05", "1.5"), &sec, fail(&["roll_damping.fraction_of_critical", "1.5"])),
+        hull_row("ikeda_zero_amplitude", &edit(HULL, "fraction_of_critical = 0.05", "ikeda = { roll_amplitude_deg = 0.0 }"), &sec, fail(&["roll_damping.ikeda.roll_amplitude_deg"])),
+        hull_row("ikeda_runs", &edit(HULL, "fraction_of_critical = 0.05", "ikeda = { roll_amplitude_deg = 5.0 }"), &sec, ok(&[])),
+        hull_row("speeds_and_froude", &edit(HULL, "speeds_kn = [0.0, 10.0]", "speeds_kn = [0.0]\nfroude = [0.1]"), &sec, fail(&["[conditions]", "exactly one"])),
+        hull_row("speeds_descending", &edit(HULL, "[0.0, 10.0]", "[10.0, 0.0]"), &sec, fail(&["conditions.speeds_kn[1]", "ascending"])),
+        hull_row("speed_negative", &edit(HULL, "[0.0, 10.0]", "[-1.0, 10.0]"), &sec, fail(&["conditions.speeds_kn[0]", "0 to 60 kn"])),
+        hull_row("heading_twice", &edit(HULL, "[90.0, 180.0]", "[90.0, 90.0]"), &sec, fail(&["conditions.headings_deg[1]", "twice"])),
+        hull_row("omega_zero", &edit(HULL, "from = 0.3", "from = 0.0"), &sec, fail(&["conditions.omega_rad_s[0]", "above 0"])),
+        hull_row("omega_huge_range", &edit(HULL, "step = 0.1", "step = 1e-9"), &sec, fail(&["conditions.omega_rad_s", "more than the limit"])).timeout(QUICK),
+        hull_row("omega_nan", &edit(HULL, "{ from = 0.3, to = 1.5, step = 0.1 }", "[0.3, nan]"), &sec, fail(&["conditions.omega_rad_s[1]", "finite"])),
+        hull_row("encounter_frequency_zero", &edit(HULL, "headings_deg = [90.0, 180.0]\nomega_rad_s = { from = 0.3, to = 1.5, step = 0.1 }", &format!("headings_deg = [0.0]\nomega_rad_s = [1.0, {w0:.17}]")), &sec, fail(&["hull.toml", "encounter frequency 0", "leave this frequency out"])),
+        hull_row("negative_gm_with_fraction", &edit(HULL, "cog = [0.0, 0.0, 0.0]", "cog = [0.0, 0.0, 3.0]"), &sec, fail(&["hull.toml", "negative GM"])),
+        hull_row("unknown_field", &format!("{HULL}colour = \"red\"\n"), &sec, fail(&["hull.toml", "colour"])),
+        hull_row("bad_toml", &edit(HULL, "[mass]", "[mass"), &sec, fail(&["hull.toml", "line"])),
+        hull_row("radius_zero", &edit(HULL, "[4.0, 12.5, 12.5]", "[0.0, 12.5, 12.5]"), &sec, fail(&["mass.radii_of_gyration[0]"])),
+        hull_row("bilge_keels_reversed", &edit(HULL, "offsets = \"sections.csv\"", "offsets = \"sections.csv\"\nbilge_keels = { span_m = 0.5, x_from_m = 10.0, x_to_m = -10.0 }"), &sec, fail(&["hull.bilge_keels", "x_to_m > x_from_m"])),
+        hull_row("bilge_keels_unused_noticed", &edit(HULL, "offsets = \"sections.csv\"", "offsets = \"sections.csv\"\nbilge_keels = { span_m = 0.5, x_from_m = -10.0, x_to_m = 10.0 }"), &sec, ok(&["notice:", "bilge_keels are not used"])),
+        hull_row("out_holds_a_user_file", HULL, &sec, fail(&["out", "--force"])).file("out/notes.txt", "mine").keep(&["out/notes.txt"]),
+        Row::new("rerun_with_force_keeps_user_files", Bin::Mii, &["rao", "hull.toml", "--out", "out", "--force"], ok(&["wrote"]))
+            .file("hull.toml", HULL).file("sections.csv", &sec).file("out/notes.txt", "mine").keep(&["out/notes.txt"]).out("out").runs(2),
+    ];
+    run_table("hull", rows);
+}

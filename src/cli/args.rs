@@ -25,6 +25,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Join the parts of a sweep (`mii-sweep --shard K/N`) into the outputs of the whole study.
     Merge(MergeArgs),
+    /// Speed-dependent RAOs from hull offsets by strip theory (docs/formats.md, "Hull file").
+    Rao(RaoArgs),
     /// Tune a Graham person's MII thresholds against sea-trial observations (docs/formats.md, "Trials file").
     Calibrate(CalibrateArgs),
     /// Turn the seed's legacy psm3d.inp into a case file.
@@ -214,6 +216,26 @@ pub struct MergeArgs {
     #[arg(long)]
     pub force: bool,
     /// No progress or notices on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Print summary.json on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `mii rao`.
+#[derive(Debug, Args)]
+pub struct RaoArgs {
+    /// The hull file (TOML; docs/formats.md, "Hull file (`mii rao`)").
+    pub hull: PathBuf,
+    /// Output folder: raos.csv, section-coefficients.csv, summary.json, plots/.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace the files an earlier run wrote in the output folder (any
+    /// other file there is left alone).
+    #[arg(long)]
+    pub force: bool,
+    /// No notices on stderr.
     #[arg(long, short)]
     pub quiet: bool,
     /// Print summary.json on stdout.

@@ -11,7 +11,7 @@ pub mod sweep;
 
 pub use args::{
     CalibrateArgs, Cli, Command, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MergeArgs,
-    MotionArgs, RunArgs, SeastatesArgs, SweepArgs,
+    MotionArgs, RaoArgs, RunArgs, SeastatesArgs, SweepArgs,
 };
 pub use sweep::sweep;
 
@@ -27,6 +27,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Sweep(a) => sweep(a),
         Command::Merge(a) => merge::merge(a),
         Command::Calibrate(a) => calibrate(a),
+        Command::Rao(a) => rao(a),
         Command::ImportPsm3d(a) => {
             let text = crate::import::case_from_psm3d(&a.inp, a.motion.as_deref(), a.duration)?;
             write_case(&a.out, &text)
@@ -51,6 +52,23 @@ fn write_case(out: &std::path::Path, text: &str) -> Result<ExitCode> {
         );
     }
     crate::outdir::write_atomic(out, text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn rao(a: RaoArgs) -> Result<ExitCode> {
+    let outcome = crate::hull::rao(&a.hull, &a.out, a.force)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&outcome.summary)?);
+    }
+    if !a.quiet {
+        for n in &outcome.notices {
+            eprintln!("notice: {n}");
+        }
+        if let Some(note) = outcome.summary["mass"]["note"].as_str() {
+            eprintln!("{note}");
+        }
+        eprintln!("wrote {}", outcome.output.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
 
