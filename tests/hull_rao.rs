@@ -248,3 +248,121 @@ fn defaults_are_written_in_the_outputs() {
     // Written to disk as returned.
     assert_eq!(json(&out.join("summary.json")), o.summary);
 }
+
+/// The figures of docs/methods.md, "Forward speed: strip theory": the
+/// built-in frigate's zero-speed heave, pitch and roll by strip theory
+/// against the Capytaine 3-D set (the comparison of
+/// `shipmotion/tests/strip_frigate.rs`: g 9.81 as the Capytaine run, the
+/// Capytaine mesh's mass, 7% of critical roll damping, motions of the
+/// centre of gravity), and head-sea pitch at the example's speeds.
+/// `MII_WRITE_DOCS=1` rewrites them; otherwise the committed files must
+/// equal what this draws.
+#[test]
+fn methods_figures_are_the_committed_ones() {
+    use reports::{XyLine, XyPlot};
+    use shipmotion::rao::RaoSet;
+    use shipmotion::rao::builtin::{FRIGATE_ROLL_DAMPING, frigate_data};
+    use shipmotion::strip::hull::Hull;
+    use shipmotion::strip::sections::GridOptions;
+    use shipmotion::strip::stf::{RollDampingModel, StripInput, StripModel};
+    let fd = frigate_data();
+    let cog = [-fd.lcg_aft_of_midship, 0.0, fd.kg - fd.draught];
+    let input = StripInput {
+        hull: Hull::read_csv(root().join("examples/frigate-sections.csv")).unwrap(),
+        mass_kg: Some(fd.displacement_t * 1000.0),
+        cog,
+        radii_of_gyration: fd.radii_of_gyration,
+        roll_damping: RollDampingModel::FractionOfCritical(FRIGATE_ROLL_DAMPING),
+        reference_point: cog,
+        rho: 1025.0,
+        g: 9.81,
+        grid: GridOptions::default(),
+        transom_terms: false,
+    };
+    let model = StripModel::new(&input, 6.0).unwrap();
+    let capy = RaoSet::builtin_frigate();
+    let omegas: Vec<f64> = (0..=190).map(|i| 0.1 + 0.01 * i as f64).collect();
+    let curve =
+        |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> { omegas.iter().map(|&w| (w, f(w))).collect() };
+    let strip = |dof: Dof, mu: f64, u: f64, sc: f64| {
+        curve(&|w| model.rao(w, mu, u).unwrap()[dof.index()].norm() * sc)
+    };
+    let panel = |dof: Dof, mu: f64, sc: f64| {
+        curve(&|w| capy.transfer(w, mu).unwrap()[dof.index()].norm() * sc)
+    };
+    let deg = 180.0 / PI;
+    let line = |name: &str, points| XyLine {
+        name: name.into(),
+        points,
+    };
+    let figures = [
+        (
+            "strip-vs-capytaine-heave.svg",
+            XyPlot::new(
+                "Frigate heave at zero speed: strip theory and Capytaine",
+                "wave frequency (rad/s)",
+                "heave amplitude (m/m)",
+                vec![
+                    line("strip, head seas", strip(Dof::Z, PI, 0.0, 1.0)),
+                    line("Capytaine, head seas", panel(Dof::Z, PI, 1.0)),
+                    line("strip, beam seas", strip(Dof::Z, PI / 2.0, 0.0, 1.0)),
+                    line("Capytaine, beam seas", panel(Dof::Z, PI / 2.0, 1.0)),
+                ],
+                vec![],
+                vec![],
+            )
+            .unwrap(),
+        ),
+        (
+            "strip-vs-capytaine-pitch-roll.svg",
+            XyPlot::new(
+                "Frigate pitch (head seas) and roll (beam seas) at zero speed",
+                "wave frequency (rad/s)",
+                "amplitude (deg/m)",
+                vec![
+                    line("pitch, strip", strip(Dof::Pitch, PI, 0.0, deg)),
+                    line("pitch, Capytaine", panel(Dof::Pitch, PI, deg)),
+                    line("roll, strip", strip(Dof::Roll, PI / 2.0, 0.0, deg)),
+                    line("roll, Capytaine", panel(Dof::Roll, PI / 2.0, deg)),
+                ],
+                vec![],
+                vec![],
+            )
+            .unwrap(),
+        ),
+        (
+            "strip-pitch-with-speed.svg",
+            XyPlot::new(
+                "Frigate pitch in head seas by strip theory, with speed",
+                "wave frequency (rad/s)",
+                "pitch amplitude (deg/m)",
+                [0.0, 10.0, 15.0, 20.0, 25.0]
+                    .iter()
+                    .map(|kn| {
+                        line(
+                            &format!("{kn:.0} kn"),
+                            strip(Dof::Pitch, PI, kn * mii::hull::KNOT, deg),
+                        )
+                    })
+                    .collect(),
+                vec![],
+                vec![],
+            )
+            .unwrap(),
+        ),
+    ];
+    let write = std::env::var("MII_WRITE_DOCS").is_ok();
+    for (name, plot) in &figures {
+        let path = root().join("docs/img").join(name);
+        let svg = plot.render_svg().unwrap();
+        if write {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, &svg).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == svg,
+            "docs/img/{name} differs from what the test draws (MII_WRITE_DOCS=1 rewrites it)"
+        );
+    }
+}
