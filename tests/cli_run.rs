@@ -51,15 +51,18 @@ fn example(name: &str) -> PathBuf {
 }
 
 /// The examples `mii run` takes (every case file in `examples/`; the
-/// `*-study.toml` files are `mii-sweep` studies, not cases).
+/// `*-study.toml` files are `mii-sweep` studies and the `*-hull.toml` files
+/// `mii rao` hull files, not cases).
 fn case_examples() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(example(""))
         .expect("examples/ is readable")
         .map(|e| e.expect("a directory entry").path())
         .filter(|p| {
             p.extension().is_some_and(|e| e == "toml")
-                && p.file_name()
-                    .is_some_and(|n| !n.to_string_lossy().ends_with("-study.toml"))
+                && p.file_name().is_some_and(|n| {
+                    let n = n.to_string_lossy();
+                    !n.ends_with("-study.toml") && !n.ends_with("-hull.toml")
+                })
         })
         .collect();
     v.sort();
