@@ -51,6 +51,15 @@ pub enum Error {
     /// instead of a panic).
     #[error("internal error in the sweep: {0}")]
     Internal(String),
+    /// A co-simulation unit was used wrongly (unknown variable, a parameter
+    /// set after initialization, deck-motion inputs for another step).
+    #[error("{unit} unit: {message}")]
+    Cosim {
+        /// The unit (its kind or instance name).
+        unit: String,
+        /// What was wrong and what was expected.
+        message: String,
+    },
 }
 
 /// Result alias of the library.

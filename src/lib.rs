@@ -6,13 +6,15 @@
 //! [`case`] and [`study`] (the input files, validated) <- [`seaway`] (ship
 //! motion of a study's conditions) and [`detect`] (reaction -> indices ->
 //! events) <- [`run`] (`mii run`) and [`sweep`] (the batch engine of
-//! `mii-sweep`) <- [`cli`] (the command line; the only module that knows
-//! clap, anyhow and indicatif). [`outdir`] writes output folders;
+//! `mii-sweep`) and [`cosim`] (the models as co-simulation units) <-
+//! [`cli`] (the command line; the only module that knows clap, anyhow and
+//! indicatif). [`outdir`] writes output folders;
 //! [`import`] reads the source report's legacy input files.
 
 pub mod calibrate;
 pub mod case;
 pub mod cli;
+pub mod cosim;
 pub mod detect;
 pub mod error;
 pub mod import;
