@@ -6,7 +6,8 @@
 //! [`case`] and [`study`] (the input files, validated) <- [`seaway`] (ship
 //! motion of a study's conditions) and [`detect`] (reaction -> indices ->
 //! events) <- [`run`] (`mii run`) and [`sweep`] (the batch engine of
-//! `mii-sweep`) and [`cosim`] (the models as co-simulation units) <-
+//! `mii-sweep`) and [`cosim`] (the models as co-simulation units, packed as
+//! FMUs by [`fmi`]) <-
 //! [`cli`] (the command line; the only module that knows clap, anyhow and
 //! indicatif). [`outdir`] writes output folders;
 //! [`import`] reads the source report's legacy input files.
@@ -17,6 +18,7 @@ pub mod cli;
 pub mod cosim;
 pub mod detect;
 pub mod error;
+pub mod fmi;
 pub mod import;
 pub mod models;
 pub mod outdir;

@@ -197,9 +197,13 @@ fn misuse_is_refused_with_a_message() {
     assert!(e.contains("only inputs and parameters"), "{e}");
     let mass = u.vr("load.mass").unwrap();
     assert!(u.set_real(mass, f64::NAN).is_err());
-    // Deck-motion inputs not set for the step: refused, naming the stamps.
+    // Unconnected deck inputs are a ship at rest; deck-motion inputs for
+    // another step are refused, naming the stamp.
     u.initialize(0.0).unwrap();
-    let e = u.do_step(0.0, 0.01).unwrap_err().to_string();
+    u.do_step(0.0, 0.01).unwrap();
+    u.set_real(u.vr("ship.t").unwrap(), 0.01).unwrap();
+    u.set_real(u.vr("ship_mid.t").unwrap(), 0.02).unwrap();
+    let e = u.do_step(0.01, 0.01).unwrap_err().to_string();
     assert!(e.contains("ship_mid.t"), "{e}");
     let e = u.set_real(mass, 30.0).unwrap_err().to_string();
     assert!(e.contains("before initialization"), "{e}");
@@ -218,4 +222,39 @@ fn misuse_is_refused_with_a_message() {
     p.initialize(0.0).unwrap();
     let e = p.do_step(0.0, 0.02).unwrap_err().to_string();
     assert!(e.contains("`step`"), "{e}");
+}
+
+#[test]
+fn mii_fmu_names_a_missing_library_and_how_to_build_it() {
+    let (_, path) = example("graham-slung-load.toml");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mii"))
+        .args(["fmu", "slung", "--case"])
+        .arg(&path)
+        .arg("--out")
+        .arg(tmp.path())
+        .args(["--lib", "/nonexistent/libmii_fmu.so"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("/nonexistent/libmii_fmu.so")
+            && err.contains("cargo build --release -p mii-fmu"),
+        "{err}"
+    );
+    // And an unknown unit kind.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mii"))
+        .args(["fmu", "crane", "--case"])
+        .arg(&path)
+        .arg("--out")
+        .arg(tmp.path())
+        .args(["--lib", env!("CARGO_BIN_EXE_mii")])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("unknown unit kind"),
+        "{err}"
+    );
 }

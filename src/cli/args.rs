@@ -33,6 +33,29 @@ pub enum Command {
     ImportGrm3d(ImportGrm3dArgs),
     /// Turn a legacy depsm.inp (the coupled DEPSM environment) into a case file.
     ImportDepsm(ImportDepsmArgs),
+    /// Export a model of a case as an FMI co-simulation unit (docs/fmi.md).
+    Fmu(FmuArgs),
+}
+
+/// `mii fmu`.
+#[derive(Debug, Args)]
+pub struct FmuArgs {
+    /// The unit: graham, pendulum, slung, cart, link, motion, or `all` (every
+    /// unit of the case, with system.json describing their connections).
+    pub model: String,
+    /// The case file whose fields are the units' parameters.
+    #[arg(long)]
+    pub case: PathBuf,
+    /// Output folder for the .fmu files.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// FMI version: 3 (default), 2, or both.
+    #[arg(long, default_value = "3")]
+    pub fmi: String,
+    /// The built mii-fmu library (default: $MII_FMU_LIB, then next to this
+    /// executable, where `cargo build --release --workspace` puts it).
+    #[arg(long)]
+    pub lib: Option<PathBuf>,
 }
 
 /// `mii import-psm3d`.

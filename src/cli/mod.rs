@@ -10,7 +10,7 @@ pub mod progress;
 pub mod sweep;
 
 pub use args::{
-    CalibrateArgs, Cli, Command, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MergeArgs,
+    CalibrateArgs, Cli, Command, FmuArgs, ImportArgs, ImportDepsmArgs, ImportGrm3dArgs, MergeArgs,
     MotionArgs, RunArgs, SeastatesArgs, SweepArgs,
 };
 pub use sweep::sweep;
@@ -39,7 +39,42 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             let text = crate::import::case_from_depsm(&a.inp)?;
             write_case(&a.out, &text)
         }
+        Command::Fmu(a) => fmu(a),
     }
+}
+
+/// `mii fmu`: one FMU per unit and FMI version, and `system.json` for `all`.
+fn fmu(a: FmuArgs) -> Result<ExitCode> {
+    use crate::fmi::FmiVersion;
+    let versions = match a.fmi.as_str() {
+        "3" | "3.0" => vec![FmiVersion::V3],
+        "2" | "2.0" => vec![FmiVersion::V2],
+        "both" => vec![FmiVersion::V3, FmiVersion::V2],
+        other => anyhow::bail!("--fmi {other:?}: expected 3, 2 or both"),
+    };
+    let library = crate::fmi::find_library(a.lib.as_deref())?;
+    let case = crate::case::Case::load(&a.case)?;
+    let units = crate::cosim::master::case_units(&case);
+    let kinds: Vec<_> = if a.model == "all" {
+        units.iter().map(|(_, k)| *k).collect()
+    } else {
+        vec![crate::cosim::UnitKind::from_name(&a.model)?]
+    };
+    let mut written = Vec::new();
+    for kind in &kinds {
+        for v in &versions {
+            let e = crate::fmi::export(*kind, &a.case, &a.out, *v, &library)?;
+            eprintln!("wrote {}", e.path.display());
+            written.push(e);
+        }
+    }
+    if a.model == "all" {
+        let path = a.out.join("system.json");
+        let text = crate::fmi::system_json(&case, &a.case)?;
+        crate::outdir::write_atomic(&path, text.as_bytes())?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Write an imported case file (refusing to replace an existing file).

@@ -37,6 +37,9 @@
 //!   exactly as the monolithic run does. The provider's parameter `step` is
 //!   the communication step `h` it publishes for; a model unit refuses a step
 //!   whose deck-motion time stamps do not match `t`, `t + h/2`, `t + h`.
+//!   Unconnected deck-motion inputs keep their start values, zero: the ship
+//!   at rest with G at the origin (a still deck), and are not checked until a
+//!   time stamp `ship*.t` is set.
 //! * Link force: the model units take `link.fx link.fy link.fz` (N, IN), the
 //!   force of the link on them, held over the step; they output the position
 //!   `attach.x attach.y attach.z` (m, IN) and velocity `attach.vx attach.vy

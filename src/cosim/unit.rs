@@ -156,6 +156,9 @@ pub struct Unit {
     engine: Option<Engine>,
     t: f64,
     dirty: bool,
+    /// True once a deck-motion time stamp (`ship*.t`) was set: from then on a
+    /// step checks them.
+    stamped: bool,
 }
 
 impl std::fmt::Debug for Unit {
@@ -315,6 +318,7 @@ impl Unit {
             engine: None,
             t: 0.0,
             dirty: true,
+            stamped: false,
         })
     }
 
@@ -392,6 +396,9 @@ impl Unit {
         }
         self.values[vr as usize] = value;
         self.dirty = true;
+        if self.kind.is_model() && [SHIP, SHIP_MID, SHIP_END].contains(&(vr as usize)) {
+            self.stamped = true;
+        }
         Ok(())
     }
 
@@ -405,6 +412,12 @@ impl Unit {
             self.refresh()?;
         }
         Ok(self.values[vr as usize])
+    }
+
+    /// The value last stored for a variable (an input or parameter as set,
+    /// an output as last computed), without recomputing anything.
+    pub fn stored(&self, vr: u32) -> Option<f64> {
+        self.values.get(vr as usize).copied()
     }
 
     /// The case as its parameters now set it.
@@ -599,6 +612,7 @@ impl Unit {
         }
         let tol = time_tol(t, h);
         let kind = self.kind;
+        let stamped = self.stamped;
         let mut reason = StopReason::Continue;
         let values = &self.values;
         match self.engine.as_mut() {
@@ -626,7 +640,9 @@ impl Unit {
             }
             Some(Engine::Model(m)) => {
                 let expected = [t, t + 0.5 * h, t + h];
-                for (k, (prefix, _)) in MOTION_INSTANTS.iter().enumerate() {
+                // Unconnected deck-motion inputs keep their start values (the
+                // ship at rest) and are not time-stamped.
+                for (k, (prefix, _)) in MOTION_INSTANTS.iter().enumerate().filter(|_| stamped) {
                     let stamp = values[SHIP + k * MOTION_QUANTITIES.len()];
                     if (stamp - expected[k]).abs() > tol {
                         return Err(Error::Cosim {
