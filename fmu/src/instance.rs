@@ -42,6 +42,10 @@ pub struct Instance {
     unit: Unit,
     /// Parameters set so far, replayed when the unit is rebuilt.
     parameters: Vec<(u32, f64)>,
+    /// Inputs set before step mode, replayed when the unit is rebuilt (only
+    /// those: an input never set keeps its start value and, for the deck
+    /// time stamps, stays unchecked).
+    inputs: Vec<(u32, f64)>,
     /// True when a parameter changed after the unit was initialized early
     /// (outputs read in initialization mode).
     stale: bool,
@@ -135,6 +139,7 @@ impl Instance {
             case_path,
             unit,
             parameters: Vec::new(),
+            inputs: Vec::new(),
             stale: false,
             logger,
             logging,
@@ -202,13 +207,8 @@ impl Instance {
         for (vr, v) in &self.parameters {
             unit.set_real(*vr, *v).map_err(|e| e.to_string())?;
         }
-        // Inputs set so far.
-        for (i, var) in self.unit.variables().iter().enumerate() {
-            if var.causality == mii::cosim::Causality::Input {
-                if let Some(v) = self.unit.stored(i as u32) {
-                    unit.set_real(i as u32, v).map_err(|e| e.to_string())?;
-                }
-            }
+        for (vr, v) in &self.inputs {
+            unit.set_real(*vr, *v).map_err(|e| e.to_string())?;
         }
         unit.initialize(self.start).map_err(|e| e.to_string())?;
         self.unit = unit;
@@ -263,6 +263,8 @@ impl Instance {
             }
             if is_param {
                 self.parameters.push((*vr, *v));
+            } else if self.phase != Phase::Step {
+                self.inputs.push((*vr, *v));
             }
         }
         Status::Ok
@@ -322,6 +324,7 @@ impl Instance {
             Ok(u) => {
                 self.unit = u;
                 self.parameters.clear();
+                self.inputs.clear();
                 self.stale = false;
                 self.phase = Phase::Instantiated;
                 self.start = 0.0;
@@ -340,6 +343,76 @@ impl Instance {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    fn resources(kind: &str) -> tempfile::TempDir {
+        let d = tempfile::tempdir().unwrap();
+        let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/graham-slung-load.toml");
+        std::fs::copy(case, d.path().join(CASE_FILE)).unwrap();
+        std::fs::write(d.path().join(UNIT_FILE), kind).unwrap();
+        d
+    }
+
+    fn capture() -> (Logger, Rc<RefCell<Vec<String>>>) {
+        let log = Rc::new(RefCell::new(Vec::new()));
+        let l = log.clone();
+        (
+            Box::new(move |_, _, m: &str| l.borrow_mut().push(m.to_string())),
+            log,
+        )
+    }
+
+    #[test]
+    fn a_model_description_of_other_variables_is_refused() {
+        let d = resources("link");
+        let (logger, log) = capture();
+        assert!(Instance::new("x", Some("{mii-link-0.0.0-0}"), d.path(), false, logger).is_none());
+        assert!(
+            log.borrow()[0].contains("does not match"),
+            "{:?}",
+            log.borrow()
+        );
+        let unit = Unit::new(
+            UnitKind::Link,
+            &std::fs::read_to_string(d.path().join(CASE_FILE)).unwrap(),
+            &d.path().join(CASE_FILE),
+        )
+        .unwrap();
+        let (logger, _) = capture();
+        assert!(Instance::new("x", Some(&token(&unit)), d.path(), false, logger).is_some());
+    }
+
+    #[test]
+    fn the_state_machine_and_bad_calls_give_errors_not_panics() {
+        let d = resources("slung");
+        let (logger, log) = capture();
+        let mut i = Instance::new("load", None, d.path(), false, logger).unwrap();
+        assert_eq!(i.do_step(0.0, 0.01), Status::Error);
+        assert_eq!(i.exit_initialization(), Status::Error);
+        assert_eq!(i.set(&[1], &[]), Status::Error);
+        assert_eq!(i.enter_initialization(), Status::Ok);
+        let mut out = [0.0];
+        let fz = i.unit().vr("reaction.fz").unwrap();
+        // Outputs in initialization mode: the unit is built for them.
+        assert_eq!(i.get(&[fz], &mut out), Status::Ok);
+        assert!(
+            out[0] > 100.0,
+            "a 20 kg load hangs on its support: {}",
+            out[0]
+        );
+        assert_eq!(i.exit_initialization(), Status::Ok);
+        // Unconnected deck inputs: a still deck; the step succeeds.
+        assert_eq!(i.do_step(0.0, 0.01), Status::Ok);
+        assert_eq!(i.get(&[9999], &mut out), Status::Error);
+        assert!(
+            log.borrow()
+                .iter()
+                .any(|m| m.contains("unknown value reference"))
+        );
+        assert_eq!(i.reset(), Status::Ok);
+        assert_eq!(i.do_step(0.0, 0.01), Status::Error);
+    }
 
     #[test]
     fn resource_uris() {
