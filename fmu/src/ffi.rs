@@ -312,6 +312,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 /// # Safety
 /// `c` per the FMI contract; the out-pointers are null or writable.
 #[unsafe(no_mangle)]
+#[allow(clippy::too_many_arguments)]
 pub unsafe extern "C" fn fmi3DoStep(
     c: *mut c_void,
     t: c_double,
@@ -356,6 +357,7 @@ macro_rules! unsupported {
             /// # Safety
             /// `c` per the FMI contract.
             #[unsafe(no_mangle)]
+            #[allow(clippy::too_many_arguments)]
             pub unsafe extern "C" fn $name(c: *mut c_void, $($arg: $ty),*) -> c_int {
                 $( let _ = $arg; )*
                 // SAFETY: caller's contract.

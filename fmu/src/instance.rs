@@ -357,10 +357,9 @@ mod tests {
     fn capture() -> (Logger, Rc<RefCell<Vec<String>>>) {
         let log = Rc::new(RefCell::new(Vec::new()));
         let l = log.clone();
-        (
-            Box::new(move |_, _, m: &str| l.borrow_mut().push(m.to_string())),
-            log,
-        )
+        let logger: Logger =
+            Box::new(move |_s: Status, _c: &str, m: &str| l.borrow_mut().push(m.to_string()));
+        (logger, log)
     }
 
     #[test]
