@@ -33,6 +33,21 @@ pub enum Command {
     ImportGrm3d(ImportGrm3dArgs),
     /// Turn a legacy depsm.inp (the coupled DEPSM environment) into a case file.
     ImportDepsm(ImportDepsmArgs),
+    /// The distributed real-time run (each unit its own process over Zenoh); runs the
+    /// separate `mii-dist` executable (`mii dist --help`; docs/distributed.md).
+    #[command(disable_help_flag = true)]
+    Dist(ExternalArgs),
+    /// The live browser viewer of a distributed run (`mii-dist view`; `mii view --help`).
+    #[command(disable_help_flag = true)]
+    View(ExternalArgs),
+}
+
+/// The arguments of a subcommand handed over to `mii-dist`, unparsed.
+#[derive(Debug, Args)]
+pub struct ExternalArgs {
+    /// Passed on as they are.
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+    pub args: Vec<std::ffi::OsString>,
 }
 
 /// `mii import-psm3d`.

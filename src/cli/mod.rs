@@ -5,6 +5,7 @@
 //! indicatif.
 
 pub mod args;
+pub mod external;
 pub mod merge;
 pub mod progress;
 pub mod sweep;
@@ -39,6 +40,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             let text = crate::import::case_from_depsm(&a.inp)?;
             write_case(&a.out, &text)
         }
+        Command::Dist(a) => external::mii_dist(None, &a.args),
+        Command::View(a) => external::mii_dist(Some("view"), &a.args),
     }
 }
 

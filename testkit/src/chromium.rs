@@ -95,17 +95,35 @@ pub fn run(
     extra: &[String],
     work: &Path,
 ) -> String {
+    let page = std::path::absolute(page).expect("the page's absolute path");
+    run_url(
+        chromium,
+        &format!("file://{}", page.display()),
+        window,
+        extra,
+        work,
+    )
+}
+
+/// [`run`] on a URL (a page served by the test itself on the loopback
+/// interface, `http://127.0.0.1:PORT/`).
+pub fn run_url(
+    chromium: &Path,
+    url: &str,
+    window: (u32, u32),
+    extra: &[String],
+    work: &Path,
+) -> String {
     let run_dir = tempfile::tempdir_in(work).expect("a folder for the browser run");
     let profile = run_dir.path().join("profile");
     let stdout_path = run_dir.path().join("stdout.txt");
     let stderr_path = run_dir.path().join("stderr.txt");
-    let page = std::path::absolute(page).expect("the page's absolute path");
     let mut child = Command::new(chromium)
         .args(FLAGS)
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--window-size={},{}", window.0, window.1))
         .args(extra)
-        .arg(format!("file://{}", page.display()))
+        .arg(url)
         .current_dir(work)
         .stdin(Stdio::null())
         .stdout(std::fs::File::create(&stdout_path).expect("the browser's stdout file"))
@@ -141,6 +159,26 @@ pub fn run(
 /// HTML text. See [`run`] for the arguments and the panics.
 pub fn dump_dom(chromium: &Path, page: &Path, window: (u32, u32), work: &Path) -> String {
     run(chromium, page, window, &["--dump-dom".to_string()], work)
+}
+
+/// [`dump_dom`] of a URL.
+pub fn dump_dom_url(chromium: &Path, url: &str, window: (u32, u32), work: &Path) -> String {
+    run_url(chromium, url, window, &["--dump-dom".to_string()], work)
+}
+
+/// [`screenshot`] of a URL.
+pub fn screenshot_url(chromium: &Path, url: &str, window: (u32, u32), work: &Path) -> Image {
+    let shot_dir = tempfile::tempdir_in(work).expect("a folder for the screenshot");
+    let shot = shot_dir.path().join("shot.png");
+    run_url(
+        chromium,
+        url,
+        window,
+        &[format!("--screenshot={}", shot.display())],
+        work,
+    );
+    let bytes = std::fs::read(&shot).expect("no screenshot written");
+    Image::decode(&bytes)
 }
 
 /// A screenshot of `page` in a window of `window` pixels, decoded. See
