@@ -615,10 +615,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
         start_bits: t0.to_bits(),
         steps: n,
     };
-    bus.put(
-        &keys.control(),
-        serde_json::to_vec(&prepare).expect("json"),
-    )?;
+    bus.put(&keys.control(), serde_json::to_vec(&prepare).expect("json"))?;
     let mut ready: BTreeSet<Role> = BTreeSet::new();
     let deadline = Instant::now() + Duration::from_secs(30);
     while ready.len() < roles.len() {
@@ -669,10 +666,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     }
 
     // The output folder and the recorder.
-    let target = opts
-        .out
-        .clone()
-        .unwrap_or_else(|| case.run.output.clone());
+    let target = opts.out.clone().unwrap_or_else(|| case.run.output.clone());
     let dir = OutputDir::create(&target, opts.force)?;
     let person_channels: Vec<String> = infos
         .get(&Role::Person)
@@ -763,11 +757,9 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
         }
     }
 
-    let pace = Pace::parse(&opts.pace, case.run.dt).map_err(|message| {
-        DistError::Unsupported {
-            path: "--pace".into(),
-            message,
-        }
+    let pace = Pace::parse(&opts.pace, case.run.dt).map_err(|message| DistError::Unsupported {
+        path: "--pace".into(),
+        message,
     })?;
     let period = match pace {
         Pace::Rate(r) => 1.0 / r,
@@ -972,11 +964,14 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
         }
     };
     let ended_by = match &ended {
-        EndedBy::Fell => format!("{:?}", StopReason::Fell(*falls.last().unwrap_or(&Event {
-            t: last_t,
-            source: "person",
-            kind: EventKind::Recovered,
-        }))),
+        EndedBy::Fell => format!(
+            "{:?}",
+            StopReason::Fell(*falls.last().unwrap_or(&Event {
+                t: last_t,
+                source: "person",
+                kind: EventKind::Recovered,
+            }))
+        ),
         _ => format!("{:?}", StopReason::End),
     };
     summary["model"] = json!({

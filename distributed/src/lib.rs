@@ -24,6 +24,7 @@ pub mod error;
 pub mod keys;
 pub mod net;
 pub mod pacing;
+pub mod unit;
 pub mod view;
 pub mod viewer;
 pub mod wire;

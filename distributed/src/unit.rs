@@ -25,11 +25,11 @@ use crate::keys::{DATA_MODEL_VERSION, Keys, Role};
 use crate::net::{Bus, Inbound, NetOptions};
 use crate::wire::{
     Announce, AttachMsg, Grid, LinkMsg, OutputMsg, ShipMsg, Status, UnitInfo, decode_tick,
-    regime_code, regime_of,
+    regime_of,
 };
 use criteria::indices::Reaction;
 use mii::case::Case;
-use mii::cosim::catalogue::{MOTION_QUANTITIES, UnitKind};
+use mii::cosim::catalogue::MOTION_QUANTITIES;
 use mii::cosim::unit::Unit;
 use mii::models::link::LinkRegime;
 use mii::models::stepper::{Attachment, Event, EventKind, StopReason};
@@ -702,7 +702,12 @@ fn publish_link(
         *xi = r.unit.get_real(vr)?;
     }
     let code = r.unit.get_real(regime_vr)?;
-    let regime = regime_of(code as u8).unwrap_or(LinkRegime::Engaged);
+    let regime = regime_of(code.round() as u8)
+        .filter(|_| (0.0..=2.0).contains(&code))
+        .ok_or_else(|| DistError::Unit {
+            role: Role::Link,
+            message: format!("regime output {code}: expected 0, 1 or 2"),
+        })?;
     let t = r.t(k);
     let mut events = vec![];
     if let Engine::Link { last, .. } = &mut r.engine {
@@ -719,7 +724,6 @@ fn publish_link(
         }
         *last = Some(regime);
     }
-    debug_assert_eq!(regime_code(regime) as f64, code);
     out.put(
         LinkMsg {
             step: k,

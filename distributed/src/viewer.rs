@@ -96,15 +96,14 @@ pub struct ViewOptions {
 
 /// Serves the page until the process is stopped. Prints the address.
 pub fn serve(opts: &ViewOptions) -> Result<()> {
-    let keys = Keys::new(&opts.session).map_err(|message| crate::error::DistError::Unsupported {
-        path: "--session".into(),
-        message,
-    })?;
-    let listener = TcpListener::bind(&opts.bind).map_err(|e| {
-        mii::error::Error::Io {
-            path: opts.bind.clone().into(),
-            source: e,
-        }
+    let keys =
+        Keys::new(&opts.session).map_err(|message| crate::error::DistError::Unsupported {
+            path: "--session".into(),
+            message,
+        })?;
+    let listener = TcpListener::bind(&opts.bind).map_err(|e| mii::error::Error::Io {
+        path: opts.bind.clone().into(),
+        source: e,
     })?;
     let addr = listener.local_addr().map_err(|e| mii::error::Error::Io {
         path: opts.bind.clone().into(),
@@ -141,7 +140,12 @@ pub fn serve(opts: &ViewOptions) -> Result<()> {
     // The run's description may have been published before we came: ask.
     let mut asked = Instant::now() - Duration::from_secs(10);
     loop {
-        let have_info = shared.0.lock().unwrap_or_else(|p| p.into_inner()).info.is_some();
+        let have_info = shared
+            .0
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .info
+            .is_some();
         if !have_info && asked.elapsed() > Duration::from_secs(1) {
             asked = Instant::now();
             if let Ok(answers) = bus.query(&keys.view("info"), Duration::from_millis(500))
@@ -187,7 +191,11 @@ fn respond(s: &mut TcpStream, status: &str, ctype: &str, body: &[u8]) -> std::io
 /// The page with the latest state embedded as JSON (numbers and strings
 /// only; `<` escaped so nothing in it can close the element).
 fn page(shared: &Shared) -> String {
-    let snap = shared.0.lock().unwrap_or_else(|p| p.into_inner()).snapshot();
+    let snap = shared
+        .0
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .snapshot();
     let data = serde_json::to_string(&snap)
         .unwrap_or_else(|_| "{}".into())
         .replace('<', "\\u003c");
@@ -226,9 +234,18 @@ fn connection(
             "text/javascript; charset=utf-8",
             SCRIPT.as_bytes(),
         ),
-        ("GET", "/viewer.css") => respond(&mut s, "200 OK", "text/css; charset=utf-8", STYLE.as_bytes()),
+        ("GET", "/viewer.css") => respond(
+            &mut s,
+            "200 OK",
+            "text/css; charset=utf-8",
+            STYLE.as_bytes(),
+        ),
         ("GET", "/state") => {
-            let snap = shared.0.lock().unwrap_or_else(|p| p.into_inner()).snapshot();
+            let snap = shared
+                .0
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .snapshot();
             respond(
                 &mut s,
                 "200 OK",

@@ -27,7 +27,11 @@ fn await_stderr(c: &mut std::process::Child, needle: &str, limit: Duration) -> S
             String::from_utf8_lossy(&seen)
         );
         let n = err.read(&mut buf).unwrap();
-        assert!(n > 0, "stderr closed before {needle:?}: {}", String::from_utf8_lossy(&seen));
+        assert!(
+            n > 0,
+            "stderr closed before {needle:?}: {}",
+            String::from_utf8_lossy(&seen)
+        );
         seen.extend_from_slice(&buf[..n]);
     }
     String::from_utf8_lossy(&seen).into_owned()
@@ -60,7 +64,11 @@ fn a_unit_killed_mid_run_ends_the_run_and_keeps_complete_rows() {
     assert!(header.contains(&"link_force".to_string()));
     assert!(rows.len() >= 10, "{} rows", rows.len());
     for (i, r) in rows.iter().enumerate() {
-        assert!((r[0] - i as f64 * 0.01).abs() < 1e-9, "row {i}: t = {}", r[0]);
+        assert!(
+            (r[0] - i as f64 * 0.01).abs() < 1e-9,
+            "row {i}: t = {}",
+            r[0]
+        );
         assert!(r.iter().all(|v| v.is_finite()));
     }
     assert!(rows.len() < 6001, "the run should not have finished");
@@ -74,7 +82,10 @@ fn a_unit_killed_mid_run_ends_the_run_and_keeps_complete_rows() {
             .contains("unit 'load' disappeared"),
         "{summary}"
     );
-    assert_eq!(summary["distributed"]["rows"], serde_json::json!(rows.len()));
+    assert_eq!(
+        summary["distributed"]["rows"],
+        serde_json::json!(rows.len())
+    );
     // The other units stop with the run.
     for (r, u) in units.into_iter().filter(|(r, _)| *r != "load") {
         let uo = wait(u, r, Duration::from_secs(30));
@@ -94,7 +105,11 @@ fn a_second_unit_of_one_name_is_refused_and_the_run_goes_on() {
         .iter()
         .map(|r| (*r, unit(r, &case, &s, port, &[])))
         .collect();
-    await_stderr(&mut coord, "waiting for `mii dist ctl start", Duration::from_secs(60));
+    await_stderr(
+        &mut coord,
+        "waiting for `mii dist ctl start",
+        Duration::from_secs(60),
+    );
     let second = unit("person", &case, &s, port, &[]);
     let so = wait(second, "the second person", Duration::from_secs(60));
     assert!(!so.status.success());
@@ -138,7 +153,9 @@ fn a_unit_of_another_data_model_is_refused_with_both_versions() {
     assert!(!o.status.success());
     let e = stderr(&o);
     assert!(
-        e.contains("unit 'load'") && e.contains("speaks data model 2") && e.contains("data model 1"),
+        e.contains("unit 'load'")
+            && e.contains("speaks data model 2")
+            && e.contains("data model 1"),
         "{e}"
     );
     // Nothing was written: the run never started.
@@ -168,7 +185,10 @@ fn a_run_pauses_resumes_and_stops_on_request_and_the_viewer_follows() {
     };
     let start = Instant::now();
     while t_of() < 0.5 {
-        assert!(start.elapsed() < Duration::from_secs(60), "the viewer shows no frame");
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the viewer shows no frame"
+        );
         std::thread::sleep(Duration::from_millis(100));
     }
     assert!(ctl("pause", &s, port).status.success());
@@ -176,7 +196,10 @@ fn a_run_pauses_resumes_and_stops_on_request_and_the_viewer_follows() {
     let a = t_of();
     std::thread::sleep(Duration::from_millis(1000));
     let b = t_of();
-    assert!((a - b).abs() < 1e-12, "time went on while paused: {a} -> {b}");
+    assert!(
+        (a - b).abs() < 1e-12,
+        "time went on while paused: {a} -> {b}"
+    );
     assert!(ctl("resume", &s, port).status.success());
     std::thread::sleep(Duration::from_millis(1000));
     let c = t_of();
@@ -194,7 +217,11 @@ fn a_run_pauses_resumes_and_stops_on_request_and_the_viewer_follows() {
         "{summary}"
     );
     let (_, rows) = read_csv(&out.join("timeseries.csv"));
-    assert!(rows.len() > 100 && rows.len() < 12001, "{} rows", rows.len());
+    assert!(
+        rows.len() > 100 && rows.len() < 12001,
+        "{} rows",
+        rows.len()
+    );
     for (r, u) in units {
         let uo = wait(u, r, Duration::from_secs(30));
         assert!(uo.status.success(), "unit {r}: {}", stderr(&uo));

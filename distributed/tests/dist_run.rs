@@ -87,24 +87,19 @@ fn check_case(name: &str, text: impl Fn(&Path) -> String, roles: &[&str]) {
     let (m, d) = (js(&mono), js(&dist));
     assert_eq!(m["mii_per_min"], d["mii_per_min"]);
     assert_eq!(m["model"]["steps"], d["model"]["steps"]);
-    assert_eq!(m["model"]["max_link_force_n"], d["model"]["max_link_force_n"]);
+    assert_eq!(
+        m["model"]["max_link_force_n"],
+        d["model"]["max_link_force_n"]
+    );
     assert_eq!(d["distributed"]["complete"], serde_json::json!(true));
 }
 
 #[test]
 fn a_pendulum_and_slung_load_in_four_processes_match_mii_run_held() {
-    check_case(
-        "pendulum-slung",
-        |out| pendulum_case(20.0, out),
-        &ROLES,
-    );
+    check_case("pendulum-slung", |out| pendulum_case(20.0, out), &ROLES);
 }
 
 #[test]
 fn the_graham_block_and_cart_in_four_processes_match_mii_run_held() {
-    check_case(
-        "graham-cart",
-        |out| graham_cart_case(20.0, out),
-        &ROLES,
-    );
+    check_case("graham-cart", |out| graham_cart_case(20.0, out), &ROLES);
 }

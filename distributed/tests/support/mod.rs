@@ -159,8 +159,7 @@ pub const ROLES: [&str; 4] = ["motion", "person", "load", "link"];
 
 /// A table of numbers: the header and the rows of a CSV file.
 pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<String> = lines
         .next()
@@ -172,7 +171,10 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
         .map(|l| {
             let r: Vec<f64> = l
                 .split(',')
-                .map(|v| v.parse().unwrap_or_else(|_| panic!("not a number {v:?} in {l}")))
+                .map(|v| {
+                    v.parse()
+                        .unwrap_or_else(|_| panic!("not a number {v:?} in {l}"))
+                })
                 .collect();
             assert_eq!(r.len(), header.len(), "a short row: {l}");
             r
@@ -185,7 +187,11 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 pub fn http_get(port: u16, path: &str) -> String {
     let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
-    write!(s, "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").unwrap();
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
     let mut out = String::new();
     s.read_to_string(&mut out).unwrap();
     let at = out.find("\r\n\r\n").expect("headers") + 4;
@@ -212,7 +218,10 @@ pub fn viewer(session: &str, port: u16, http: u16) -> Child {
     // Serving once the port answers.
     let start = Instant::now();
     while TcpStream::connect(("127.0.0.1", http)).is_err() {
-        assert!(start.elapsed() < Duration::from_secs(30), "the viewer does not serve");
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "the viewer does not serve"
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
     c
