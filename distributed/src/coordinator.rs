@@ -300,11 +300,18 @@ impl Coordinator {
                     if self.zids.get(&role) == Some(&zid) && !alive && self.roles.contains(&role) {
                         return Err(Interrupt::Ended(EndedBy::UnitLost { role }));
                     }
-                    if alive && self.zids.get(&role).is_some_and(|z| *z != zid) {
+                    if alive && let Some(holder) = self.zids.get(&role).filter(|z| **z != zid) {
                         eprintln!(
-                            "warning: a second unit '{role}' (Zenoh id {zid}) appeared in session '{}'; it is not part of this run (it should exit by itself)",
+                            "warning: a second unit '{role}' (Zenoh id {zid}) appeared in session '{}'; refused (unit {holder} has the role)",
                             keys.session()
                         );
+                        let refuse = Announce::Refuse {
+                            zid,
+                            holder: holder.clone(),
+                        };
+                        let _ = self
+                            .bus
+                            .put(&keys.control(), serde_json::to_vec(&refuse).expect("json"));
                     }
                 }
                 Ok(())
@@ -321,9 +328,9 @@ impl Coordinator {
                     return Ok(());
                 }
                 if let Some(role) = keys.parse_role("status", &key) {
-                    if let Ok(Status::Error { message, .. }) =
+                    if let Ok(Status::Error { message, zid, .. }) =
                         serde_json::from_slice::<Status>(&payload)
-                        && self.roles.contains(&role)
+                        && self.zids.get(&role) == Some(&zid)
                     {
                         return Err(Interrupt::Ended(EndedBy::UnitFailed { role, message }));
                     }
@@ -614,6 +621,10 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
         roles: roles.iter().map(|r| r.name().to_string()).collect(),
         start_bits: t0.to_bits(),
         steps: n,
+        units: zids
+            .iter()
+            .map(|(r, z)| (r.name().to_string(), z.clone()))
+            .collect(),
     };
     bus.put(&keys.control(), serde_json::to_vec(&prepare).expect("json"))?;
     let mut ready: BTreeSet<Role> = BTreeSet::new();
@@ -639,10 +650,10 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
             Some(Inbound::Data { key, payload }) => {
                 if let Some(role) = keys.parse_role("status", &key) {
                     match serde_json::from_slice::<Status>(&payload) {
-                        Ok(Status::Ready { run_id: r }) if r == run_id => {
+                        Ok(Status::Ready { run_id: r, zid }) if r == run_id && zids.get(&role) == Some(&zid) => {
                             ready.insert(role);
                         }
-                        Ok(Status::Error { message, .. }) if roles.contains(&role) => {
+                        Ok(Status::Error { message, zid, .. }) if zids.get(&role) == Some(&zid) => {
                             end_units(&bus, &run_id, &message);
                             return Err(DistError::Unit { role, message });
                         }

@@ -323,8 +323,13 @@ pub fn run_unit(opts: &UnitOptions) -> Result<UnitEnd> {
     let mut running: Option<Running> = None;
     let mut run_id: Option<String> = None;
     let fail = |run_id: &Option<String>, e: &DistError| {
+        if matches!(e, DistError::AlreadyRunning { .. }) {
+            // Not part of the run: nothing to tell its coordinator.
+            return;
+        }
         let s = Status::Error {
             run_id: run_id.clone(),
+            zid: zid.clone(),
             message: e.to_string(),
         };
         let _ = status.put(serde_json::to_vec(&s).expect("json"));
@@ -342,13 +347,29 @@ pub fn run_unit(opts: &UnitOptions) -> Result<UnitEnd> {
                 Inbound::Data { key, payload } if key == keys.control() => {
                     match serde_json::from_slice::<Announce>(&payload) {
                         Ok(Announce::End { reason, .. }) => Ok(Some(UnitEnd { reason })),
+                        Ok(Announce::Refuse { zid: z, holder }) if z == zid => {
+                            Err(DistError::AlreadyRunning {
+                                role,
+                                session: opts.session.clone(),
+                                id: holder,
+                            })
+                        }
+                        Ok(Announce::Refuse { .. }) => Ok(None),
                         Ok(Announce::Prepare {
                             run_id: id,
                             data_model,
                             case_digest,
                             start_bits,
+                            units,
                             ..
                         }) => {
+                            if let Some(holder) = units.get(role.name()).filter(|h| **h != zid) {
+                                return Err(DistError::AlreadyRunning {
+                                    role,
+                                    session: opts.session.clone(),
+                                    id: holder.clone(),
+                                });
+                            }
                             run_id = Some(id.clone());
                             if data_model != opts.data_model {
                                 return Err(DistError::Unit {
@@ -376,7 +397,10 @@ pub fn run_unit(opts: &UnitOptions) -> Result<UnitEnd> {
                             };
                             let t0 = f64::from_bits(start_bits);
                             running = Some(start_running(u, role, &case, t0)?);
-                            let ready = Status::Ready { run_id: id };
+                            let ready = Status::Ready {
+                                run_id: id,
+                                zid: zid.clone(),
+                            };
                             status.put(serde_json::to_vec(&ready).expect("json"))?;
                             Ok(None)
                         }

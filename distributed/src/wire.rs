@@ -646,6 +646,16 @@ pub enum Announce {
         start_bits: u64,
         /// Number of steps.
         steps: u64,
+        /// The Zenoh id of the unit taking each role: a unit of a role
+        /// whose id is not this one is not part of the run and exits.
+        units: std::collections::BTreeMap<String, String>,
+    },
+    /// A unit is refused (a second claimant of a role that is taken).
+    Refuse {
+        /// Its Zenoh id.
+        zid: String,
+        /// The Zenoh id of the unit that has the role.
+        holder: String,
     },
     /// The run has ended (units exit).
     End {
@@ -678,11 +688,15 @@ pub enum Status {
     Ready {
         /// The run.
         run_id: String,
+        /// The unit's Zenoh id.
+        zid: String,
     },
     /// The unit refuses the run or failed in it; the coordinator stops.
     Error {
         /// The run, when known.
         run_id: Option<String>,
+        /// The unit's Zenoh id.
+        zid: String,
         /// What went wrong, for the user.
         message: String,
     },
