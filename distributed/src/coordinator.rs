@@ -650,7 +650,9 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
             Some(Inbound::Data { key, payload }) => {
                 if let Some(role) = keys.parse_role("status", &key) {
                     match serde_json::from_slice::<Status>(&payload) {
-                        Ok(Status::Ready { run_id: r, zid }) if r == run_id && zids.get(&role) == Some(&zid) => {
+                        Ok(Status::Ready { run_id: r, zid })
+                            if r == run_id && zids.get(&role) == Some(&zid) =>
+                        {
                             ready.insert(role);
                         }
                         Ok(Status::Error { message, zid, .. }) if zids.get(&role) == Some(&zid) => {

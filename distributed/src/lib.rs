@@ -14,7 +14,7 @@
 //! * [`net`]: the Zenoh session and the inbox of each process.
 //! * [`pacing`]: the real-time clock and the lateness statistics.
 //! * [`coordinator`]: `mii dist run`.
-//! * [`unit`]: `mii dist unit ROLE`.
+//! * [`unit`](mod@unit): `mii dist unit ROLE`.
 //! * [`view`], [`viewer`]: what viewers are sent, and `mii view`.
 //!
 //! docs/distributed.md is the user's guide.

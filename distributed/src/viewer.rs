@@ -35,6 +35,8 @@ const STYLE: &str = include_str!("viewer/viewer.css");
 
 /// Events kept for late viewers.
 const KEPT_EVENTS: usize = 200;
+/// Link forces kept for the page's plot.
+const KEPT_FORCES: usize = 300;
 /// At most this many connections at once.
 const MAX_CONNECTIONS: usize = 32;
 
@@ -45,6 +47,8 @@ struct Latest {
     frame: Option<Value>,
     state: Option<Value>,
     events: VecDeque<Value>,
+    /// The link force of the last frames, N (the page's plot).
+    link: VecDeque<f64>,
     /// Bumped on every change, with what changed.
     seq: u64,
     log: VecDeque<(u64, &'static str, Value)>,
@@ -57,13 +61,22 @@ impl Latest {
             "frame": self.frame,
             "state": self.state,
             "events": self.events,
+            "link_history": self.link,
         })
     }
 
     fn update(&mut self, what: &'static str, v: Value) {
         match what {
             "info" => self.info = Some(v.clone()),
-            "frame" => self.frame = Some(v.clone()),
+            "frame" => {
+                if let Some(f) = v["link_force"].as_f64() {
+                    if self.link.len() >= KEPT_FORCES {
+                        self.link.pop_front();
+                    }
+                    self.link.push_back(f);
+                }
+                self.frame = Some(v.clone());
+            }
             "state" => self.state = Some(v.clone()),
             "event" => {
                 if self.events.len() >= KEPT_EVENTS {

@@ -20,6 +20,14 @@
 //! station's motion frame at its point A (docs/conventions.md); SI units
 //! (m, s, rad, N, N m).
 //!
+//! # Events
+//!
+//! A count (`u16`), then per event `t` (`f64`, s), the source name (`u8`
+//! length + UTF-8) and the kind (`u8`): 0 limit stop (coordinate name,
+//! side `u8` 0 lower / 1 upper, entering `u8`), 1 fell at a limit (dof
+//! `u8`, side `u8`), 2 fell by inclination (angle `f64`, rad), 3 recovered,
+//! 4 link released, 5 link engaged, 6 link limited.
+//!
 //! # JSON messages (announcements, commands, status)
 //!
 //! [`UnitInfo`], [`Announce`], [`Command`] and [`Status`] are JSON objects
@@ -355,7 +363,7 @@ impl AttachMsg {
 /// tension (N, positive pulling), the force of the link on the person and
 /// on the load (IN, N; each 3 `f64`), length (m), extension (m) and
 /// extension rate (m/s): 10 `f64`; the regime (`u8`: 0 released, 1
-/// engaged, 2 limited); the events ([`encode_events`]).
+/// engaged, 2 limited); the events (module docs, "Events").
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinkMsg {
     /// The step.
@@ -439,7 +447,7 @@ pub fn regime_of(code: u8) -> Option<LinkRegime> {
 /// at its station's point A (force N then moment N m about A, MO), 6 `f64`;
 /// the number of channels (`u16`) and their values (in the order and units
 /// of the unit's [`UnitInfo::channels`]); the events the model's checks
-/// raised at `t_k` ([`encode_events`]).
+/// raised at `t_k` (module docs, "Events").
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutputMsg {
     /// The step.

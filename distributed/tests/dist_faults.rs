@@ -13,9 +13,9 @@ fn stderr(o: &std::process::Output) -> String {
 
 /// Reads the stderr of a running child until `needle` appears (or panics
 /// after `limit`); returns what was read.
-fn await_stderr(c: &mut std::process::Child, needle: &str, limit: Duration) -> String {
+fn await_stderr(c: &mut Proc, needle: &str, limit: Duration) -> String {
     use std::io::Read;
-    let err = c.stderr.as_mut().expect("piped stderr");
+    let err = c.child().stderr.as_mut().expect("piped stderr");
     let start = Instant::now();
     let mut seen = Vec::new();
     let mut buf = [0u8; 256];
@@ -53,8 +53,7 @@ fn a_unit_killed_mid_run_ends_the_run_and_keeps_complete_rows() {
     // the load.
     std::thread::sleep(Duration::from_secs(4));
     let load = units.iter_mut().find(|(r, _)| *r == "load").unwrap();
-    load.1.kill().unwrap();
-    let _ = load.1.wait();
+    load.1.kill();
     let o = wait(coord, "the coordinator", Duration::from_secs(60));
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let e = stderr(&o);
@@ -226,7 +225,5 @@ fn a_run_pauses_resumes_and_stops_on_request_and_the_viewer_follows() {
         let uo = wait(u, r, Duration::from_secs(30));
         assert!(uo.status.success(), "unit {r}: {}", stderr(&uo));
     }
-    let mut v = viewer;
-    let _ = v.kill();
-    let _ = v.wait();
+    drop(viewer);
 }

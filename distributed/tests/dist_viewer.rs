@@ -101,6 +101,5 @@ fn the_live_viewer_page_shows_the_run_as_it_goes() {
     for (r, u) in units {
         let _ = wait(u, r, Duration::from_secs(30));
     }
-    let _ = viewer.kill();
-    let _ = viewer.wait();
+    viewer.kill();
 }

@@ -145,6 +145,8 @@
     var list = $("events");
     while (list.firstChild) { list.removeChild(list.firstChild); }
     (s.events || []).forEach(addEvent);
+    // The plot's history, less the current frame's (setFrame adds it).
+    linkHistory = (s.link_history || []).slice(0, -1);
     setFrame(s.frame);
   }
 

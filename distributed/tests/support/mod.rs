@@ -93,36 +93,65 @@ pub fn session(name: &str) -> String {
     format!("{name}-{}", std::process::id())
 }
 
+/// A child process, killed when dropped while still running (a failed
+/// test leaves no process behind).
+pub struct Proc(Option<Child>);
+
+impl Proc {
+    /// The child.
+    pub fn child(&mut self) -> &mut Child {
+        self.0.as_mut().expect("running")
+    }
+
+    /// Kills it now.
+    pub fn kill(&mut self) {
+        if let Some(c) = self.0.as_mut() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        self.kill();
+    }
+}
+
 /// `mii-dist run CASE` listening on `port`, with `extra` arguments.
-pub fn coordinator(case: &Path, out: &Path, session: &str, port: u16, extra: &[&str]) -> Child {
-    Command::new(EXE)
-        .arg("run")
-        .arg(case)
-        .arg("--out")
-        .arg(out)
-        .args(["--session", session, "--no-multicast"])
-        .args(["--listen", &format!("tcp/127.0.0.1:{port}")])
-        .args(["--wait-units", "60"])
-        .args(extra)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("mii-dist run starts")
+pub fn coordinator(case: &Path, out: &Path, session: &str, port: u16, extra: &[&str]) -> Proc {
+    Proc(Some(
+        Command::new(EXE)
+            .arg("run")
+            .arg(case)
+            .arg("--out")
+            .arg(out)
+            .args(["--session", session, "--no-multicast"])
+            .args(["--listen", &format!("tcp/127.0.0.1:{port}")])
+            .args(["--wait-units", "60"])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("mii-dist run starts"),
+    ))
 }
 
 /// `mii-dist unit ROLE` connecting to the coordinator on `port`.
-pub fn unit(role: &str, case: &Path, session: &str, port: u16, extra: &[&str]) -> Child {
-    Command::new(EXE)
-        .args(["unit", role, "--session", session, "--no-multicast"])
-        .arg("--case")
-        .arg(case)
-        .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
-        .args(["--wait", "60"])
-        .args(extra)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("mii-dist unit starts")
+pub fn unit(role: &str, case: &Path, session: &str, port: u16, extra: &[&str]) -> Proc {
+    Proc(Some(
+        Command::new(EXE)
+            .args(["unit", role, "--session", session, "--no-multicast"])
+            .arg("--case")
+            .arg(case)
+            .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
+            .args(["--wait", "60"])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("mii-dist unit starts"),
+    ))
 }
 
 /// `mii-dist ctl COMMAND`.
@@ -135,7 +164,8 @@ pub fn ctl(command: &str, session: &str, port: u16) -> Output {
 }
 
 /// Waits for a child at most `limit`; kills it and panics past that.
-pub fn wait(mut c: Child, what: &str, limit: Duration) -> Output {
+pub fn wait(mut p: Proc, what: &str, limit: Duration) -> Output {
+    let mut c = p.0.take().expect("running");
     let start = Instant::now();
     loop {
         if c.try_wait().unwrap().is_some() {
@@ -206,15 +236,17 @@ pub fn write_case(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 /// `mii-dist view` on 127.0.0.1:http, connecting to the coordinator on `port`.
-pub fn viewer(session: &str, port: u16, http: u16) -> Child {
-    let c = Command::new(EXE)
-        .args(["view", "--session", session, "--no-multicast"])
-        .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
-        .args(["--bind", &format!("127.0.0.1:{http}")])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("mii-dist view starts");
+pub fn viewer(session: &str, port: u16, http: u16) -> Proc {
+    let c = Proc(Some(
+        Command::new(EXE)
+            .args(["view", "--session", session, "--no-multicast"])
+            .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
+            .args(["--bind", &format!("127.0.0.1:{http}")])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("mii-dist view starts"),
+    ));
     // Serving once the port answers.
     let start = Instant::now();
     while TcpStream::connect(("127.0.0.1", http)).is_err() {
