@@ -24,6 +24,14 @@ pub struct NetOptions {
     pub no_multicast: bool,
 }
 
+/// True for an endpoint on the loopback interface (`tcp/127.0.0.1:7447`,
+/// `tcp/[::1]:7447`, `tcp/localhost:7447`).
+pub fn is_loopback(endpoint: &str) -> bool {
+    let addr = endpoint.split_once('/').map_or(endpoint, |(_, a)| a);
+    let host = addr.rsplit_once(':').map_or(addr, |(h, _)| h);
+    host == "localhost" || host == "[::1]" || host.starts_with("127.")
+}
+
 /// A network failure, with what was being done.
 #[derive(Debug, thiserror::Error)]
 #[error("{what}: {message}")]
@@ -97,6 +105,15 @@ impl Bus {
         let list = |v: &[String]| serde_json::to_string(v).expect("strings");
         if !net.listen.is_empty() {
             set(&mut config, "listen/endpoints", list(&net.listen))?;
+        } else if !net.connect.is_empty() && net.connect.iter().all(|e| is_loopback(e)) {
+            // Everything is on this machine: listen on the loopback
+            // interface only, so the peers never learn (and connect to) an
+            // address of another interface.
+            set(
+                &mut config,
+                "listen/endpoints",
+                list(&["tcp/127.0.0.1:0".to_string()]),
+            )?;
         }
         if !net.connect.is_empty() {
             set(&mut config, "connect/endpoints", list(&net.connect))?;
@@ -290,4 +307,29 @@ impl Publisher {
 /// The role of a liveliness key under `keys`, if any.
 pub fn alive_role(keys: &Keys, key: &str) -> Option<(Role, String)> {
     keys.parse_alive(key)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loopback_endpoints_are_recognised() {
+        for e in [
+            "tcp/127.0.0.1:7447",
+            "tcp/127.1.2.3:1",
+            "tcp/[::1]:7447",
+            "tcp/localhost:80",
+        ] {
+            assert!(is_loopback(e), "{e}");
+        }
+        for e in [
+            "tcp/192.0.2.7:7447",
+            "tcp/0.0.0.0:7447",
+            "tcp/[::]:7447",
+            "tcp/host:1",
+        ] {
+            assert!(!is_loopback(e), "{e}");
+        }
+    }
 }
