@@ -17,7 +17,10 @@ pub const MII_DIST: &str = if cfg!(windows) {
 
 /// Where `mii-dist` is: beside the running `mii` (cargo builds both into one
 /// folder), else on `PATH`.
-pub fn find_mii_dist(current_exe: Option<&Path>, path: Option<&std::ffi::OsStr>) -> Option<PathBuf> {
+pub fn find_mii_dist(
+    current_exe: Option<&Path>,
+    path: Option<&std::ffi::OsStr>,
+) -> Option<PathBuf> {
     let beside = current_exe
         .and_then(Path::parent)
         .map(|d| d.join(MII_DIST))
