@@ -37,6 +37,13 @@ pub enum Command {
     ImportDepsm(ImportDepsmArgs),
     /// Export a model of a case as an FMI co-simulation unit (docs/fmi.md).
     Fmu(FmuArgs),
+    /// The distributed real-time run (each unit its own process over Zenoh); runs the
+    /// separate `mii-dist` executable (`mii dist --help`; docs/distributed.md).
+    #[command(disable_help_flag = true)]
+    Dist(ExternalArgs),
+    /// The live browser viewer of a distributed run (`mii-dist view`; `mii view --help`).
+    #[command(disable_help_flag = true)]
+    View(ExternalArgs),
 }
 
 /// `mii fmu`.
@@ -58,6 +65,14 @@ pub struct FmuArgs {
     /// executable, where `cargo build --release --workspace` puts it).
     #[arg(long)]
     pub lib: Option<PathBuf>,
+}
+
+/// The arguments of a subcommand handed over to `mii-dist`, unparsed.
+#[derive(Debug, Args)]
+pub struct ExternalArgs {
+    /// Passed on as they are.
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+    pub args: Vec<std::ffi::OsString>,
 }
 
 /// `mii import-psm3d`.

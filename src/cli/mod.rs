@@ -5,6 +5,7 @@
 //! indicatif.
 
 pub mod args;
+pub mod external;
 pub mod merge;
 pub mod progress;
 pub mod sweep;
@@ -41,6 +42,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             write_case(&a.out, &text)
         }
         Command::Fmu(a) => fmu(a),
+        Command::Dist(a) => external::mii_dist(None, &a.args),
+        Command::View(a) => external::mii_dist(Some("view"), &a.args),
     }
 }
 
