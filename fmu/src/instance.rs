@@ -225,10 +225,10 @@ impl Instance {
                 "exit initialization mode: not in initialization mode",
             );
         }
-        if !self.unit.is_initialized() || self.stale {
-            if let Err(e) = self.build() {
-                return self.log(Status::Error, &e);
-            }
+        if (!self.unit.is_initialized() || self.stale)
+            && let Err(e) = self.build()
+        {
+            return self.log(Status::Error, &e);
         }
         self.phase = Phase::Step;
         Status::Ok
@@ -279,10 +279,11 @@ impl Instance {
                 "get: as many values as value references expected",
             );
         }
-        if self.phase == Phase::Initialization && (!self.unit.is_initialized() || self.stale) {
-            if let Err(e) = self.build() {
-                return self.log(Status::Error, &e);
-            }
+        if self.phase == Phase::Initialization
+            && (!self.unit.is_initialized() || self.stale)
+            && let Err(e) = self.build()
+        {
+            return self.log(Status::Error, &e);
         }
         for (vr, slot) in vrs.iter().zip(values.iter_mut()) {
             match self.unit.get_real(*vr) {
