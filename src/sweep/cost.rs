@@ -35,9 +35,10 @@ pub mod constants {
     /// Time domain, per pendulum person without a load and RK4 step, the
     /// cases of a condition stepped together in batches, the MII detector's
     /// per-step indices included (the pendulum default study, idle,
-    /// 2026-12-17: 116.9 s wall, 226 s of CPU for 518 M pendulum steps; the
-    /// `pendulum_batch` bench alone, without the detector, about 3.3e-7), s.
-    pub const DYNAMIC_BATCHED_STEP_S: f64 = 4.3e-7;
+    /// 2026-12-18, after the lane kernel: 98.9 s wall, 191.5 s of CPU for
+    /// 518 M pendulum steps, where 4.3e-7 estimated 116.4 s; the
+    /// `pendulum_batch` bench alone, without the detector, about 3.0e-7), s.
+    pub const DYNAMIC_BATCHED_STEP_S: f64 = 3.65e-7;
     /// Time domain, per dynamic case with a load (its link and the person)
     /// and RK4 step, one case at a time (`pendulum_step` bench), s.
     pub const DYNAMIC_LOAD_STEP_S: f64 = 3.3e-6;
