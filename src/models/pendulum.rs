@@ -561,17 +561,6 @@ impl Pendulum {
         self.controller.is_some()
     }
 
-    /// The ankle command before saturation, per axis, N m.
-    #[inline]
-    fn command(
-        &self,
-        q: &[f64; 2],
-        qd: &[f64; 2],
-        vert: Option<&([f64; 2], [f64; 2])>,
-    ) -> [f64; 2] {
-        self.command_generic(q, qd, vert)
-    }
-
     /// The bits of every parameter the equations of motion read (not the
     /// station, the initial state or the fall criteria): two models with
     /// equal keys solve the same equations, so the batch stepper can put
@@ -607,14 +596,10 @@ impl Pendulum {
         bits
     }
 
-    /// [`Pendulum::command`] over any [`Real`].
+    /// The ankle command before saturation, per axis, N m (over any
+    /// [`Real`]).
     #[inline(always)]
-    fn command_generic<T: Real>(
-        &self,
-        q: &[T; 2],
-        qd: &[T; 2],
-        vert: Option<&([T; 2], [T; 2])>,
-    ) -> [T; 2] {
+    fn command<T: Real>(&self, q: &[T; 2], qd: &[T; 2], vert: Option<&([T; 2], [T; 2])>) -> [T; 2] {
         let mut cmd = [T::splat(0.0); 2];
         for k in 0..2 {
             if self.locked[k] {
@@ -707,7 +692,7 @@ impl Pendulum {
             None
         };
         let zero = T::splat(0.0);
-        let cmd = self.command_generic(&q, &qd, vert);
+        let cmd = self.command(&q, &qd, vert);
         let [(si, ci), (sj, cj)] = sc;
         // S = Rx(qi) Ry(qj), LO to MO.
         let s = M3::from_rows([

@@ -29,13 +29,14 @@
 //!   batch evaluates it once;
 //! * the fall check's sines and cosines are those of that same solution.
 //!
-//! Nothing in this code depends on the CPU: plain `f64` arithmetic, no
-//! fused multiply-add (Rust never contracts `a * b + c`), no runtime feature
-//! dispatch. The sines, cosines and arc functions come from the platform's
-//! libm, as in the single-case run; glibc picks FMA variants of them at run
-//! time on CPUs that have FMA, so bytes are guaranteed equal for the same
-//! binary, libm and CPU family (a pure-Rust libm would remove that caveat
-//! for the whole program).
+//! Nothing in this code depends on the CPU: plain `f64` arithmetic (packed
+//! over lanes of four cases, see [`crate::models::lanes`]), no fused
+//! multiply-add (Rust never contracts `a * b + c`), no runtime feature
+//! dispatch. The joint angles' sines and cosines are
+//! [`crate::models::lanes::sin_cos`] (plain IEEE arithmetic); the arc
+//! functions of the vertical angles still come from the platform's libm, as
+//! in the single-case run, where glibc picks FMA variants at run time, so
+//! bytes are guaranteed equal for the same binary, libm and CPU family.
 //! The test `tests/pendulum_batch.rs` compares every state, reaction,
 //! channel and event bit for bit with [`CoupledRun`].
 //!
@@ -182,13 +183,10 @@ pub struct PendulumBatch<'m> {
     status: Vec<CaseStatus>,
     events: Vec<Event>,
     // Per-step scratch (allocated once): running flags, the station states
-    // at mid and end, the stage state, the stage derivatives, the end
-    // state's sines and cosines.
+    // at mid and end, the end state's sines and cosines.
     active: Vec<bool>,
     st_mid: Vec<StationState>,
     st_end: Vec<StationState>,
-    tmp: Vec<[f64; 4]>,
-    ks: Vec<[[f64; 4]; 3]>,
     sc: Vec<[(f64, f64); 2]>,
     /// The lane blocks: up to [`LANES`] cases of equal dynamics (the last
     /// index repeated to fill a short block), and how many are real.
@@ -322,8 +320,6 @@ impl<'m> PendulumBatch<'m> {
             active: vec![false; n],
             st_mid: vec![st0; n],
             st_end: vec![st0; n],
-            tmp: vec![[0.0; 4]; n],
-            ks: vec![[[0.0; 4]; 3]; n],
             sc: vec![[(0.0, 1.0); 2]; n],
             blocks,
         })
@@ -409,9 +405,7 @@ impl<'m> PendulumBatch<'m> {
         }
         let h6 = h / 6.0;
         let n = self.len();
-        // Stage by stage over the cases (the stages of `stepper::rk4`,
-        // operation for operation, per case): the cases' independent chains
-        // of dependent operations overlap in the processor.
+        // The station kinematics of every running case at mid and end step.
         for i in 0..n {
             self.active[i] = self.status[i] == CaseStatus::Running;
             if !self.active[i] {
@@ -421,16 +415,11 @@ impl<'m> PendulumBatch<'m> {
             let g = self.group[i];
             self.st_mid[i] = self.frame_mid[g].station(&mid_ship, frame);
             self.st_end[i] = self.frame_end[g].station(&end_ship, frame);
-            let y: [f64; 4] = std::array::from_fn(|k| self.y[k][i]);
-            let k1 = derivative(&y, &self.sol[i], self.locked[i]);
-            for k in 0..4 {
-                self.tmp[i][k] = y[k] + 0.5 * h * k1[k];
-            }
-            self.ks[i][0] = k1;
         }
-        // Stages 2 to 4 and the end solution, a block of cases of equal
-        // dynamics at a time in the lanes of one solve (each lane the
-        // single-case operations on its own case: `lanes` module docs).
+        // The stages of `stepper::rk4` and the end solution, operation for
+        // operation per case, a block of cases of equal dynamics at a time in
+        // the lanes of one solve (`lanes` module docs). Stage 1 is the
+        // solution at the start of the step, kept from the previous one.
         for &(idx, real) in &self.blocks {
             if !idx[..real].iter().any(|&i| self.active[i]) {
                 continue;
@@ -442,10 +431,11 @@ impl<'m> PendulumBatch<'m> {
             let vert_mid = vert_lanes(&idx, &self.group, &self.frame_mid);
             let vert_end = vert_lanes(&idx, &self.group, &self.frame_end);
             let y: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| self.y[k][idx[l]]));
-            let k1: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| self.ks[idx[l]][0][k]));
-            let t2: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| self.tmp[idx[l]][k]));
-            let k2 = stage_lanes(model, &t2, &deck_mid, &vert_mid, locked);
+            let qdd1 = [0, 1].map(|k| Lanes::from_fn(|l| self.sol[idx[l]].qdd[k]));
+            let k1 = derivative(&y, qdd1, locked);
             let half = Lanes::splat(0.5 * h);
+            let t2: [Lanes; 4] = std::array::from_fn(|k| y[k] + half * k1[k]);
+            let k2 = stage_lanes(model, &t2, &deck_mid, &vert_mid, locked);
             let t3: [Lanes; 4] = std::array::from_fn(|k| y[k] + half * k2[k]);
             let k3 = stage_lanes(model, &t3, &deck_mid, &vert_mid, locked);
             let full = Lanes::splat(h);
@@ -534,14 +524,16 @@ impl<'m> PendulumBatch<'m> {
     }
 }
 
-/// The RK4 stage derivative from a solution (as `Pendulum::derivative`).
+/// The RK4 stage derivative at `y` from the joint accelerations `qdd` of
+/// its solution (as `Pendulum::derivative`, per lane).
 #[inline(always)]
-fn derivative(y: &[f64; 4], sol: &PendulumSolution, locked: [bool; 2]) -> [f64; 4] {
+fn derivative<T: Real>(y: &[T; 4], qdd: [T; 2], locked: [bool; 2]) -> [T; 4] {
+    let zero = T::splat(0.0);
     [
-        if locked[0] { 0.0 } else { y[2] },
-        if locked[1] { 0.0 } else { y[3] },
-        sol.qdd[0],
-        sol.qdd[1],
+        if locked[0] { zero } else { y[2] },
+        if locked[1] { zero } else { y[3] },
+        qdd[0],
+        qdd[1],
     ]
 }
 
@@ -559,13 +551,7 @@ fn stage_lanes(
 ) -> [Lanes; 4] {
     let sc = [y[0].sin_cos(), y[1].sin_cos()];
     let sol = model.solve_generic([y[0], y[1]], [y[2], y[3]], sc, deck, Some(vert), None);
-    let zero = Lanes::splat(0.0);
-    [
-        if locked[0] { zero } else { y[2] },
-        if locked[1] { zero } else { y[3] },
-        sol.qdd[0],
-        sol.qdd[1],
-    ]
+    derivative(y, sol.qdd, locked)
 }
 
 /// The station kinematics of a block's cases, lane by lane.
