@@ -366,3 +366,71 @@ fn methods_figures_are_the_committed_ones() {
         );
     }
 }
+
+/// The built-in frigate's embedded speed-dependent table
+/// (`shipmotion/data/rao/frigate-strip.csv.gz`, what studies get from
+/// `rao = "builtin:frigate"`) is what the strip theory computes now from
+/// its hull file `shipmotion/data/hull/frigate-hull.toml`: every complex
+/// value within 2e-6 of the DOF's largest amplitude (the table keeps 7
+/// significant digits). With `MII_WRITE_BUILTIN=1` the test writes the
+/// table instead (how to regenerate it after a change of the strip theory
+/// or of the hull file: shipmotion/data/rao/README.md).
+#[test]
+fn builtin_frigate_strip_table_is_current() {
+    use shipmotion::rao::builtin::{FRIGATE_STRIP_CSV_GZ, parse_strip_table};
+    use std::io::Write;
+    let hull = root().join("shipmotion/data/hull/frigate-hull.toml");
+    let hf = mii::hull::load(&hull).unwrap();
+    let (_, sets) = mii::hull::compute(&hf).unwrap();
+    // Paths in the source line relative to the repository, not this clone.
+    let text = mii::hull::raos_csv_digits(&hf, &sets, 7)
+        .unwrap()
+        .replace(&format!("{}/", root().display()), "");
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    gz.write_all(text.as_bytes()).unwrap();
+    let fresh_gz = gz.finish().unwrap();
+    let table = root().join("shipmotion/data/rao/frigate-strip.csv.gz");
+    if std::env::var_os("MII_WRITE_BUILTIN").is_some() {
+        std::fs::write(&table, &fresh_gz).unwrap();
+        eprintln!("wrote {} ({} bytes)", table.display(), fresh_gz.len());
+        return;
+    }
+    let fresh = parse_strip_table(&fresh_gz, "recomputed").unwrap();
+    let embedded = parse_strip_table(FRIGATE_STRIP_CSV_GZ, "embedded").unwrap();
+    assert_eq!(fresh.len(), embedded.len());
+    for ((va, a), (vb, b)) in fresh.iter().zip(&embedded) {
+        assert_relative_eq!(*va, *vb, epsilon = 1e-12);
+        assert_eq!(a.omegas().len(), b.omegas().len());
+        assert_eq!(a.headings().len(), b.headings().len());
+        let method = |s: &str| s.split_once(": ").map(|(_, m)| m.to_string());
+        assert_eq!(
+            method(&a.provenance().source),
+            method(&b.provenance().source),
+            "the table's source line changed: regenerate it"
+        );
+        for d in Dof::ALL {
+            let j = d.index();
+            let mut scale: f64 = 0.0;
+            for ih in 0..a.headings().len() {
+                for iw in 0..a.omegas().len() {
+                    scale = scale.max(a.value(ih, iw)[j].norm());
+                }
+            }
+            for ih in 0..a.headings().len() {
+                for iw in 0..a.omegas().len() {
+                    let diff = (a.value(ih, iw)[j] - b.value(ih, iw)[j]).norm();
+                    assert!(
+                        diff <= 2e-6 * scale.max(1e-12),
+                        "{va} kn, {d:?}, heading {:.1} deg, omega {:.3}: recomputed {} embedded {} \
+                         (scale {scale:.3e}): the strip theory or the hull file changed; \
+                         regenerate the table (shipmotion/data/rao/README.md)",
+                        a.headings()[ih].to_degrees(),
+                        a.omegas()[iw],
+                        a.value(ih, iw)[j],
+                        b.value(ih, iw)[j]
+                    );
+                }
+            }
+        }
+    }
+}

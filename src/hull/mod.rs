@@ -20,7 +20,7 @@ use crate::spec::{explain_toml_error, read_input};
 use raw::{RawGrid, RawHullFile};
 use serde_json::{Value, json};
 use shipmotion::rao::RaoSet;
-use shipmotion::rao::csv::format_csv_by_speed;
+use shipmotion::rao::csv::format_csv_by_speed_digits;
 use shipmotion::strip::hull::Hull;
 use shipmotion::strip::ikeda::IkedaHull;
 use shipmotion::strip::sections::GridOptions;
@@ -405,6 +405,12 @@ pub fn compute(hf: &HullFile) -> Result<(StripModel, Vec<SpeedRaos>)> {
 /// metadata (source line) states the method, roll damping, mass and every
 /// speed.
 pub fn raos_csv(hf: &HullFile, sets: &[SpeedRaos]) -> Result<String> {
+    raos_csv_digits(hf, sets, shipmotion::rao::csv::FULL_DIGITS)
+}
+
+/// [`raos_csv`] with `digits` significant digits per value (the built-in
+/// frigate's embedded table uses 7).
+pub fn raos_csv_digits(hf: &HullFile, sets: &[SpeedRaos], digits: usize) -> Result<String> {
     let Some(first) = sets.first() else {
         return Err(Error::Internal("no RAO set to write".into()));
     };
@@ -424,7 +430,7 @@ pub fn raos_csv(hf: &HullFile, sets: &[SpeedRaos]) -> Result<String> {
     for (s, kn) in sets.iter().zip(&hf.speeds_kn).skip(1) {
         rows.push((*kn, &s.raos));
     }
-    Ok(format_csv_by_speed(&rows))
+    Ok(format_csv_by_speed_digits(&rows, digits))
 }
 
 /// summary.json: every input as used (defaults filled in), the

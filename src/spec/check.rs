@@ -77,7 +77,7 @@ const UNTAGGED: [(&str, &str); 5] = [
     ),
     (
         "RawRao",
-        "expected ship.rao as \"builtin:frigate\", { file, format, ... } or { particulars = { ... } }",
+        "expected ship.rao as \"builtin:frigate\", \"builtin:frigate-panel\", { file, format, ... } or { particulars = { ... } }",
     ),
     (
         "RawSpectrum",

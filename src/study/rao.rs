@@ -183,7 +183,7 @@ fn resolve_rao_table(
         _ => {
             return Err(cfg(
                 path,
-                "ship.rao: expected file = \"...\" (or rao = \"builtin:frigate\")",
+                "ship.rao: expected file = \"...\" (or rao = \"builtin:frigate\" or \"builtin:frigate-panel\")",
             ));
         }
     };
@@ -309,7 +309,18 @@ fn resolve_rao_table(
     Ok((vec![Arc::new(set)], label))
 }
 
-/// The study's `[ship] rao` value: `"builtin:frigate"`, a file table
+/// `[ship] rao` naming the built-in frigate's speed-dependent strip-theory
+/// RAOs (0 to 30 kn, interpolated linearly in speed between its sets every
+/// 5 kn; `shipmotion::rao::builtin::frigate_strip`).
+pub const BUILTIN_FRIGATE: &str = "builtin:frigate";
+
+/// `[ship] rao` naming the built-in frigate's zero-speed panel-code set
+/// (Capytaine, 7% of critical roll damping; the same at every speed): the
+/// cross-check of the strip theory at zero speed.
+pub const BUILTIN_FRIGATE_PANEL: &str = "builtin:frigate-panel";
+
+/// The study's `[ship] rao` value: `"builtin:frigate"`,
+/// `"builtin:frigate-panel"`, a file table
 /// `{ file, format, length_scale }`, or `{ particulars = { ... } }`. Returns
 /// the RAO set per speed and a label for reports.
 pub fn resolve_rao(
@@ -319,15 +330,34 @@ pub fn resolve_rao(
     base: &Path,
 ) -> Result<(Vec<Arc<RaoSet>>, String)> {
     match value {
-        toml::Value::String(s) if s == "builtin:frigate" => {
+        toml::Value::String(s) if s == BUILTIN_FRIGATE => {
+            let sets = shipmotion::rao::builtin::frigate_strip();
+            let (out, label) = by_speed(
+                sets,
+                speeds_kn,
+                path,
+                "ship.rao = \"builtin:frigate\"",
+                &|_| "ship.rao = \"builtin:frigate\"".into(),
+            )?;
+            Ok((
+                out,
+                format!(
+                    "built-in generic frigate, strip theory with forward speed from its hull lines: {label}"
+                ),
+            ))
+        }
+        toml::Value::String(s) if s == BUILTIN_FRIGATE_PANEL => {
             let set = RaoSet::builtin_frigate();
-            let label = format!("built-in generic frigate ({})", set.fidelity().label());
+            let label = format!(
+                "built-in generic frigate, zero-speed panel code, the same set at every speed ({})",
+                set.fidelity().label()
+            );
             Ok((vec![Arc::new(set)], label))
         }
         toml::Value::String(s) => Err(cfg(
             path,
             format!(
-                "ship.rao = {s:?}: expected \"builtin:frigate\", {{ file = ..., format = ... }} or {{ particulars = {{ ... }} }}"
+                "ship.rao = {s:?}: expected \"{BUILTIN_FRIGATE}\", \"{BUILTIN_FRIGATE_PANEL}\", {{ file = ..., format = ... }} or {{ particulars = {{ ... }} }}"
             ),
         )),
         toml::Value::Table(t) => resolve_rao_table(t, speeds_kn, path, base),

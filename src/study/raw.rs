@@ -84,7 +84,8 @@ pub enum RawHeadings {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawShip {
-    /// `"builtin:frigate"`, `{ file, format, length_scale, convention }` or
+    /// `"builtin:frigate"`, `"builtin:frigate-panel"`, `{ file, format,
+    /// length_scale, convention }` or
     /// `{ particulars = { ... } }`.
     pub rao: toml::Value,
     /// Ship speeds, kn.

@@ -33,14 +33,31 @@
 //! 0.1 rad/s) is resolved; at the database's own frequencies the result
 //! equals Capytaine's `RAO` (tested). The hydrodynamics are at zero speed:
 //! the set is a function of wave frequency and heading only, with no
-//! forward-speed correction.
+//! forward-speed correction. Studies name it `builtin:frigate-panel`.
+//!
+//! ## With forward speed: strip theory from the frigate's own lines
+//!
+//! [`frigate_strip`] gives the same ship's RAOs at 0 to 30 kn every 5 kn
+//! (what studies get from `builtin:frigate`), computed by the toolkit's
+//! strip theory ([`crate::strip`]: Salvesen-Tuck-Faltinsen with the
+//! forward-speed terms, Frank close-fit sections, Ikeda roll damping with
+//! speed) from the hull lines `data/hull/frigate-sections.csv` (the
+//! Capytaine mesh's stations) and the hull file `data/hull/frigate-hull.toml`
+//! (mass properties as above, bilge keels, roll damping). The table is
+//! embedded as `data/rao/frigate-strip.csv.gz`, the toolkit's RAO CSV with a
+//! `speed_kn` column at 7 significant digits: computing it takes about 2 s
+//! of CPU, too long for every run. A test of the root package recomputes it
+//! from the hull file and compares (how to regenerate it:
+//! `data/rao/README.md`).
 
 use super::capytaine::CapytaineDataset;
+use super::csv::parse_csv_by_speed;
 use super::equations::{RollDamping, SolveOptions, SolvedRaos, solve_raos_on};
 use super::estimate::ShipParticulars;
 use super::{Fidelity, RaoProvenance, RaoSet};
-use crate::error::Result;
-use std::sync::OnceLock;
+use crate::error::{Error, Result};
+use std::io::Read;
+use std::sync::{Arc, OnceLock};
 
 /// The embedded Capytaine dataset of the frigate.
 pub const FRIGATE_NETCDF: &[u8] = include_bytes!("../../data/rao/frigate.nc");
@@ -105,9 +122,8 @@ struct Builtin {
 }
 
 fn attr(ds: &CapytaineDataset, name: &str) -> Result<f64> {
-    ds.attribute_f64(name).ok_or_else(|| {
-        crate::error::Error::Invalid(format!("embedded frigate dataset lacks attribute `{name}`"))
-    })
+    ds.attribute_f64(name)
+        .ok_or_else(|| Error::Invalid(format!("embedded frigate dataset lacks attribute `{name}`")))
 }
 
 fn build() -> Result<Builtin> {
@@ -157,7 +173,7 @@ fn build() -> Result<Builtin> {
             attr(&ds, "kzz_m")?,
         ],
         roll_natural_frequency: solved.roll_natural_frequency.ok_or_else(|| {
-            crate::error::Error::Invalid("embedded frigate has no roll natural frequency".into())
+            Error::Invalid("embedded frigate has no roll natural frequency".into())
         })?,
         roll_damping: FRIGATE_ROLL_DAMPING,
     };
@@ -190,10 +206,49 @@ pub fn frigate_dataset() -> Result<CapytaineDataset> {
     CapytaineDataset::from_bytes(FRIGATE_NETCDF.to_vec(), "builtin:frigate (frigate.nc)")
 }
 
+/// The embedded strip-theory table of the frigate with forward speed
+/// (gzip-compressed RAO CSV with a `speed_kn` column; module docs).
+pub const FRIGATE_STRIP_CSV_GZ: &[u8] = include_bytes!("../../data/rao/frigate-strip.csv.gz");
+
+/// The label of the embedded strip-theory table in messages.
+pub const FRIGATE_STRIP_LABEL: &str = "builtin:frigate (frigate-strip.csv.gz)";
+
+/// Decompress and read [`FRIGATE_STRIP_CSV_GZ`] (or another gzip-compressed
+/// RAO CSV with a `speed_kn` column): the sets by increasing speed, kn.
+pub fn parse_strip_table(gz: &[u8], label: &str) -> Result<Vec<(f64, Arc<RaoSet>)>> {
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(gz)
+        .read_to_string(&mut text)
+        .map_err(|e| Error::Invalid(format!("{label}: not a gzip-compressed UTF-8 text: {e}")))?;
+    parse_csv_by_speed(&text, label)?
+        .into_iter()
+        .map(|(v, set)| match v {
+            Some(v) => Ok((v, Arc::new(set))),
+            None => Err(Error::Invalid(format!(
+                "{label}: expected a speed_kn column (one set per ship speed)"
+            ))),
+        })
+        .collect()
+}
+
+/// The built-in frigate's strip-theory RAO sets with forward speed, by
+/// increasing speed in kn (0 to 30 every 5; module docs). Built once.
+pub fn frigate_strip() -> &'static [(f64, Arc<RaoSet>)] {
+    static CELL: OnceLock<Vec<(f64, Arc<RaoSet>)>> = OnceLock::new();
+    CELL.get_or_init(|| {
+        // Compiled in and checked by `frigate_strip_table_reads` and by the
+        // root package's recomputation test: this cannot fail on user input.
+        parse_strip_table(FRIGATE_STRIP_CSV_GZ, FRIGATE_STRIP_LABEL)
+            .expect("embedded frigate strip table is valid")
+    })
+}
+
 impl RaoSet {
     /// The embedded default ship: a generic frigate of about Halifax-class
     /// size, panel-code RAOs at zero speed with 7% of critical extra roll
-    /// damping (see [`super::builtin`]). Built once, then cloned.
+    /// damping (see [`super::builtin`]; studies call it
+    /// `builtin:frigate-panel`; its speed-dependent strip-theory sets are
+    /// [`frigate_strip`]). Built once, then cloned.
     pub fn builtin_frigate() -> RaoSet {
         frigate().clone()
     }
@@ -283,5 +338,76 @@ mod tests {
         let h_est = est.transfer_dof(0.3, PI, Dof::Z).unwrap().norm();
         let h_bem = s.transfer_dof(0.3, PI, Dof::Z).unwrap().norm();
         assert_relative_eq!(h_est, h_bem, max_relative = 0.05);
+    }
+
+    /// The embedded strip table: seven speeds 0..30 kn every 5, strip-theory
+    /// fidelity, the panel set's frequency band, every heading (the 0..180
+    /// file mirrored); unreadable input is an error, not a panic.
+    #[test]
+    fn frigate_strip_table_reads() {
+        let sets = frigate_strip();
+        assert_eq!(sets.len(), 7);
+        for (i, (v, set)) in sets.iter().enumerate() {
+            assert_relative_eq!(*v, 5.0 * i as f64, epsilon = 1e-12);
+            assert_eq!(set.fidelity(), Fidelity::StripTheory);
+            assert!(set.covers_all_headings());
+            let (lo, hi) = set.omega_range();
+            assert_relative_eq!(lo, 0.10, epsilon = 1e-12);
+            assert_relative_eq!(hi, 2.00, epsilon = 1e-12);
+        }
+        let e = parse_strip_table(b"not gzip", "x.gz")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x.gz") && e.contains("gzip"), "{e}");
+    }
+
+    fn peak(set: &RaoSet, mu: f64, dof: Dof) -> (f64, f64) {
+        let mut best = (0.0, 0.0);
+        for &w in set.omegas() {
+            let a = set.transfer_dof(w, mu, dof).unwrap().norm();
+            if a > best.1 {
+                best = (w, a);
+            }
+        }
+        best
+    }
+
+    /// At zero speed the strip set agrees with the panel set where strip
+    /// theory is good (long waves: heave -> 1 in head seas; the heave peak
+    /// within 10%); with speed the head-sea pitch and heave peaks rise and
+    /// the beam-sea roll peak falls (Ikeda's lift damping grows with speed):
+    /// the speed effect the default study's polars show.
+    #[test]
+    fn frigate_strip_zero_speed_and_speed_effect() {
+        let sets = frigate_strip();
+        let panel = frigate();
+        let (head, beam) = (PI, PI / 2.0);
+        let s0 = &sets[0].1;
+        let h = s0.transfer_dof(0.2, head, Dof::Z).unwrap().norm();
+        assert_relative_eq!(h, 1.0, epsilon = 0.03);
+        let (_, hp) = peak(s0, head, Dof::Z);
+        let (_, hc) = peak(panel, head, Dof::Z);
+        assert_relative_eq!(hp, hc, max_relative = 0.10);
+        let (wr0, r0) = peak(s0, beam, Dof::Roll);
+        let (wrc, _) = peak(panel, beam, Dof::Roll);
+        // Same roll natural frequency (same GM and inertia) within the grid.
+        assert_relative_eq!(wr0, wrc, epsilon = 0.03);
+        let mut prev = (0.0, 0.0, f64::INFINITY);
+        for (v, set) in sets.iter() {
+            let p = peak(set, head, Dof::Pitch).1;
+            let z = peak(set, head, Dof::Z).1;
+            let r = peak(set, beam, Dof::Roll).1;
+            if *v > 0.0 {
+                assert!(p > prev.0, "{v} kn: head-sea pitch peak {p} <= {}", prev.0);
+                assert!(
+                    z > prev.1 * 0.99,
+                    "{v} kn: head-sea heave peak {z} vs {}",
+                    prev.1
+                );
+                assert!(r < prev.2, "{v} kn: beam-sea roll peak {r} >= {}", prev.2);
+            }
+            prev = (p, z, r);
+        }
+        assert!(prev.2 < 0.8 * r0, "30 kn roll peak {} vs 0 kn {r0}", prev.2);
     }
 }

@@ -445,21 +445,34 @@ fn grid_set(
 /// Format an RAO set as CSV (module docs): amplitude and phase, rotations in
 /// rad/m, toolkit conventions, rows by heading then frequency.
 pub fn format_csv(raos: &RaoSet) -> String {
-    format_rows(raos, &[(None, raos)])
+    format_rows(raos, &[(None, raos)], FULL_DIGITS - 1)
 }
 
 /// Format RAO sets at several ship speeds as one CSV file with a `speed_kn`
 /// column (rows by speed, then heading, then frequency); the metadata
 /// lines are those of the first set. What [`read_csv_by_speed`] reads back.
 pub fn format_csv_by_speed(sets: &[(f64, &RaoSet)]) -> String {
+    format_csv_by_speed_digits(sets, FULL_DIGITS)
+}
+
+/// Significant digits of [`format_csv`] and [`format_csv_by_speed`]: 11,
+/// far below any computation's accuracy, so a written set reads back to
+/// within 5e-11 relative.
+pub const FULL_DIGITS: usize = 11;
+
+/// [`format_csv_by_speed`] with `digits` significant digits (1 to 17) per
+/// value: e.g. 7 for an embedded table whose size matters, which still
+/// reads back within 5e-7 relative of each amplitude and 5e-7 deg x the
+/// phase's magnitude.
+pub fn format_csv_by_speed_digits(sets: &[(f64, &RaoSet)], digits: usize) -> String {
     let rows: Vec<(Option<f64>, &RaoSet)> = sets.iter().map(|(v, r)| (Some(*v), *r)).collect();
     match rows.first() {
-        Some((_, first)) => format_rows(first, &rows),
+        Some((_, first)) => format_rows(first, &rows, digits.clamp(1, 17) - 1),
         None => String::new(),
     }
 }
 
-fn format_rows(meta: &RaoSet, sets: &[(Option<f64>, &RaoSet)]) -> String {
+fn format_rows(meta: &RaoSet, sets: &[(Option<f64>, &RaoSet)], prec: usize) -> String {
     let p = meta.provenance();
     let clean = |s: &str| s.replace(['\n', '\r'], " ");
     let mut s = String::new();
@@ -491,9 +504,9 @@ fn format_rows(meta: &RaoSet, sets: &[(Option<f64>, &RaoSet)]) -> String {
                 if let Some(v) = speed {
                     let _ = write!(s, "{v},");
                 }
-                let _ = write!(s, "{w:.10e},{:.10e}", h.to_degrees());
+                let _ = write!(s, "{w:.prec$e},{:.prec$e}", h.to_degrees());
                 for c in v {
-                    let _ = write!(s, ",{:.10e},{:.10e}", c.norm(), c.arg().to_degrees());
+                    let _ = write!(s, ",{:.prec$e},{:.prec$e}", c.norm(), c.arg().to_degrees());
                 }
                 let _ = writeln!(s);
             }
