@@ -434,3 +434,80 @@ fn builtin_frigate_strip_table_is_current() {
         }
     }
 }
+
+/// `[ship] rao = { hull = "hull.toml" }`: the study runs the strip theory
+/// of the hull file at its own speeds (not the hull file's), the same sets
+/// as `mii rao` at those speeds; bad values are refused naming the field.
+#[test]
+fn a_study_runs_the_strip_theory_of_a_hull_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("section,x_m,point,y_m,z_m\n");
+    for (i, x) in [-25.0, -12.5, 0.0, 12.5, 25.0].iter().enumerate() {
+        for (k, (y, z)) in [(0.0, -3.0), (4.0, -2.5), (5.0, -1.0), (5.0, 0.0)]
+            .iter()
+            .enumerate()
+        {
+            csv.push_str(&format!("S{i},{x},{},{y},{z}\n", k + 1));
+        }
+    }
+    std::fs::write(dir.path().join("box.csv"), csv).unwrap();
+    let hull = BOX
+        .replace("froude = [0.0, 0.2]", "speeds_kn = [3.0]")
+        .replace(
+            "headings_deg = [180.0, 90.0]",
+            "headings_deg = { from = 0.0, to = 180.0, step = 45.0 }",
+        )
+        .replace(
+            "omega_rad_s = [0.4, 0.6, 0.8]",
+            "omega_rad_s = { from = 0.2, to = 2.0, step = 0.05 }",
+        );
+    std::fs::write(dir.path().join("hull.toml"), &hull).unwrap();
+    let study_text = |rao: &str| {
+        mii::study::DEFAULT_STUDY
+            .replace("rao = \"builtin:frigate\"", rao)
+            .replace(
+                "speeds_kn = [0.0, 10.0, 15.0, 20.0, 25.0]",
+                "speeds_kn = [0.0, 8.0]",
+            )
+            .replace(
+                "headings_deg = { from = 0.0, to = 345.0, step = 15.0 }",
+                "headings_deg = { from = 0.0, to = 315.0, step = 45.0 }",
+            )
+    };
+    let sp = dir.path().join("study.toml");
+    std::fs::write(&sp, study_text("rao = { hull = \"hull.toml\" }")).unwrap();
+    let study = Study::load(&sp).unwrap();
+    assert_eq!(study.raos.len(), 2);
+    assert!(
+        study.rao_label.contains("hull.toml")
+            && study.rao_label.contains("the hull file's speeds 3 kn not used"),
+        "{}",
+        study.rao_label
+    );
+    let mut hf = mii::hull::load(&dir.path().join("hull.toml")).unwrap();
+    hf.conditions.speeds = vec![8.0 * mii::hull::KNOT];
+    let (_, direct) = mii::hull::compute(&hf).unwrap();
+    let s = study.rao(1);
+    for ih in 0..direct[0].raos.headings().len() {
+        for iw in 0..direct[0].raos.omegas().len() {
+            let (w, mu) = (direct[0].raos.omegas()[iw], direct[0].raos.headings()[ih]);
+            let (p, q) = (s.transfer(w, mu).unwrap(), direct[0].raos.value(ih, iw));
+            for d in 0..6 {
+                assert!((p[d] - q[d]).norm() <= 1e-12 * (1e-9 + q[d].norm()));
+            }
+        }
+    }
+    // Bad values.
+    for (rao, needle) in [
+        ("rao = { hull = 3 }", "ship.rao.hull: expected the path of a hull file"),
+        (
+            "rao = { hull = \"hull.toml\", format = \"csv\" }",
+            "give hull alone",
+        ),
+        ("rao = { hull = \"nope.toml\" }", "nope.toml"),
+    ] {
+        std::fs::write(&sp, study_text(rao)).unwrap();
+        let e = Study::load(&sp).unwrap_err().to_string();
+        assert!(e.contains(needle) && e.contains("study.toml"), "{rao}: {e}");
+    }
+}

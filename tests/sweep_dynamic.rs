@@ -210,10 +210,14 @@ fn a_locked_pendulum_counts_what_the_graham_block_counts() {
         "[[persons]]\nname = \"block\"\nmodel = \"graham\"\n{BODY}\n\n\
          [[persons]]\nname = \"locked\"\nmodel = \"pendulum\"\nlocked = [true, true]\n{BODY}\n"
     );
+    // The panel set's milder roll (7% of critical): with the strip set's
+    // beam-sea roll at sea state 6 the linearised locked pendulum is
+    // flagged as likely to tip (p_nonlinear 0.47) and has no spectral rate.
     write(
         dir.path(),
         "study.toml",
-        &one_condition("both", 0.2, &persons),
+        &one_condition("both", 0.2, &persons)
+            .replace("\"builtin:frigate\"", "\"builtin:frigate-panel\""),
     );
     sweep(&dir.path().join("study.toml"), &dir.path().join("sweep"));
     let (h, rows) = read_cases(&dir.path().join("sweep"));

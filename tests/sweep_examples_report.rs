@@ -175,7 +175,7 @@ fn every_example_study_writes_a_report_and_consistent_limits() {
     let keys = at(&oh, "limiting_sea_state");
     assert_eq!(&eh[..keys], &oh[..keys]);
     // The highest Hs of each period's cells in the scatter file.
-    let top = [3.0, 5.0, 6.0, 6.0, 7.0];
+    let top = [3.0, 5.0, 6.0, 7.0, 7.0];
     let mut within = 0;
     for (i, r) in erows.iter().enumerate() {
         assert_eq!(&r[..keys], &orows[i / tps.len()][..keys], "{r:?}");

@@ -29,10 +29,11 @@ use shipmotion::strip::stf::{
 };
 use std::path::{Path, PathBuf};
 
-/// Metres per second in one knot.
-pub const KNOT: f64 = 1852.0 / 3600.0;
-/// Default water density, kg/m^3.
-pub const DEFAULT_RHO: f64 = 1025.0;
+/// One knot, m/s (the toolkit's one definition, [`crate::spec::KNOT`]).
+pub use crate::spec::KNOT;
+/// Default water density, kg/m^3 (the toolkit's one default, that of the
+/// hydrodynamic importers).
+pub use shipmotion::rao::equations::DEFAULT_RHO;
 /// The most wave frequencies of a hull file.
 pub const MAX_FREQUENCIES: usize = 2000;
 /// The most wave headings of a hull file.

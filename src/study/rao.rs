@@ -86,6 +86,52 @@ fn particulars(
     ))
 }
 
+/// `[ship] rao = { hull = "HULL.toml" }`: the strip theory of `mii rao` run
+/// on that hull file (docs/formats.md, "Hull file") at the study's own
+/// speeds, so no interpolation in speed; the hull file's frequencies,
+/// headings, mass, roll damping and reference point are used as written,
+/// its `speeds_kn` / `froude` are not (the label says so). The RAOs are of
+/// the hull file's `[output] reference_point` (default: G), from which the
+/// study's stations are then given.
+fn hull_raos(
+    v: &toml::Value,
+    speeds_kn: &[f64],
+    path: &Path,
+    base: &Path,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    let toml::Value::String(file) = v else {
+        return Err(cfg(
+            path,
+            format!(
+                "ship.rao.hull: expected the path of a hull file (\"hull.toml\"), got {}",
+                v.type_str()
+            ),
+        ));
+    };
+    let hull_path = base.join(file);
+    let wrap = |e: Error| match e {
+        Error::Config { path: p, message } => Error::config(
+            path,
+            format!("ship.rao.hull = {file:?}: {}: {message}", p.display()),
+        ),
+        other => Error::config(path, format!("ship.rao.hull = {file:?}: {other}")),
+    };
+    let mut hf = crate::hull::load(&hull_path).map_err(wrap)?;
+    let given: Vec<String> = hf.speeds_kn.iter().map(|s| format!("{s}")).collect();
+    hf.conditions.speeds = speeds_kn.iter().map(|v| v * crate::spec::KNOT).collect();
+    hf.speeds_kn = speeds_kn.to_vec();
+    let (model, sets) = crate::hull::compute(&hf).map_err(wrap)?;
+    let label = format!(
+        "strip theory (Salvesen-Tuck-Faltinsen) from hull file {} at the study's speeds \
+         (the hull file's speeds {} kn not used); {}; {}",
+        hull_path.display(),
+        given.join(", "),
+        hf.input.roll_damping.label(),
+        model.mass_check().note()
+    );
+    Ok((sets.into_iter().map(|s| Arc::new(s.raos)).collect(), label))
+}
+
 /// Which RAOs of a Capytaine dataset a study uses, made explicit: `roll_damping
 /// = f` (fraction of critical: the RAOs rebuilt from the dataset's added
 /// mass, damping, stiffness, inertia and excitation with that extra roll
@@ -151,6 +197,15 @@ fn resolve_rao_table(
             ));
         }
         return particulars(v, speeds_kn, path);
+    }
+    if let Some(v) = t.get("hull") {
+        if t.len() > 1 {
+            return Err(cfg(
+                path,
+                "ship.rao: give hull alone (a hull file of `mii rao`), without file or format",
+            ));
+        }
+        return hull_raos(v, speeds_kn, path, base);
     }
     for k in t.keys() {
         if ![
