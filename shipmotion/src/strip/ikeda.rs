@@ -1,47 +1,103 @@
 //! Viscous roll damping by Ikeda's component method (Ikeda, Himeno and
-//! Tanaka 1978; collected in Himeno 1981, "Prediction of ship roll damping:
-//! state of the art", University of Michigan NAME report 239, and in the
-//! ITTC recommended procedure 7.5-02-07-04.5), linearised at a roll
-//! amplitude: the caller iterates the amplitude per sea state.
+//! Tanaka 1978, "A prediction method for ship roll damping", Report 00405,
+//! Department of Naval Architecture, University of Osaka Prefecture;
+//! collected in Himeno 1981, "Prediction of ship roll damping: state of
+//! the art", University of Michigan NAME report 239, and in the ITTC
+//! recommended procedure 7.5-02-07-04.5, 2011), linearised at a roll
+//! amplitude (the amplitude per sea state: `super::roll_iteration`).
 //!
 //! Each component is an equivalent linear coefficient `B` (N m s/rad) of
 //! the roll moment about the roll axis through G, taken as a couple (the
-//! same about O, where the strip-theory equations are written):
+//! same about O, where the strip-theory equations are written). `OG` is the
+//! depth of G below the waterline (positive when G is below the
+//! waterline; the field [`IkedaHull::og`]), `d` the draught, `nu` the
+//! kinematic viscosity, `w` the roll (encounter) frequency, `phi_a` the roll
+//! amplitude, `U` the speed. A quadratic moment `M = K dphi/dt |dphi/dt|`
+//! dissipates per cycle at `phi = phi_a cos w t` what the linear
+//! `B = 8/(3 pi) K w phi_a` does; that is the linearisation of every
+//! quadratic component below.
 //!
-//! - **friction** (Kato, laminar skin friction on the wetted surface, with
-//!   Ikeda's speed correction):
+//! - **friction** (Kato's laminar skin friction with Ikeda's speed factor):
 //!   `B_F = 4/(3 pi) rho S r_f^3 phi_a w C_f (1 + 4.1 U/(w L))`,
-//!   `C_f = 1.328 (3.22 r_f^2 phi_a^2 w / nu)^(-1/2)`,
-//!   `r_f = ((0.887 + 0.145 C_B) S/L + 2 OG) / pi`;
+//!   `C_f = 1.328 (3.22 r_f^2 phi_a^2 / (T nu))^(-1/2)` (Kato's laminar
+//!   flat-plate coefficient at the Reynolds number `3.22 r_f^2 phi_a^2 /
+//!   (T nu)` of the roll period `T = 2 pi / w`),
+//!   `r_f = ((0.887 + 0.145 C_B) S/L - 2 OG) / pi` (the mean distance of the
+//!   wetted surface from G: it shrinks as G goes down towards the hull);
 //! - **lift** (the hull as a low-aspect-ratio wing at the roll-induced angle
 //!   of attack; linear in speed, independent of amplitude and frequency):
-//!   `B_L = rho/2 S_L U k_N l_O l_R (1 + 1.4 OG/l_R + 0.7 OG^2/(l_O l_R))`,
+//!   `B_L = rho/2 S_L U k_N l_O l_R (1 - 1.4 OG/l_R + 0.7 OG^2/(l_O l_R))`,
 //!   `S_L = L d`, `k_N = 2 pi d/L + kappa (4.1 B/L - 0.045)`, `kappa` = 0,
 //!   0.1, 0.3 for midship coefficients up to 0.92, 0.97, 0.99 (and above),
-//!   `l_O = 0.3 d`, `l_R = 0.5 d`;
-//! - **bilge keels, normal force** (drag of the keel pair, equivalent
-//!   linearisation of `F = rho/2 C_D b v|v|` at velocity `v = f r_b
-//!   dphi/dt`, which dissipates per cycle what `B` does:
-//!   `B_BKN = 8/(3 pi) rho r_b^3 l_BK b_BK w phi_a f^2 C_D` for the pair),
+//!   `l_O = 0.3 d`, `l_R = 0.5 d` (the depths below O of the point whose
+//!   sideways velocity sets the angle of attack and of the lift force: the
+//!   levers about G are `l_O - OG`, `l_R - OG`, whose product Ikeda's fit
+//!   follows);
+//! - **eddy** (bare hull, Ikeda 1978, "On eddy making component of roll
+//!   damping force on naked hull", J. Soc. Nav. Arch. Japan 142): per unit
+//!   length `B'_E0 = 4/(3 pi) rho d^4 w phi_a C_R` (a quadratic moment
+//!   `rho/2 d^4 C_R dphi/dt |dphi/dt|`), with the section's draught `d`,
+//!   half-beam to draught ratio `H0 = B/(2 d)`, area coefficient `sigma`
+//!   and
+//!   `C_R = (r_max/d)^2 C_P [(1 - f1 R/d)(1 - OG/d - f1 R/d) + f2 (H0 - f1 R/d)^2]`,
+//!   `f1 = (1 + tanh(20 sigma - 14))/2`,
+//!   `f2 = (1 - cos pi sigma)/2 - 1.5 (1 - exp(-5 (1 - sigma))) sin^2 pi sigma`,
+//!   `R = 2 d sqrt(H0 (1 - sigma)/(4 - pi))` (the bilge radius of a
+//!   rectangle with round bilges of that area, at most `d` and `B/2`),
+//!   pressure coefficient `C_P = (0.87 exp(-gamma) - 4 exp(-0.187 gamma) + 3)/2`
+//!   from the velocity ratio
+//!   `gamma = sqrt(pi) f3 (r_max + 2 M/H sqrt(A^2 + B^2)) / (2 d (1 - OG/d) sqrt(H0' sigma'))`,
+//!   `f3 = 1 + 4 exp(-1.65e5 (1 - sigma)^2)`, `H0' = H0/(1 - OG/d)`,
+//!   `sigma' = (sigma - OG/d)/(1 - OG/d)`; from the section's Lewis form
+//!   `B/2 = M (1 + a1 + a3)`, `d = M (1 - a1 + a3)` ([`lewis_coefficients`]):
+//!   `r(psi) = M sqrt(((1 + a1) sin psi - a3 sin 3psi)^2 + ((1 - a1) cos psi + a3 cos 3psi)^2)`,
+//!   `r_max` its larger value at `psi = 0` and `psi = arccos(a1 (1 + a3)/(4 a3))/2`,
+//!   and at that `psi`
+//!   `A = -2 a3 cos 5psi + a1 (1 - a3) cos 3psi + ((6 - 3 a1) a3^2 + (a1^2 - 3 a1) a3 + a1^2) cos psi`,
+//!   `B = -2 a3 sin 5psi + a1 (1 - a3) sin 3psi + ((6 + 3 a1) a3^2 + (3 a1 + a1^2) a3 + a1^2) sin psi`,
+//!   `H = 1 + a1^2 + 9 a3^2 + 2 a1 (1 - 3 a3) cos 2psi - 6 a3 cos 4psi`.
+//!   `B_E0 = int B'_E0 dx` over the stations; at speed
+//!   `B_E = B_E0 (0.04 K)^2 / (1 + (0.04 K)^2)`, `K = w L / U` (Ikeda,
+//!   Himeno and Tanaka 1978, "Components of roll damping of ship at forward
+//!   speed", J. Soc. Nav. Arch. Japan 143). Choices made here where the
+//!   formulas do not reach: `C_R` is taken as 0 where it comes out negative
+//!   (small `gamma` gives `C_P < 0`; a dissipation cannot be negative);
+//!   a section with `sigma > 1` (a bulb) is taken at `sigma = 1`; a
+//!   section whose `(H0, sigma)` has no Lewis form is taken at the
+//!   nearest `sigma` towards `pi/4` that has one; a section with `OG/d >=
+//!   sigma` (G below most of it: `sigma' <= 0`) contributes nothing;
+//! - **bilge keels, normal force** (drag of the keel pair, linearised
+//!   `F = rho/2 C_D b v|v|` at velocity `v = f r_b dphi/dt`):
+//!   `B_BKN = 8/(3 pi) rho r_b^3 l_BK b_BK w phi_a f^2 C_D` for the pair,
 //!   `C_D = 22.5 b_BK/(pi r_b phi_a f) + 2.4`,
-//!   `f = 1 + 0.3 exp(-160 (1 - sigma))`; zero speed (Ikeda's speed effect
-//!   on bilge keels is not included);
+//!   `f = 1 + 0.3 exp(-160 (1 - sigma_m))` (`sigma_m` the midship
+//!   coefficient);
+//! - **bilge keels, hull pressure** (the pressure the keels create on the
+//!   hull in front of them, `C_p+ = 1.2`, and behind them, `C_p- = -22.5
+//!   b_BK/(pi r_b phi_a f) - 1.2` over the length `S0 = 0.3 pi f r_b phi_a +
+//!   1.95 b_BK` of the girth, on the midship section as a rectangle with
+//!   round bilges of radius `R` as above):
+//!   `B_BKH = 4/(3 pi) rho r_b^2 d^2 w phi_a f^2 l_BK (-A0 C_p- + B0 C_p+)`,
+//!   `m1 = R/d`, `m2 = OG/d`, `m3 = 1 - m1 - m2`, `m4 = H0 - m1`,
+//!   `m5 = (0.414 H0 + 0.0651 m1^2 - (0.382 H0 + 0.0106) m1) / ((H0 - 0.215 m1)(1 - 0.215 m1))`,
+//!   `m6 = (0.414 H0 + 0.0651 m1^2 - (0.382 + 0.0106 H0) m1) / ((H0 - 0.215 m1)(1 - 0.215 m1))`,
+//!   `m7 = S0/d - pi m1/4`, `m8 = m7 + 0.414 m1` when `S0 > pi R/4`, else
+//!   `m7 = 0`, `m8 = 1.414 m1 (1 - cos(S0/R))`;
+//!   `A0 = (m3 + m4) m8 - m7^2`,
+//!   `B0 = m4^3/(3 (H0 - 0.215 m1)) + (1 - m1)^2 (2 m3 - m2)/(6 (1 - 0.215 m1)) + m1 (m3 m5 + m4 m6)`;
+//! - the keels' own wave damping (small) and any effect of speed on the
+//!   bilge-keel components are **not modelled**: both keel components are
+//!   their zero-speed values at every speed;
 //! - **wave** damping is the strip theory's own potential-flow `B44`
-//!   ([`super::stf`]), not added here;
-//! - **eddy** damping of the bare hull (Ikeda's separation damping, which
-//!   falls with speed as `(0.04 K)^2 / (1 + (0.04 K)^2)`, `K = w L / U`) and
-//!   the bilge keels' hull-pressure component are **not implemented**
-//!   ([`IkedaComponents::eddy`] is `None`).
+//!   ([`super::stf`], with its speed terms), not added here.
 //!
-//! `OG` is the height of the waterline above G (positive when G is below
-//! the waterline), `nu` the kinematic viscosity of water.
-//!
-//! No component is checked against a published worked example here (none
-//! was at hand to cite); the tests check the structure: the lift
-//! component's linear speed dependence, the friction speed factor, and the
-//! equivalent linearisation of the bilge-keel drag by energy per cycle.
+//! Checks (`shipmotion/tests/strip_ikeda.rs`): the eddy coefficient
+//! against Ikeda's 1978 experiments on two-dimensional cylinders; friction,
+//! eddy and bilge keels against the simplified formula of Kawahara,
+//! Maekawa and Ikeda (2012), a published regression of this method; the
+//! linearisations by energy per cycle; the speed factors' limits.
 
-use super::hull::Hull;
+use super::hull::{Hull, HullSection};
 use crate::error::{Error, Result};
 use std::f64::consts::PI;
 
@@ -64,17 +120,19 @@ pub struct BilgeKeels {
 pub struct IkedaHull {
     /// Length, m.
     pub length: f64,
-    /// Waterline beam, m.
+    /// Waterline beam (of the midship section), m.
     pub beam: f64,
-    /// Draught, m.
+    /// Draught (of the midship section), m.
     pub draught: f64,
     /// Block coefficient.
     pub cb: f64,
-    /// Midship section coefficient (also Ikeda's `sigma`).
+    /// Midship section coefficient (also Ikeda's `sigma` of the bilge-keel
+    /// formulas).
     pub cm: f64,
     /// Wetted surface, m^2.
     pub wetted_surface: f64,
-    /// Height of the waterline above G, m (positive: G below the waterline).
+    /// Depth of G below the waterline, m (positive: G below the
+    /// waterline; Ikeda's `OG`).
     pub og: f64,
     /// Bilge keels, if any.
     pub bilge_keels: Option<BilgeKeels>,
@@ -82,6 +140,13 @@ pub struct IkedaHull {
     pub rho: f64,
     /// Kinematic viscosity, m^2/s.
     pub nu: f64,
+    /// `int d(x)^4 C_R(x) dx` over the stations, m^5: the eddy component
+    /// per `4/(3 pi) rho w phi_a` ([`eddy_coefficient`] of each section at
+    /// this hull's `og`; [`IkedaHull::from_hull`] fills it). `None`: the
+    /// eddy component is not evaluated ([`IkedaComponents::eddy`] is
+    /// `None`); set it again with [`IkedaHull::with_eddy_from`] after
+    /// changing `og`.
+    pub eddy_d4_cr: Option<f64>,
 }
 
 /// Girth of a section (both sides), m.
@@ -92,13 +157,190 @@ fn girth(points: &[[f64; 2]]) -> f64 {
         .sum::<f64>()
 }
 
+/// Ikeda's estimate of the bilge radius of a section of half-beam to
+/// draught ratio `h0` and area coefficient `sigma`, as a fraction of the
+/// draught: the radius of the round bilges of a rectangle of that area,
+/// `R/d = 2 sqrt(h0 (1 - sigma)/(4 - pi))`, at most 1 and `h0`; 0 for
+/// `sigma >= 1`.
+pub fn bilge_radius_ratio(h0: f64, sigma: f64) -> f64 {
+    let r = 2.0 * (h0 * (1.0 - sigma).max(0.0) / (4.0 - PI)).sqrt();
+    r.min(1.0).min(h0)
+}
+
+/// Lewis coefficients `(a1, a3)` in Ikeda's convention (`B/2 = M (1 + a1 +
+/// a3)`, `d = M (1 - a1 + a3)`, `a1 > 0` for sections wider than deep) of a
+/// section of half-beam to draught ratio `h0` and area coefficient `sigma`
+/// (`sigma = pi (1 - a1^2 - 3 a3^2) / (4 ((1 + a3)^2 - a1^2))`), the root
+/// nearer zero (the conventional form); `None` when no real form exists.
+/// (The same form as [`super::lewis::LewisForm`], whose map has `a1` of
+/// the other sign.)
+pub fn lewis_coefficients(h0: f64, sigma: f64) -> Option<(f64, f64)> {
+    if !(h0 > 0.0 && sigma > 0.0 && h0.is_finite() && sigma.is_finite()) {
+        return None;
+    }
+    let r = (h0 - 1.0) / (h0 + 1.0);
+    // With a1 = (1 + a3) r: q2 a3^2 + q1 a3 + q0 = 0.
+    let s4k = 4.0 * sigma / PI * (1.0 - r * r);
+    let q2 = -r * r - 3.0 - s4k;
+    let q1 = -2.0 * r * r - 2.0 * s4k;
+    let q0 = 1.0 - r * r - s4k;
+    let disc = q1 * q1 - 4.0 * q2 * q0;
+    if disc < 0.0 {
+        return None;
+    }
+    let roots = [
+        (-q1 + disc.sqrt()) / (2.0 * q2),
+        (-q1 - disc.sqrt()) / (2.0 * q2),
+    ];
+    let a3 = if roots[0].abs() < roots[1].abs() {
+        roots[0]
+    } else {
+        roots[1]
+    };
+    Some(((1.0 + a3) * r, a3))
+}
+
+/// The quantities of one section's eddy coefficient ([`eddy_coefficient`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EddySection {
+    /// Area coefficient used (after the limits of the module docs).
+    pub sigma: f64,
+    /// Lewis coefficients (Ikeda's convention).
+    pub a1: f64,
+    /// Third Lewis coefficient.
+    pub a3: f64,
+    /// Largest distance of the Lewis contour from O, m.
+    pub r_max: f64,
+    /// Bilge radius used, m.
+    pub bilge_radius: f64,
+    /// Velocity ratio `gamma`.
+    pub gamma: f64,
+    /// Pressure coefficient `C_P`.
+    pub c_p: f64,
+    /// Eddy coefficient `C_R` (>= 0).
+    pub c_r: f64,
+}
+
+/// Ikeda's eddy-making coefficient `C_R` of a section of half-beam
+/// `half_beam` (m, at the waterline), draught `draught` (m) and area
+/// coefficient `sigma` (area over `2 half_beam draught`), rolling about a
+/// point `og` (m) below the waterline; `bilge_radius` (m) if known, else
+/// Ikeda's estimate ([`bilge_radius_ratio`]). Formulas and limits: module
+/// docs. `None` when the formula does not apply (no beam or draught, G
+/// below the section: `og/d >= sigma`).
+pub fn eddy_coefficient(
+    half_beam: f64,
+    draught: f64,
+    sigma: f64,
+    og: f64,
+    bilge_radius: Option<f64>,
+) -> Option<EddySection> {
+    let d = draught;
+    if !(half_beam > 0.0 && d > 0.0 && sigma > 0.0 && og.is_finite()) {
+        return None;
+    }
+    let h0 = half_beam / d;
+    let mut sigma = sigma.min(1.0);
+    let mut lewis = lewis_coefficients(h0, sigma);
+    if lewis.is_none() {
+        // Towards pi/4 (an ellipse, a3 = 0, always a Lewis form).
+        let (mut ok, mut bad) = (PI / 4.0, sigma);
+        for _ in 0..60 {
+            let mid = 0.5 * (ok + bad);
+            if lewis_coefficients(h0, mid).is_some() {
+                ok = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        sigma = ok;
+        lewis = lewis_coefficients(h0, sigma);
+    }
+    let (a1, a3) = lewis?;
+    let ogd = og / d;
+    if ogd >= 1.0 || ogd >= sigma {
+        return None;
+    }
+    let m = half_beam / (1.0 + a1 + a3);
+    let radius = |psi: f64| {
+        m * (((1.0 + a1) * psi.sin() - a3 * (3.0 * psi).sin()).powi(2)
+            + ((1.0 - a1) * psi.cos() + a3 * (3.0 * psi).cos()).powi(2))
+        .sqrt()
+    };
+    let mut psi = 0.0;
+    let mut r_max = radius(0.0);
+    if a3 != 0.0 {
+        let c = a1 * (1.0 + a3) / (4.0 * a3);
+        if c.abs() <= 1.0 {
+            let psi2 = 0.5 * c.acos();
+            let r2 = radius(psi2);
+            if r2 > r_max {
+                psi = psi2;
+                r_max = r2;
+            }
+        }
+    }
+    let big_a = -2.0 * a3 * (5.0 * psi).cos()
+        + a1 * (1.0 - a3) * (3.0 * psi).cos()
+        + ((6.0 - 3.0 * a1) * a3 * a3 + (a1 * a1 - 3.0 * a1) * a3 + a1 * a1) * psi.cos();
+    let big_b = -2.0 * a3 * (5.0 * psi).sin()
+        + a1 * (1.0 - a3) * (3.0 * psi).sin()
+        + ((6.0 + 3.0 * a1) * a3 * a3 + (3.0 * a1 + a1 * a1) * a3 + a1 * a1) * psi.sin();
+    let big_h = 1.0 + a1 * a1 + 9.0 * a3 * a3 + 2.0 * a1 * (1.0 - 3.0 * a3) * (2.0 * psi).cos()
+        - 6.0 * a3 * (4.0 * psi).cos();
+    let h0p = h0 / (1.0 - ogd);
+    let sigmap = (sigma - ogd) / (1.0 - ogd);
+    let f3 = 1.0 + 4.0 * (-1.65e5 * (1.0 - sigma).powi(2)).exp();
+    let gamma = PI.sqrt() * f3 * (r_max + 2.0 * m / big_h * big_a.hypot(big_b))
+        / (2.0 * d * (1.0 - ogd) * (h0p * sigmap).sqrt());
+    let c_p = 0.5 * (0.87 * (-gamma).exp() - 4.0 * (-0.187 * gamma).exp() + 3.0);
+    let f1 = 0.5 * (1.0 + (20.0 * sigma - 14.0).tanh());
+    let f2 = 0.5 * (1.0 - (PI * sigma).cos())
+        - 1.5 * (1.0 - (-5.0 * (1.0 - sigma)).exp()) * (PI * sigma).sin().powi(2);
+    let rb = bilge_radius.unwrap_or_else(|| d * bilge_radius_ratio(h0, sigma));
+    let rd = f1 * rb / d;
+    let bracket = (1.0 - rd) * (1.0 - ogd - rd) + f2 * (h0 - rd).powi(2);
+    let c_r = ((r_max / d).powi(2) * c_p * bracket).max(0.0);
+    Some(EddySection {
+        sigma,
+        a1,
+        a3,
+        r_max,
+        bilge_radius: rb,
+        gamma,
+        c_p,
+        c_r,
+    })
+}
+
+/// `d^4 C_R` of one station (m^4; 0 where the formula does not apply).
+fn station_d4_cr(s: &HullSection, og: f64) -> f64 {
+    let (b, d) = (s.half_beam(), s.draught());
+    if b <= 0.0 || d <= 0.0 {
+        return 0.0;
+    }
+    let sigma = s.area() / (2.0 * b * d);
+    eddy_coefficient(b, d, sigma, og, None).map_or(0.0, |e| d.powi(4) * e.c_r)
+}
+
+/// The speed factor of the eddy component, `(0.04 K)^2 / (1 + (0.04 K)^2)`
+/// with `K = w L / U` (1 at zero speed).
+pub fn eddy_speed_factor(omega: f64, length: f64, u: f64) -> f64 {
+    if u <= 0.0 {
+        return 1.0;
+    }
+    let k = 0.04 * omega * length / u;
+    k * k / (1.0 + k * k)
+}
+
 impl IkedaHull {
     /// From hull offsets: length over the stations, maximum beam and
     /// draught, `C_B = V/(L B d)`, `C_M` of the section of largest area,
-    /// wetted surface by the trapezoidal rule on the section girths; G at
-    /// height `z_g` (m, from the waterline); bilge keels of span `span_m`
-    /// from `x_from_m` to `x_to_m` at the distance from G of the point of the
-    /// largest section farthest from G.
+    /// wetted surface by the trapezoidal rule on the section girths, the
+    /// eddy integral over the stations; G at height `z_g` (m, from the
+    /// waterline); bilge keels of span `span_m` from `x_from_m` to `x_to_m`
+    /// at the distance from G of the point of the largest section farthest
+    /// from G.
     pub fn from_hull(
         hull: &Hull,
         z_g: f64,
@@ -134,6 +376,7 @@ impl IkedaHull {
                 })
             }
         };
+        let og = -z_g;
         Ok(Self {
             length,
             beam,
@@ -141,11 +384,26 @@ impl IkedaHull {
             cb: volume / (length * beam * draught),
             cm,
             wetted_surface,
-            og: -z_g,
+            og,
             bilge_keels: bk,
             rho,
             nu: NU_SEA_WATER,
+            eddy_d4_cr: Some(hull.integrate(|s| station_d4_cr(s, og))),
         })
+    }
+
+    /// This hull with the eddy integral recomputed from `hull`'s stations at
+    /// this `og` (after changing `og`).
+    pub fn with_eddy_from(mut self, hull: &Hull) -> Self {
+        let og = self.og;
+        self.eddy_d4_cr = Some(hull.integrate(|s| station_d4_cr(s, og)));
+        self
+    }
+
+    /// Ikeda's bilge radius of the midship section, m
+    /// ([`bilge_radius_ratio`] at `B/(2 d)`, `C_M`).
+    pub fn bilge_radius(&self) -> f64 {
+        self.draught * bilge_radius_ratio(self.beam / (2.0 * self.draught), self.cm)
     }
 
     /// The components at roll frequency `omega` (rad/s), roll amplitude
@@ -165,10 +423,11 @@ impl IkedaHull {
             return Err(Error::param("speed", u, "a speed >= 0 m/s"));
         }
         let rho = self.rho;
-        let (l, d) = (self.length, self.draught);
+        let (l, d, og) = (self.length, self.draught, self.og);
         // Friction.
-        let r_f = ((0.887 + 0.145 * self.cb) * self.wetted_surface / l + 2.0 * self.og) / PI;
-        let cf = 1.328 * (3.22 * r_f * r_f * phi_a * phi_a * omega / self.nu).powf(-0.5);
+        let r_f = ((0.887 + 0.145 * self.cb) * self.wetted_surface / l - 2.0 * og) / PI;
+        let period = 2.0 * PI / omega;
+        let cf = 1.328 * (3.22 * r_f * r_f * phi_a * phi_a / (period * self.nu)).powf(-0.5);
         let friction_zero_speed =
             4.0 / (3.0 * PI) * rho * self.wetted_surface * r_f.powi(3) * phi_a * omega * cf;
         let friction = friction_zero_speed * (1.0 + 4.1 * u / (omega * l));
@@ -182,7 +441,6 @@ impl IkedaHull {
         };
         let k_n = 2.0 * PI * d / l + kappa * (4.1 * self.beam / l - 0.045);
         let (l_o, l_r) = (0.3 * d, 0.5 * d);
-        let og = self.og;
         let lift = 0.5
             * rho
             * (l * d)
@@ -190,29 +448,75 @@ impl IkedaHull {
             * k_n
             * l_o
             * l_r
-            * (1.0 + 1.4 * og / l_r + 0.7 * og * og / (l_o * l_r));
-        // Bilge keels, normal force.
-        let bilge_keel = self.bilge_keels.map_or(0.0, |bk| {
-            let f = 1.0 + 0.3 * (-160.0 * (1.0 - self.cm)).exp();
-            let cd = 22.5 * bk.span_m / (PI * bk.r_b * phi_a * f) + 2.4;
-            8.0 / (3.0 * PI)
-                * rho
-                * bk.r_b.powi(3)
-                * bk.length_m
-                * bk.span_m
-                * omega
-                * phi_a
-                * f
-                * f
-                * cd
-        });
+            * (1.0 - 1.4 * og / l_r + 0.7 * og * og / (l_o * l_r));
+        // Eddy.
+        let eddy_zero_speed = self
+            .eddy_d4_cr
+            .map(|i| 4.0 / (3.0 * PI) * rho * omega * phi_a * i);
+        let eddy = eddy_zero_speed.map(|b| b * eddy_speed_factor(omega, l, u));
+        // Bilge keels.
+        let (bilge_keel_normal, bilge_keel_hull_pressure) = match self.bilge_keels {
+            None => (0.0, 0.0),
+            Some(bk) => self.bilge_keel_components(bk, omega, phi_a),
+        };
         Ok(IkedaComponents {
             friction,
             friction_zero_speed,
             lift,
-            bilge_keel,
-            eddy: None,
+            eddy,
+            eddy_zero_speed,
+            bilge_keel: bilge_keel_normal + bilge_keel_hull_pressure,
+            bilge_keel_normal,
+            bilge_keel_hull_pressure,
         })
+    }
+
+    /// Normal-force and hull-pressure components of the keel pair (module
+    /// docs).
+    fn bilge_keel_components(&self, bk: BilgeKeels, omega: f64, phi_a: f64) -> (f64, f64) {
+        let rho = self.rho;
+        let (d, og) = (self.draught, self.og);
+        let (b, r_b) = (bk.span_m, bk.r_b);
+        let f = 1.0 + 0.3 * (-160.0 * (1.0 - self.cm)).exp();
+        let cd = 22.5 * b / (PI * r_b * phi_a * f) + 2.4;
+        let normal =
+            8.0 / (3.0 * PI) * rho * r_b.powi(3) * bk.length_m * b * omega * phi_a * f * f * cd;
+        // Hull pressure on the midship section as a rectangle with round
+        // bilges of radius R.
+        let h0 = self.beam / (2.0 * d);
+        let r = self.bilge_radius();
+        let s0 = 0.3 * PI * f * r_b * phi_a + 1.95 * b;
+        let (m1, m2) = (r / d, og / d);
+        let (m3, m4) = (1.0 - m1 - m2, h0 - m1);
+        let den = (h0 - 0.215 * m1) * (1.0 - 0.215 * m1);
+        let m5 = (0.414 * h0 + 0.0651 * m1 * m1 - (0.382 * h0 + 0.0106) * m1) / den;
+        let m6 = (0.414 * h0 + 0.0651 * m1 * m1 - (0.382 + 0.0106 * h0) * m1) / den;
+        let (m7, m8) = if s0 > 0.25 * PI * r {
+            let m7 = s0 / d - 0.25 * PI * m1;
+            (m7, m7 + 0.414 * m1)
+        } else {
+            (0.0, 1.414 * m1 * (1.0 - (s0 / r).cos()))
+        };
+        let a0 = (m3 + m4) * m8 - m7 * m7;
+        let b0 = m4.powi(3) / (3.0 * (h0 - 0.215 * m1))
+            + (1.0 - m1).powi(2) * (2.0 * m3 - m2) / (6.0 * (1.0 - 0.215 * m1))
+            + m1 * (m3 * m5 + m4 * m6);
+        let cp_minus = -22.5 * b / (PI * r_b * phi_a * f) - 1.2;
+        let cp_plus = 1.2;
+        let integral = -a0 * cp_minus + b0 * cp_plus;
+        let hull_pressure = 4.0 / (3.0 * PI)
+            * rho
+            * r_b
+            * r_b
+            * d
+            * d
+            * omega
+            * phi_a
+            * f
+            * f
+            * bk.length_m
+            * integral;
+        (normal, hull_pressure)
     }
 }
 
@@ -225,15 +529,22 @@ pub struct IkedaComponents {
     pub friction_zero_speed: f64,
     /// Hull lift (linear in speed).
     pub lift: f64,
-    /// Bilge keels, normal-force component (zero speed).
-    pub bilge_keel: f64,
-    /// Bare-hull eddy damping: not implemented (`None`).
+    /// Bare-hull eddy damping with the speed factor (`None`: not evaluated,
+    /// [`IkedaHull::eddy_d4_cr`]).
     pub eddy: Option<f64>,
+    /// Bare-hull eddy damping at zero speed.
+    pub eddy_zero_speed: Option<f64>,
+    /// Bilge keels, normal force plus hull pressure (zero-speed values).
+    pub bilge_keel: f64,
+    /// Bilge keels, normal-force component.
+    pub bilge_keel_normal: f64,
+    /// Bilge keels, hull-pressure component.
+    pub bilge_keel_hull_pressure: f64,
 }
 
 impl IkedaComponents {
-    /// Sum of the implemented viscous components (wave damping excluded:
-    /// it is the strip theory's own).
+    /// Sum of the viscous components (wave damping excluded: it is the
+    /// strip theory's own).
     pub fn total(&self) -> f64 {
         self.friction + self.lift + self.bilge_keel + self.eddy.unwrap_or(0.0)
     }
