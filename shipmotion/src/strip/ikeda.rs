@@ -4,7 +4,7 @@
 //! collected in Himeno 1981, "Prediction of ship roll damping: state of
 //! the art", University of Michigan NAME report 239, and in the ITTC
 //! recommended procedure 7.5-02-07-04.5, 2011), linearised at a roll
-//! amplitude (the amplitude per sea state: `super::roll_iteration`).
+//! amplitude (the amplitude per sea state: [`super::roll_iteration`]).
 //!
 //! Each component is an equivalent linear coefficient `B` (N m s/rad) of
 //! the roll moment about the roll axis through G, taken as a couple (the

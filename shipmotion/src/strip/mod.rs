@@ -10,7 +10,9 @@
 //!   grid, irregular frequencies detected and replaced;
 //! - [`stf`]: Salvesen-Tuck-Faltinsen strip theory with forward speed, the
 //!   equations of motion, RAO sets per speed;
-//! - [`ikeda`]: Ikeda's viscous roll damping components.
+//! - [`ikeda`]: Ikeda's viscous roll damping components;
+//! - [`roll_iteration`]: Ikeda's damping linearised at a sea state's roll
+//!   amplitude by iteration.
 //!
 //! ```no_run
 //! use shipmotion::strip::hull::Hull;
@@ -47,5 +49,6 @@ pub mod frank;
 pub mod hull;
 pub mod ikeda;
 pub mod lewis;
+pub mod roll_iteration;
 pub mod sections;
 pub mod stf;

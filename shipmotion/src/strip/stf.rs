@@ -134,8 +134,16 @@ impl RollDampingModel {
             Self::None => "no viscous roll damping".into(),
             Self::FractionOfCritical(z) => format!("roll damping {:.1}% of critical", 100.0 * z),
             Self::Linear(b) => format!("linear roll damping {b:.4e} N m s/rad"),
-            Self::Ikeda { roll_amplitude, .. } => format!(
-                "Ikeda roll damping (friction, lift, bilge keels; eddy not included) linearised at roll amplitude {:.2} deg",
+            Self::Ikeda {
+                hull,
+                roll_amplitude,
+            } => format!(
+                "Ikeda roll damping ({}) linearised at roll amplitude {:.2} deg",
+                if hull.eddy_d4_cr.is_some() {
+                    "friction, lift, eddy, bilge keels"
+                } else {
+                    "friction, lift, bilge keels; eddy not evaluated"
+                },
                 roll_amplitude.to_degrees()
             ),
         }
@@ -392,6 +400,24 @@ impl StripModel {
         }
     }
 
+    /// The viscous roll damping model.
+    pub fn roll_damping_model(&self) -> &RollDampingModel {
+        &self.roll_damping
+    }
+
+    /// The linear viscous roll damping at encounter frequency `we` (rad/s)
+    /// and speed `u` (m/s), N m s/rad, with an Ikeda model linearised at
+    /// roll amplitude `phi_a` (rad) instead of its own; the other models'
+    /// fixed value otherwise.
+    pub fn roll_damping_at_amplitude(&self, we: f64, u: f64, phi_a: f64) -> Result<f64> {
+        match self.roll_damping {
+            RollDampingModel::Ikeda { hull, .. } => Ok(hull
+                .components(we.abs().max(1e-3), phi_a, u.max(0.0))?
+                .total()),
+            _ => Ok(self.b44v),
+        }
+    }
+
     /// Surge added-mass coefficient `k1` used.
     pub fn surge_k1(&self) -> f64 {
         self.k1
@@ -571,9 +597,18 @@ impl StripModel {
         f
     }
 
-    /// Complex motions about O (translations of O, rotations) per unit wave
-    /// amplitude, crest at O.
-    pub fn motions_at_o(&self, omega: f64, mu: f64, u: f64) -> Result<[Complex64; 6]> {
+    /// The equations of motion about O at one condition without the viscous
+    /// roll damping: `(Z, F, we)` with `Z = -we^2 (M + A) + i we B + C`
+    /// (6x6), `F` the exciting forces per unit wave amplitude (crest at O),
+    /// `we` the encounter frequency; the motions are `(Z + i we B_v) xi = F`
+    /// with `B_v` the viscous roll damping in `(3, 3)` (module docs). Errors
+    /// at zero encounter frequency.
+    pub fn equations(
+        &self,
+        omega: f64,
+        mu: f64,
+        u: f64,
+    ) -> Result<(Matrix6<Complex64>, [Complex64; 6], f64)> {
         let k = omega * omega / self.g;
         let we = omega - k * u * mu.cos();
         if we.abs() < 1e-9 * omega {
@@ -584,25 +619,42 @@ impl StripModel {
         }
         let (a, b) = self.radiation(we, u);
         let m = self.mass.mass_matrix_about([0.0; 3]);
-        let mut bv = Matrix6::zeros();
-        bv[(3, 3)] = self.roll_damping_added(we, u);
         let c = self.restoring();
         let z = (m + a).map(|v| Complex64::new(-we * we * v, 0.0))
-            + (b + bv).map(|v| Complex64::new(0.0, we * v))
+            + b.map(|v| Complex64::new(0.0, we * v))
             + c.map(|v| Complex64::new(v, 0.0));
-        let f = self.exciting(omega, mu, u);
+        Ok((z, self.exciting(omega, mu, u), we))
+    }
+
+    /// Solve `(Z + i we B_v) xi = F` ([`StripModel::equations`]) with the
+    /// viscous roll damping `b44v` (N m s/rad).
+    pub fn solve_with_roll_damping(
+        z: &Matrix6<Complex64>,
+        f: &[Complex64; 6],
+        we: f64,
+        b44v: f64,
+    ) -> Option<[Complex64; 6]> {
+        let mut z = *z;
+        z[(3, 3)] += Complex64::new(0.0, we * b44v);
         let fv = Vector6::from_iterator(f.iter().copied());
-        let x = z.lu().solve(&fv).ok_or_else(|| {
-            Error::Invalid(format!(
-                "strip theory: singular equations of motion at w = {omega} rad/s, heading {:.1} deg, U = {u} m/s",
-                mu.to_degrees()
-            ))
-        })?;
+        let x = z.lu().solve(&fv)?;
         let mut out = [Complex64::new(0.0, 0.0); 6];
         for j in 0..6 {
             out[j] = x[j];
         }
-        Ok(out)
+        Some(out)
+    }
+
+    /// Complex motions about O (translations of O, rotations) per unit wave
+    /// amplitude, crest at O.
+    pub fn motions_at_o(&self, omega: f64, mu: f64, u: f64) -> Result<[Complex64; 6]> {
+        let (z, f, we) = self.equations(omega, mu, u)?;
+        Self::solve_with_roll_damping(&z, &f, we, self.roll_damping_added(we, u)).ok_or_else(|| {
+            Error::Invalid(format!(
+                "strip theory: singular equations of motion at w = {omega} rad/s, heading {:.1} deg, U = {u} m/s",
+                mu.to_degrees()
+            ))
+        })
     }
 
     /// RAOs of the reference point (toolkit convention) at one condition.
