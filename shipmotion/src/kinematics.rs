@@ -21,6 +21,9 @@ use crate::frames::{In, InVec, Mo, MoVec, Rot, Sh, ShVec, rot_z, skew};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+/// One knot, m/s (1852 m per hour): the toolkit's one definition.
+pub const KNOT: f64 = 1852.0 / 3600.0;
+
 /// Standard gravity, m/s^2 (the seed's and the tables' value).
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 

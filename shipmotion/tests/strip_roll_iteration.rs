@@ -343,3 +343,77 @@ fn iteration_errors() {
         .contains("encounter frequency 0")
     );
 }
+
+/// `sea_state::RollBasis`: the rank-one update equals a fresh 6x6 solve,
+/// its iteration equals `iterate_roll_amplitude` (which solves each point
+/// afresh), and its RAO set at a heading equals the model with Ikeda's
+/// damping fixed at that heading's converged amplitude.
+#[test]
+fn roll_basis_matches_fresh_solves_and_the_iteration() {
+    use shipmotion::strip::sea_state::RollBasis;
+    use shipmotion::strip::stf::Conditions;
+    let m = model(ikeda_at(5f64.to_radians()));
+    let conditions = Conditions {
+        omegas: grid(),
+        headings: vec![PI / 2.0, 2.0 * PI / 3.0],
+        speeds: vec![0.0, 6.0],
+    };
+    let basis = RollBasis::new(&m, &conditions).unwrap();
+    // Rank-one update against a fresh solve, with and without damping.
+    for (iu, &u) in conditions.speeds.iter().enumerate() {
+        for (ih, &mu) in conditions.headings.iter().enumerate() {
+            for iw in [0, 17, 40, 90] {
+                let w = conditions.omegas[iw];
+                let (z, f, we) = m.equations(w, mu, u).unwrap();
+                for b in [0.0, 3.0e5, 4.0e6] {
+                    let fresh = StripModel::solve_with_roll_damping(&z, &f, we, b).unwrap();
+                    let upd = basis.motions(iu, ih, iw, b);
+                    for j in 0..6 {
+                        assert!(
+                            (fresh[j] - upd[j]).norm() <= 1e-9 * (1e-12 + fresh[j].norm()),
+                            "{j}: {} vs {}",
+                            fresh[j],
+                            upd[j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+    let sea = Spectrum::bretschneider(4.0, 9.0).unwrap();
+    let s = |w: f64| sea.density(w);
+    let opts = IterationOptions::default();
+    let (sets, lins) = basis.rao_sets(&m, &s, &opts, "<wigley>", "Hs 4").unwrap();
+    assert_eq!(sets.len(), 2);
+    assert_eq!(lins.len(), 4);
+    for (iu, &u) in conditions.speeds.iter().enumerate() {
+        for (ih, &mu) in conditions.headings.iter().enumerate() {
+            let a = &lins[iu * 2 + ih];
+            let b = iterate_roll_amplitude(&m, &s, &conditions.omegas, mu, u, &opts).unwrap();
+            assert_eq!(a.method, LinearisationMethod::IkedaIterated);
+            assert_relative_eq!(a.roll_amplitude, b.roll_amplitude, max_relative = 1e-9);
+            assert_relative_eq!(a.b44_viscous, b.b44_viscous, max_relative = 1e-9);
+            // The set at this heading: the model at that fixed amplitude.
+            let fixed = model(ikeda_at(a.roll_amplitude));
+            for &w in &conditions.omegas[..] {
+                let p = sets[iu].raos.transfer(w, mu).unwrap();
+                let q = fixed.rao(w, mu, u).unwrap();
+                for j in 0..6 {
+                    assert!(
+                        (p[j] - q[j]).norm() <= 1e-8 * (1e-9 + q[j].norm()),
+                        "{u} m/s, {mu} rad, w {w}, dof {j}: {} vs {}",
+                        p[j],
+                        q[j]
+                    );
+                }
+            }
+        }
+    }
+    // A bigger sea rolls more and is damped more.
+    let big = Spectrum::bretschneider(7.0, 11.0).unwrap();
+    let sb = |w: f64| big.density(w);
+    let (_, lb) = basis.rao_sets(&m, &sb, &opts, "<wigley>", "Hs 7").unwrap();
+    for (a, b) in lins.iter().zip(&lb) {
+        assert!(b.roll_amplitude > a.roll_amplitude && b.b44_viscous > a.b44_viscous);
+    }
+}

@@ -15,7 +15,7 @@ pub mod raw;
 pub use check::{MAX_INPUT_BYTES, explain_toml_error, finite, finite_positive, read_input};
 
 /// Knots to m/s.
-pub const KNOT: f64 = 1852.0 / 3600.0;
+pub const KNOT: f64 = shipmotion::kinematics::KNOT;
 
 /// The toolkit's gravitational acceleration, m/s^2: standard gravity (ISO
 /// 80000-3), the one default of every model and of the wave dispersion

@@ -30,7 +30,7 @@ pub use scatter::{
 };
 
 /// One knot in m/s.
-const KNOT: f64 = 1852.0 / 3600.0;
+use crate::kinematics::KNOT;
 /// Reference height of the tabulated winds, m.
 pub const WIND_REFERENCE_HEIGHT_M: f64 = 19.5;
 /// Accepted deviation of a scatter diagram's probability sum from 1.

@@ -12,7 +12,9 @@
 //!   equations of motion, RAO sets per speed;
 //! - [`ikeda`]: Ikeda's viscous roll damping components;
 //! - [`roll_iteration`]: Ikeda's damping linearised at a sea state's roll
-//!   amplitude by iteration.
+//!   amplitude by iteration;
+//! - [`sea_state`]: RAO sets with that damping per sea state, speed and
+//!   heading (each grid point solved once).
 //!
 //! ```no_run
 //! use shipmotion::strip::hull::Hull;
@@ -50,5 +52,6 @@ pub mod hull;
 pub mod ikeda;
 pub mod lewis;
 pub mod roll_iteration;
+pub mod sea_state;
 pub mod sections;
 pub mod stf;

@@ -660,12 +660,19 @@ impl StripModel {
     /// RAOs of the reference point (toolkit convention) at one condition.
     pub fn rao(&self, omega: f64, mu: f64, u: f64) -> Result<[Complex64; 6]> {
         let xi = self.motions_at_o(omega, mu, u)?;
+        Ok(self.motions_at_reference(omega, mu, &xi))
+    }
+
+    /// The motions `xi` about O (from [`Self::equations`] solved) at wave
+    /// frequency `omega` and heading `mu` as RAOs of the reference point
+    /// (toolkit convention), as [`Self::rao`] returns them.
+    pub fn motions_at_reference(&self, omega: f64, mu: f64, xi: &[Complex64; 6]) -> [Complex64; 6] {
         let k = omega * omega / self.g;
         let geom = ReferenceGeometry {
             reference_point: [0.0; 3],
             phase_origin: [0.0; 2],
         };
-        Ok(to_motions_at_g(&xi, mu, k, &geom, self.reference_point))
+        to_motions_at_g(xi, mu, k, &geom, self.reference_point)
     }
 
     /// RAO sets at every speed of `conditions` (in parallel over speeds and
@@ -700,7 +707,7 @@ impl StripModel {
                 fidelity: Fidelity::StripTheory,
                 source: format!(
                     "strip theory (Salvesen-Tuck-Faltinsen 1970, Frank close-fit 2-D sections) from hull offsets {label}, speed {u:.3} m/s ({:.2} kn); {}; {}",
-                    u / 0.514_444,
+                    u / crate::kinematics::KNOT,
                     self.roll_damping.label(),
                     self.mass_check.note()
                 ),
