@@ -502,12 +502,125 @@ fn a_study_runs_the_strip_theory_of_a_hull_file() {
         ("rao = { hull = 3 }", "ship.rao.hull: expected the path of a hull file"),
         (
             "rao = { hull = \"hull.toml\", format = \"csv\" }",
-            "give hull alone",
+            "ship.rao.format: with hull",
         ),
         ("rao = { hull = \"nope.toml\" }", "nope.toml"),
     ] {
         std::fs::write(&sp, study_text(rao)).unwrap();
         let e = Study::load(&sp).unwrap_err().to_string();
         assert!(e.contains(needle) && e.contains("study.toml"), "{rao}: {e}");
+    }
+}
+
+/// `rao = { hull, roll_damping = "per-sea-state" }`: one set per sea
+/// condition and speed, Ikeda's damping iterated per sea state, speed and
+/// heading; rougher seas roll more and are damped more; each condition's
+/// motions come from its own set; hull files without Ikeda's damping and
+/// other values are refused.
+#[test]
+fn per_sea_state_roll_damping_in_a_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("section,x_m,point,y_m,z_m\n");
+    for (i, x) in [-25.0, -12.5, 0.0, 12.5, 25.0].iter().enumerate() {
+        for (k, (y, z)) in [(0.0, -3.0), (4.0, -2.5), (5.0, -1.0), (5.0, 0.0)]
+            .iter()
+            .enumerate()
+        {
+            csv.push_str(&format!("S{i},{x},{},{y},{z}\n", k + 1));
+        }
+    }
+    std::fs::write(dir.path().join("box.csv"), csv).unwrap();
+    let hull = |damping: &str| {
+        BOX.replace("froude = [0.0, 0.2]", "speeds_kn = [3.0]")
+            .replace(
+                "offsets = \"box.csv\"",
+                "offsets = \"box.csv\"\nbilge_keels = { span_m = 0.3, x_from_m = -10.0, x_to_m = 10.0 }",
+            )
+            .replace(
+                "[mass]\ncog = [0.0, 0.0, 0.0]",
+                "[mass]\ncog = [0.0, 0.0, -0.5]",
+            )
+            .replace("fraction_of_critical = 0.05", damping)
+            .replace(
+                "headings_deg = [180.0, 90.0]",
+                "headings_deg = { from = 0.0, to = 180.0, step = 45.0 }",
+            )
+            .replace(
+                "omega_rad_s = [0.4, 0.6, 0.8]",
+                "omega_rad_s = { from = 0.2, to = 2.0, step = 0.02 }",
+            )
+    };
+    std::fs::write(
+        dir.path().join("ikeda.toml"),
+        hull("ikeda = { roll_amplitude_deg = 5.0 }"),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("fixed.toml"), hull("fraction_of_critical = 0.05")).unwrap();
+    let study_text = |rao: &str| {
+        mii::study::DEFAULT_STUDY
+            .replace("rao = \"builtin:frigate\"", rao)
+            .replace(
+                "speeds_kn = [0.0, 10.0, 15.0, 20.0, 25.0]",
+                "speeds_kn = [0.0, 8.0]",
+            )
+            .replace(
+                "headings_deg = { from = 0.0, to = 345.0, step = 15.0 }",
+                "headings_deg = { from = 0.0, to = 315.0, step = 45.0 }",
+            )
+            .replace("sea_states = [3, 4, 5, 6, 7, 8]", "sea_states = [3, 6]")
+    };
+    let sp = dir.path().join("study.toml");
+    std::fs::write(
+        &sp,
+        study_text("rao = { hull = \"ikeda.toml\", roll_damping = \"per-sea-state\" }"),
+    )
+    .unwrap();
+    let study = Study::load(&sp).unwrap();
+    assert_eq!(study.raos_by_sea.len(), 2);
+    assert!(study.raos_by_sea.iter().all(|v| v.len() == 2));
+    // 2 sea states x 2 speeds x 5 headings of the hull grid.
+    assert_eq!(study.roll_linearisation.len(), 20);
+    assert!(study.rao_label.contains("per speed and heading"));
+    let beam = |sea: &str, kn: f64| {
+        study
+            .roll_linearisation
+            .iter()
+            .find(|r| r.sea == sea && (r.speed_kn - kn).abs() < 1e-9 && (r.heading_deg - 90.0).abs() < 1e-9)
+            .unwrap()
+            .linearisation
+    };
+    for kn in [0.0, 8.0] {
+        let (a, b) = (beam("3", kn), beam("6", kn));
+        assert!(b.roll_amplitude > 2.0 * a.roll_amplitude, "{a:?} {b:?}");
+        assert!(b.b44_viscous > a.b44_viscous);
+        assert_relative_eq!(
+            a.roll_amplitude,
+            shipmotion::strip::roll_iteration::EQUIVALENT_AMPLITUDE_FACTOR * a.roll_std,
+            max_relative = 1e-5
+        );
+    }
+    // Each condition's own set: beam-sea roll smaller (more damped) in the
+    // rougher sea per unit wave amplitude, at the roll resonance.
+    let roll_peak = |sea: usize| {
+        (0..90)
+            .map(|i| 0.2 + 0.02 * i as f64)
+            .map(|w| study.rao_for(sea, 0).transfer(w, PI / 2.0).unwrap()[3].norm())
+            .fold(0.0, f64::max)
+    };
+    assert!(roll_peak(1) < roll_peak(0), "{} vs {}", roll_peak(1), roll_peak(0));
+    // Refused.
+    for (rao, needle) in [
+        (
+            "rao = { hull = \"fixed.toml\", roll_damping = \"per-sea-state\" }",
+            "per-sea-state damping needs [roll_damping] ikeda",
+        ),
+        (
+            "rao = { hull = \"ikeda.toml\", roll_damping = \"sometimes\" }",
+            "expected \"per-sea-state\"",
+        ),
+    ] {
+        std::fs::write(&sp, study_text(rao)).unwrap();
+        let e = Study::load(&sp).unwrap_err().to_string();
+        assert!(e.contains(needle), "{rao}: {e}");
     }
 }

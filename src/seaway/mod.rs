@@ -29,7 +29,7 @@ pub fn condition_components(
     speed: usize,
     grid: shipmotion::response::EncounterGrid,
 ) -> Result<SeawayComponents> {
-    let rao = study.rao(speed);
+    let rao = study.rao_for(sea, speed);
     let cond = SeawayCondition {
         spectrum: &study.conditions[sea].spectrum,
         spreading: study.spreading.as_ref(),
@@ -95,6 +95,23 @@ pub fn single_condition(
     let (sea, h, v) = locate(study, sea_state, heading_deg, speed_kn)?;
     let mut s = study.clone();
     s.conditions = vec![study.conditions[sea].clone()];
+    if let Some(by_speed) = study.raos_by_sea.get(sea) {
+        if v == usize::MAX {
+            return Err(cfg(
+                study
+                    .path
+                    .as_deref()
+                    .unwrap_or(Path::new("builtin:default")),
+                format!(
+                    "speed {speed_kn} kn is not one of the study's speeds, whose RAOs depend on speed and sea state"
+                ),
+            ));
+        }
+        s.raos_by_sea = vec![vec![by_speed[v.min(by_speed.len() - 1)].clone()]];
+        s.roll_linearisation.retain(|r| {
+            r.sea == study.conditions[sea].label && (r.speed_kn - speed_kn).abs() < 1e-9
+        });
+    }
     s.headings_deg = vec![heading_deg];
     s.headings = vec![heading_deg.to_radians()];
     s.speeds_kn = vec![speed_kn];

@@ -182,6 +182,13 @@ pub struct Study {
     /// The RAO set per speed (the same set for every speed when the source
     /// is a zero-speed panel-code result).
     pub raos: Vec<Arc<RaoSet>>,
+    /// RAO sets per sea condition and speed, `raos_by_sea[sea][speed]`,
+    /// when the roll damping is linearised per sea state (`rao = { hull,
+    /// roll_damping = "per-sea-state" }`); empty otherwise ([`Self::rao_for`]).
+    pub raos_by_sea: Vec<Vec<Arc<RaoSet>>>,
+    /// What was linearised per sea state, speed and heading (empty unless
+    /// `raos_by_sea` is used).
+    pub roll_linearisation: Vec<rao::RollRecord>,
     /// A description of the ship's RAO source.
     pub rao_label: String,
     /// Ship speeds, m/s (and as given, kn).
@@ -277,9 +284,21 @@ impl Study {
         resolve::resolve(raw, text, label, file, &base)
     }
 
-    /// The RAO set at speed index `i`.
+    /// The RAO set at speed index `i` (with per-sea-state roll damping: the
+    /// hull file's own damping; the grid, fidelity and label are those of
+    /// every set; the motions of a condition come from [`Self::rao_for`]).
     pub fn rao(&self, i: usize) -> &RaoSet {
         &self.raos[i.min(self.raos.len() - 1)]
+    }
+
+    /// The RAO set of sea condition `sea` at speed index `speed`: its own
+    /// when the roll damping is linearised per sea state, else
+    /// [`Self::rao`].
+    pub fn rao_for(&self, sea: usize, speed: usize) -> &RaoSet {
+        match self.raos_by_sea.get(sea) {
+            Some(v) => &v[speed.min(v.len() - 1)],
+            None => self.rao(speed),
+        }
     }
 
     /// Number of cases of the matrix.

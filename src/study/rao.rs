@@ -116,10 +116,7 @@ fn hull_raos(
         ),
         other => Error::config(path, format!("ship.rao.hull = {file:?}: {other}")),
     };
-    let mut hf = crate::hull::load(&hull_path).map_err(wrap)?;
-    let given: Vec<String> = hf.speeds_kn.iter().map(|s| format!("{s}")).collect();
-    hf.conditions.speeds = speeds_kn.iter().map(|v| v * crate::spec::KNOT).collect();
-    hf.speeds_kn = speeds_kn.to_vec();
+    let (hf, given) = hull_at_speeds(&hull_path, speeds_kn).map_err(wrap)?;
     let (model, sets) = crate::hull::compute(&hf).map_err(wrap)?;
     let label = format!(
         "strip theory (Salvesen-Tuck-Faltinsen) from hull file {} at the study's speeds \
@@ -130,6 +127,131 @@ fn hull_raos(
         model.mass_check().note()
     );
     Ok((sets.into_iter().map(|s| Arc::new(s.raos)).collect(), label))
+}
+
+/// The hull file at `hull_path` with the study's speeds in place of its
+/// own (returned as given, for the label).
+fn hull_at_speeds(
+    hull_path: &Path,
+    speeds_kn: &[f64],
+) -> Result<(crate::hull::HullFile, Vec<String>)> {
+    let mut hf = crate::hull::load(hull_path)?;
+    let given: Vec<String> = hf.speeds_kn.iter().map(|s| format!("{s}")).collect();
+    hf.conditions.speeds = speeds_kn.iter().map(|v| v * crate::spec::KNOT).collect();
+    hf.speeds_kn = speeds_kn.to_vec();
+    Ok((hf, given))
+}
+
+/// The roll damping of one sea state, speed and heading as linearised for
+/// a study whose RAOs come from a hull file with `roll_damping =
+/// "per-sea-state"` (written to `summary.json`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RollRecord {
+    /// The sea condition's label.
+    pub sea: String,
+    /// Ship speed, kn.
+    pub speed_kn: f64,
+    /// Wave heading of the RAO grid, deg.
+    pub heading_deg: f64,
+    /// The linearisation.
+    pub linearisation: shipmotion::strip::roll_iteration::RollLinearisation,
+}
+
+/// RAO sets per sea condition and speed, `sets[sea][speed]`, with Ikeda's
+/// roll damping linearised at each sea state's roll amplitude per speed
+/// and heading, and what was linearised.
+#[derive(Debug, Clone, Default)]
+pub struct PerSeaStateRaos {
+    /// `sets[sea][speed]`.
+    pub sets: Vec<Vec<Arc<RaoSet>>>,
+    /// By sea, speed, heading.
+    pub records: Vec<RollRecord>,
+}
+
+/// `[ship] rao = { hull = "HULL.toml", roll_damping = "per-sea-state" }`:
+/// the hull file's roll damping must be Ikeda's; every grid point is solved
+/// once ([`shipmotion::strip::sea_state::RollBasis`]) and each sea
+/// condition of the study gets its own sets, the amplitude iterated per
+/// speed and heading in the long-crested sea from that heading (the study's
+/// spreading, if any, is not used for the damping). `None` for any other
+/// `rao` value.
+pub fn per_sea_state_raos(
+    value: &toml::Value,
+    speeds_kn: &[f64],
+    conditions: &[super::SeaCondition],
+    path: &Path,
+    base: &Path,
+) -> Result<Option<PerSeaStateRaos>> {
+    let toml::Value::Table(t) = value else {
+        return Ok(None);
+    };
+    let (Some(toml::Value::String(file)), Some(mode)) = (t.get("hull"), t.get("roll_damping"))
+    else {
+        if let (Some(_), Some(v)) = (t.get("hull"), t.get("roll_damping")) {
+            return Err(cfg(
+                path,
+                format!("ship.rao.roll_damping = {v}: expected \"per-sea-state\""),
+            ));
+        }
+        return Ok(None);
+    };
+    if mode.as_str() != Some("per-sea-state") {
+        return Err(cfg(
+            path,
+            format!("ship.rao.roll_damping = {mode}: expected \"per-sea-state\" (with hull; leave it out to use the hull file's roll damping as written)"),
+        ));
+    }
+    let hull_path = base.join(file);
+    let wrap = |e: shipmotion::Error| {
+        cfg(
+            path,
+            format!("ship.rao.hull = {file:?} (roll damping per sea state): {e}"),
+        )
+    };
+    let (hf, _) = hull_at_speeds(&hull_path, speeds_kn).map_err(|e| {
+        cfg(path, format!("ship.rao.hull = {file:?}: {e}"))
+    })?;
+    if !matches!(
+        hf.input.roll_damping,
+        shipmotion::strip::stf::RollDampingModel::Ikeda { .. }
+    ) {
+        return Err(cfg(
+            path,
+            format!(
+                "ship.rao.roll_damping = \"per-sea-state\": the hull file {} gives {}; per-sea-state damping needs [roll_damping] ikeda = {{ roll_amplitude_deg = ... }} (the starting amplitude)",
+                hull_path.display(),
+                hf.input.roll_damping.label()
+            ),
+        ));
+    }
+    let model = shipmotion::strip::stf::strip_model(&hf.input, &hf.conditions).map_err(wrap)?;
+    let basis = shipmotion::strip::sea_state::RollBasis::new(&model, &hf.conditions).map_err(wrap)?;
+    let options = shipmotion::strip::roll_iteration::IterationOptions {
+        initial_amplitude: match hf.input.roll_damping {
+            shipmotion::strip::stf::RollDampingModel::Ikeda { roll_amplitude, .. } => roll_amplitude,
+            _ => unreachable!("checked above"),
+        },
+        ..Default::default()
+    };
+    let label = hf.offsets.display().to_string();
+    let mut out = PerSeaStateRaos::default();
+    for c in conditions {
+        let spectrum = |w: f64| c.spectrum.density(w);
+        let (sets, lins) = basis
+            .rao_sets(&model, &spectrum, &options, &label, &c.label)
+            .map_err(|e| cfg(path, format!("ship.rao.hull = {file:?}, sea state {}: {e}", c.label)))?;
+        for l in lins {
+            out.records.push(RollRecord {
+                sea: c.label.clone(),
+                speed_kn: l.speed / crate::spec::KNOT,
+                heading_deg: l.heading.to_degrees(),
+                linearisation: l,
+            });
+        }
+        out.sets
+            .push(sets.into_iter().map(|s| Arc::new(s.raos)).collect());
+    }
+    Ok(Some(out))
 }
 
 /// Which RAOs of a Capytaine dataset a study uses, made explicit: `roll_damping
@@ -199,10 +321,12 @@ fn resolve_rao_table(
         return particulars(v, speeds_kn, path);
     }
     if let Some(v) = t.get("hull") {
-        if t.len() > 1 {
+        if let Some(k) = t.keys().find(|k| *k != "hull" && *k != "roll_damping") {
             return Err(cfg(
                 path,
-                "ship.rao: give hull alone (a hull file of `mii rao`), without file or format",
+                format!(
+                    "ship.rao.{k}: with hull (a hull file of `mii rao`) only roll_damping = \"per-sea-state\" may be given, not file, format or other fields"
+                ),
             ));
         }
         return hull_raos(v, speeds_kn, path, base);

@@ -179,6 +179,21 @@ pub fn resolve(
         ));
     }
     let sea = resolve_sea(&raw.seaway, path, base, &mut defaults)?;
+    let per_sea = super::rao::per_sea_state_raos(
+        &raw.ship.rao,
+        &raw.ship.speeds_kn,
+        &sea.conditions,
+        path,
+        base,
+    )?
+    .unwrap_or_default();
+    let rao_label = if per_sea.sets.is_empty() {
+        rao_label
+    } else {
+        format!(
+            "{rao_label}; Ikeda's roll damping linearised at each sea state's roll amplitude per speed and heading (summary.json ship.roll_linearisation)"
+        )
+    };
     let persons = resolve_persons(&raw.persons, path, &mut defaults)?;
     let (loads, loads_given) = resolve_loads(&raw.loads, method, path, &mut defaults)?;
     let dynamics_dt = defaults.or(
@@ -277,6 +292,8 @@ pub fn resolve(
         text: text.to_string(),
         title: raw.title.clone().unwrap_or_else(|| "mii study".into()),
         raos,
+        raos_by_sea: per_sea.sets,
+        roll_linearisation: per_sea.records,
         rao_label,
         speeds: raw.ship.speeds_kn.iter().map(|v| v * KNOT).collect(),
         speeds_kn: raw.ship.speeds_kn.clone(),

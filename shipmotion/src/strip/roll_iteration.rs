@@ -60,6 +60,11 @@ use nalgebra::Matrix6;
 /// deviation of roll (module docs).
 pub const EQUIVALENT_AMPLITUDE_FACTOR: f64 = 1.879_971_205_973_250_3;
 
+/// Roll standard deviation (rad) below which a heading counts as giving no
+/// roll ([`LinearisationMethod::NoRoll`]): 1e-9 rad, against 1e-3 to 1e-1 rad
+/// where roll matters.
+pub const NO_ROLL_RAD: f64 = 1e-9;
+
 /// Options of the iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IterationOptions {
@@ -89,6 +94,11 @@ pub enum LinearisationMethod {
     /// The model's own fixed damping (a fraction of critical, a linear
     /// coefficient, or none): nothing iterated.
     Fixed,
+    /// The sea gives (practically) no roll at this heading (head or
+    /// following seas of a port/starboard symmetric hull: roll below
+    /// [`NO_ROLL_RAD`] RMS): Ikeda's damping at the starting amplitude,
+    /// where it does not change the motions ([`super::sea_state`] only).
+    NoRoll,
 }
 
 /// The converged roll linearisation at one speed and heading in one sea

@@ -18,10 +18,15 @@
 //! point instead of a 6x6 solve. The iteration is made per speed and
 //! heading in the long-crested sea from that heading, on the grid's wave
 //! frequencies; the set at that heading then has that heading's damping at
-//! every frequency (`B44v(we, U, phi_a)` of Ikeda's components).
+//! every frequency (`B44v(we, U, phi_a)` of Ikeda's components). Headings
+//! where the sea gives no roll (head and following seas of a symmetric
+//! hull) keep the starting amplitude
+//! ([`LinearisationMethod::NoRoll`]): the damping does not change their
+//! motions.
 
 use super::roll_iteration::{
-    EQUIVALENT_AMPLITUDE_FACTOR, IterationOptions, LinearisationMethod, RollLinearisation,
+    EQUIVALENT_AMPLITUDE_FACTOR, IterationOptions, LinearisationMethod, NO_ROLL_RAD,
+    RollLinearisation,
 };
 use super::stf::{Conditions, RollDampingModel, SpeedRaos, StripModel};
 use crate::error::{Error, Result};
@@ -226,6 +231,23 @@ impl RollBasis {
             );
         }
         let mut phi = options.initial_amplitude;
+        let (roll0, rate0) = stds(phi)?;
+        if roll0 < NO_ROLL_RAD {
+            let wm = if roll0 > 0.0 { rate0 / roll0 } else { 0.0 };
+            let wb = if wm > 0.0 { wm } else { 1.0 };
+            return Ok(RollLinearisation {
+                method: LinearisationMethod::NoRoll,
+                speed: u,
+                heading: mu,
+                roll_amplitude: phi,
+                roll_std: roll0,
+                roll_rate_std: rate0,
+                mean_frequency: wm,
+                components: None,
+                b44_viscous: model.roll_damping_at_amplitude(wb, u, phi)?,
+                iterations: 0,
+            });
+        }
         for it in 1..=options.max_iterations {
             let (roll, rate) = stds(phi)?;
             let target = EQUIVALENT_AMPLITUDE_FACTOR * roll;

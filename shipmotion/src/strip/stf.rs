@@ -732,6 +732,14 @@ pub fn strip_raos(
     conditions: &Conditions,
     label: &str,
 ) -> Result<(StripModel, Vec<SpeedRaos>)> {
+    let model = strip_model(input, conditions)?;
+    let sets = model.rao_sets(conditions, label)?;
+    Ok((model, sets))
+}
+
+/// Build the model for `input` with its section tables up to the highest
+/// encounter frequency of `conditions` (speeds checked).
+pub fn strip_model(input: &StripInput, conditions: &Conditions) -> Result<StripModel> {
     for (i, &u) in conditions.speeds.iter().enumerate() {
         if !u.is_finite() || u < 0.0 {
             return Err(Error::param(
@@ -750,7 +758,5 @@ pub fn strip_raos(
             }
         }
     }
-    let model = StripModel::new(input, we_max * 1.001)?;
-    let sets = model.rao_sets(conditions, label)?;
-    Ok((model, sets))
+    StripModel::new(input, we_max * 1.001)
 }

@@ -57,7 +57,7 @@ pub(crate) fn summary_json(
         "study": study.path.as_ref().map_or("builtin:default".to_string(), |p| p.display().to_string()),
         "study_sha256": digest,
         "method": study.method.name(),
-        "ship": { "rao": study.rao_label, "speeds_kn": study.speeds_kn, "lpp_m": study.lpp },
+        "ship": ship_json(study),
         "seaway": {
             "area": study.area_label,
             "sea_states": study.conditions.iter().map(|c| json!({"label": c.label, "hs_m": c.hs, "tp_s": c.tp, "probability": c.probability})).collect::<Vec<_>>(),
@@ -73,4 +73,45 @@ pub(crate) fn summary_json(
         "defaults": study.defaults.to_json(),
         "notes": study.notes,
     }))
+}
+
+/// summary.json's `ship`: the RAO source, speeds, length and, when the
+/// roll damping is linearised per sea state, every linearisation (sea
+/// state, speed, heading of the RAO grid, equivalent amplitude, roll and
+/// roll-rate standard deviations, mean frequency, viscous damping at it
+/// and Ikeda's components there, iterations).
+fn ship_json(study: &Study) -> serde_json::Value {
+    let mut ship = json!({ "rao": study.rao_label, "speeds_kn": study.speeds_kn, "lpp_m": study.lpp });
+    if !study.roll_linearisation.is_empty() {
+        let rows: Vec<serde_json::Value> = study
+            .roll_linearisation
+            .iter()
+            .map(|r| {
+                let l = &r.linearisation;
+                json!({
+                    "sea_state": r.sea,
+                    "speed_kn": r.speed_kn,
+                    "heading_deg": r.heading_deg,
+                    "roll_amplitude_deg": l.roll_amplitude.to_degrees(),
+                    "roll_std_deg": l.roll_std.to_degrees(),
+                    "roll_rate_std_deg_s": l.roll_rate_std.to_degrees(),
+                    "mean_frequency_rad_s": l.mean_frequency,
+                    "b44_viscous_n_m_s_rad": l.b44_viscous,
+                    "ikeda_components_n_m_s_rad": l.components.map(|c| json!({
+                        "friction": c.friction,
+                        "lift": c.lift,
+                        "eddy": c.eddy,
+                        "bilge_keel_normal": c.bilge_keel_normal,
+                        "bilge_keel_hull_pressure": c.bilge_keel_hull_pressure,
+                    })),
+                    "iterations": l.iterations,
+                })
+            })
+            .collect();
+        ship["roll_linearisation"] = serde_json::Value::Array(rows);
+        ship["roll_linearisation_note"] = json!(
+            "equivalent amplitude 1.880 x the roll standard deviation in the long-crested sea from each heading of the RAO grid (the study's spreading not used for the damping); Ikeda's components at the mean roll frequency"
+        );
+    }
+    ship
 }
