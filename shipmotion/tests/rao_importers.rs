@@ -663,3 +663,132 @@ fn capytaine_long_form_csv_matches_the_netcdf_reader() {
     let (rel, _) = worst_relative_difference(&netcdf, &plain);
     assert!(rel > 1e-3, "{rel}");
 }
+
+/// Each cell of `b` equals `f` times the same cell of `a` (same grid).
+fn assert_scaled(a: &RaoSet, b: &RaoSet, f: Complex64) {
+    assert_eq!(a.omegas(), b.omegas());
+    assert_eq!(a.headings(), b.headings());
+    for ih in 0..a.headings().len() {
+        for iw in 0..a.omegas().len() {
+            let (x, y) = (a.value(ih, iw), b.value(ih, iw));
+            for k in 0..6 {
+                let want = x[k] * f;
+                assert!(
+                    (y[k] - want).norm() <= 1e-12 * (1.0 + want.norm()),
+                    "heading {ih}, omega {iw}, dof {k}: {} against {want}",
+                    y[k]
+                );
+            }
+        }
+    }
+}
+
+/// `make_forward_speed.py`'s factor on the nonzero-speed slices, in the
+/// toolkit's convention: Capytaine's `0.5 - 0.25i` conjugated.
+const SPEED_FACTOR: Complex64 = Complex64::new(0.5, 0.25);
+
+#[test]
+fn capytaine_forward_speed_coordinate_gives_one_set_per_speed() {
+    use shipmotion::rao::capytaine::CapytaineRaos;
+    let zero = CapytaineDataset::open(data("box_nc3.nc"))
+        .unwrap()
+        .stored_rao_set()
+        .unwrap();
+    let ds = CapytaineDataset::open(data("box_speeds_nc3.nc")).unwrap();
+    assert_eq!(ds.forward_speeds().unwrap(), vec![0.0, 2.0]);
+    let sets = ds.raos_by_speed(&CapytaineRaos::Stored).unwrap();
+    assert_eq!(sets.len(), 2);
+    assert_relative_eq!(sets[0].0, 0.0);
+    assert_relative_eq!(sets[1].0, 2.0);
+    // The zero-speed slice reads as the zero-speed file, the 2 m/s slice
+    // as its own values (indexed by the same wave frequencies).
+    assert_scaled(&zero, &sets[0].1, Complex64::new(1.0, 0.0));
+    assert_scaled(&zero, &sets[1].1, SPEED_FACTOR);
+    assert!(
+        sets[1]
+            .1
+            .provenance()
+            .source
+            .contains("forward_speed 2 m/s")
+    );
+    assert!(!sets[0].1.provenance().source.contains("forward_speed"));
+    // The one-set readers refuse it, pointing to the per-speed one.
+    let e = ds.stored_rao_set().unwrap_err().to_string();
+    assert!(
+        e.contains("box_speeds_nc3.nc") && e.contains("raos_by_speed"),
+        "{e}"
+    );
+    // Rebuilt RAOs are zero-speed only.
+    let e = ds
+        .raos_by_speed(&CapytaineRaos::Rebuilt {
+            roll_damping: RollDamping::FractionOfCritical(0.05),
+        })
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("zero speed only") && e.contains("stored"), "{e}");
+}
+
+#[test]
+fn capytaine_scalar_forward_speed_and_zero_speed_files() {
+    use shipmotion::rao::capytaine::CapytaineRaos;
+    let zero_ds = CapytaineDataset::open(data("box_nc3.nc")).unwrap();
+    let zero = zero_ds.stored_rao_set().unwrap();
+    // A zero-speed file: one set at 0 m/s, the set of the one-set reader.
+    assert_eq!(zero_ds.forward_speeds().unwrap(), vec![0.0]);
+    let by = zero_ds.raos_by_speed(&CapytaineRaos::Stored).unwrap();
+    assert_eq!(by.len(), 1);
+    assert_relative_eq!(by[0].0, 0.0);
+    assert_scaled(&zero, &by[0].1, Complex64::new(1.0, 0.0));
+    let rebuilt = zero_ds
+        .raos_by_speed(&CapytaineRaos::Rebuilt {
+            roll_damping: RollDamping::FractionOfCritical(0.05),
+        })
+        .unwrap();
+    assert_eq!(rebuilt.len(), 1);
+    // A scalar nonzero speed: that speed's set.
+    let ds = CapytaineDataset::open(data("box_speed2_nc3.nc")).unwrap();
+    assert_eq!(ds.forward_speeds().unwrap(), vec![2.0]);
+    let sets = ds.stored_rao_sets_by_speed().unwrap();
+    assert_eq!(sets.len(), 1);
+    assert_relative_eq!(sets[0].0, 2.0);
+    assert_scaled(&zero, &sets[0].1, SPEED_FACTOR);
+    let e = ds.stored_rao_set().unwrap_err().to_string();
+    assert!(e.contains("forward_speed = [2.0] m/s"), "{e}");
+}
+
+#[test]
+fn capytaine_bad_forward_speeds_are_refused_with_the_reason() {
+    let msg = |f: &str| {
+        CapytaineDataset::open(data(f))
+            .unwrap()
+            .stored_rao_sets_by_speed()
+            .unwrap_err()
+            .to_string()
+    };
+    let e = msg("box_speeds_dup_nc3.nc");
+    assert!(
+        e.contains("box_speeds_dup_nc3.nc")
+            && e.contains("forward_speed[1] = 2 m/s repeats forward_speed[0]"),
+        "{e}"
+    );
+    let e = msg("box_speeds_neg_nc3.nc");
+    assert!(
+        e.contains("forward_speed[0] = -1 m/s") && e.contains("negative speeds"),
+        "{e}"
+    );
+    // Following waves overtaken at 6 m/s (g / U = 1.635 rad/s).
+    let e = msg("box_speeds_fast_nc3.nc");
+    assert!(
+        e.contains("forward_speed 6 m/s, wave_direction 0 rad")
+            && e.contains("omega 1.7 rad/s")
+            && e.contains("<= 0")
+            && e.contains("1.6350 rad/s"),
+        "{e}"
+    );
+    // An encounter_omega that is not |omega - k U cos(beta)|.
+    let e = msg("box_speeds_badwe_nc3.nc");
+    assert!(
+        e.contains("encounter_omega") && e.contains("must be the wave frequency"),
+        "{e}"
+    );
+}

@@ -17,8 +17,10 @@
 //! - `omega` (rad/s, along whichever frequency dimension the dataset uses:
 //!   `omega`, `period`, `freq`, `wavenumber` or `wavelength`), `wave_direction`
 //!   (rad), `rotation_center`, `center_of_mass` (m), `rho`, `g`,
-//!   `water_depth`, `forward_speed` (must be 0), and the `complex` coordinate
-//!   (`re`, `im`) of Capytaine's split complex values.
+//!   `water_depth`, `forward_speed` (m/s: absent, a scalar, or a coordinate
+//!   with several speeds; see below), `encounter_omega` (checked when
+//!   present), and the `complex` coordinate (`re`, `im`) of Capytaine's
+//!   split complex values.
 //!
 //! Conventions of Capytaine, converted here:
 //! - time dependence `exp(-i w t)`: every complex value is conjugated to the
@@ -30,6 +32,45 @@
 //!   `center_of_mass` (G) and re-phased on a crest at G;
 //! - DOFs named `Surge, Sway, Heave, Roll, Pitch, Yaw` in any order (other
 //!   DOFs are refused: one rigid body).
+//!
+//! # Forward speed
+//!
+//! Capytaine (2.x and later) solves with a `forward_speed` `U` (m/s, the
+//! body moving along +x) by its *approximate* forward-speed model: the
+//! encounter frequency `we = w - k U cos(beta)` in the free-surface Green
+//! function, the `m`-terms of pitch and yaw in the radiation boundary
+//! condition, and `U d/dx` in the pressure (small speed, slender body; no
+//! steady wave field). Its dataset stays indexed by the **wave frequency**
+//! `omega` (whichever frequency dimension the test matrix used); the
+//! encounter frequency is an extra coordinate `encounter_omega
+//! (forward_speed, wave_direction, omega)`, and `forward_speed` is a scalar
+//! (one speed) or a dimension (several). `post_pro.rao` solves its
+//! equations of motion at `encounter_omega`, so its `RAO` is per unit wave
+//! amplitude, indexed by wave frequency, with time dependence
+//! `exp(-i we t)` in the body's frame.
+//!
+//! Read here ([`CapytaineDataset::raos_by_speed`],
+//! [`CapytaineDataset::stored_rao_sets_by_speed`]): one RAO set per speed,
+//! **indexed by wave frequency** (the toolkit's convention: no conversion,
+//! the dataset's own frequency is the wave frequency; an `encounter_omega`
+//! coordinate, when present, must equal `|w - k U cos(beta)|` or the file
+//! is refused). The conversions of the zero-speed case hold cell by cell
+//! (conjugation to `exp(+i we t)`, re-phasing on the crest at G with the
+//! wave's own wavenumber `k`). Refused, with the speed, heading and
+//! frequency named:
+//! - negative speeds and a speed coordinate with a value twice;
+//! - a cell whose encounter frequency is `<= 0` (following waves kept pace
+//!   with or overtaken: Capytaine then turns the wave by pi,
+//!   `encounter_wave_direction = wave_direction + pi`, and solves at
+//!   `|we|`, a representation not converted here): leave those
+//!   frequencies out of the dataset (deep water: `w < g / (U cos beta)`);
+//! - rebuilding RAOs from the coefficients at a nonzero speed (their added
+//!   mass and damping then depend on the heading, solved at `we`: not
+//!   implemented): use the stored `RAO` ([`CapytaineRaos::Stored`]).
+//!
+//! [`CapytaineDataset::stored_rao_set`] and
+//! [`CapytaineDataset::rebuilt_rao_set`] read zero-speed datasets only
+//! (their results are used at every ship speed by callers).
 //!
 //! # Which RAOs: stored or rebuilt
 //!
@@ -63,6 +104,9 @@ use crate::error::{Error, Result};
 use nalgebra::Matrix6;
 use netcdf_reader::NcFile;
 use std::path::{Path, PathBuf};
+
+/// One knot, m/s (for the speeds named in provenances).
+const KNOT: f64 = 1852.0 / 3600.0;
 
 /// Names Capytaine may use for the frequency dimension.
 const FREQ_DIMS: [&str; 5] = ["omega", "period", "freq", "wavenumber", "wavelength"];
@@ -409,12 +453,54 @@ impl CapytaineDataset {
         Ok((dim, omegas))
     }
 
-    fn check_speed(&self) -> Result<()> {
-        if let Some(u) = self.scalar("forward_speed")?
-            && u.abs() > 1e-12
-        {
+    /// The dataset's forward speeds, m/s, in the file's order along the
+    /// `forward_speed` dimension (`[0.0]` when the variable is absent; one
+    /// value when it is a scalar). Refused: negative speeds (the body
+    /// moving astern, towards -x), a speed twice, a `forward_speed` of more
+    /// than one dimension.
+    pub fn forward_speeds(&self) -> Result<Vec<f64>> {
+        if !self.has("forward_speed")? {
+            return Ok(vec![0.0]);
+        }
+        let d = self.dense("forward_speed")?;
+        if d.dims.len() > 1 || (d.dims.len() == 1 && d.dims[0] != "forward_speed") {
             return Err(self.err(format!(
-                "forward_speed = {u} m/s: only zero-speed datasets are supported"
+                "`forward_speed` has dimensions ({}): expected a scalar or a coordinate along                  `forward_speed`",
+                d.dims.join(", ")
+            )));
+        }
+        if d.data.is_empty() {
+            return Err(self.err("`forward_speed` has no values"));
+        }
+        for (i, &u) in d.data.iter().enumerate() {
+            if u < 0.0 {
+                return Err(self.err(format!(
+                    "forward_speed[{i}] = {u} m/s: negative speeds (the body moving astern, \
+                     towards -x) are not supported: the toolkit's ship speeds are >= 0, ahead"
+                )));
+            }
+            if let Some(j) = d.data[..i]
+                .iter()
+                .position(|&v| (v - u).abs() <= 1e-9 * u.max(1.0))
+            {
+                return Err(self.err(format!(
+                    "forward_speed[{i}] = {u} m/s repeats forward_speed[{j}] = {} m/s: each \
+                     speed once along the `forward_speed` coordinate",
+                    d.data[j]
+                )));
+            }
+        }
+        Ok(d.data)
+    }
+
+    /// Refuse a dataset with a nonzero speed (`what` needs zero speed).
+    fn check_speed(&self, what: &str) -> Result<()> {
+        let speeds = self.forward_speeds()?;
+        if speeds.len() > 1 || speeds[0] != 0.0 {
+            return Err(self.err(format!(
+                "forward_speed = {speeds:?} m/s: {what} reads zero-speed datasets only; a \
+                 dataset with forward speed gives one RAO set per speed, from its stored RAO \
+                 (CapytaineDataset::raos_by_speed; in a study: raos = \"stored\")"
             )));
         }
         Ok(())
@@ -446,16 +532,49 @@ impl CapytaineDataset {
         })
     }
 
-    /// Read a complex (split) 6-vector field over (frequency, heading, dof).
+    /// Read a complex (split) 6-vector field over (frequency, heading, dof),
+    /// at zero speed.
     #[allow(clippy::type_complexity)]
     fn complex_field(
         &self,
         name: &str,
         dof_dim: &str,
     ) -> Result<(Vec<f64>, Vec<f64>, Vec<[Complex64; 6]>)> {
+        self.complex_field_at(name, dof_dim, 0)
+    }
+
+    /// [`Self::complex_field`] at the `speed`-th forward speed: `name` may
+    /// run along `forward_speed` (then indexed by `speed`); without that
+    /// dimension it must be a dataset of one speed.
+    #[allow(clippy::type_complexity)]
+    fn complex_field_at(
+        &self,
+        name: &str,
+        dof_dim: &str,
+        speed: usize,
+    ) -> Result<(Vec<f64>, Vec<f64>, Vec<[Complex64; 6]>)> {
         let d = self.dense(name)?;
         let (fdim, omegas_raw) = self.frequencies(name, &d)?;
-        self.expect_dims(name, &d, &["complex", &fdim, "wave_direction", dof_dim])?;
+        let mut wanted = vec!["complex", fdim.as_str(), "wave_direction", dof_dim];
+        if d.dims.iter().any(|x| x == "forward_speed") {
+            wanted.push("forward_speed");
+        } else {
+            let n = self.forward_speeds()?.len();
+            if n > 1 {
+                return Err(self.err(format!(
+                    "`{name}` does not run along `forward_speed`, but the dataset has {n} speeds"
+                )));
+            }
+        }
+        self.expect_dims(name, &d, &wanted)?;
+        if let Some(n) = d.size("forward_speed")
+            && n != self.forward_speeds()?.len()
+        {
+            return Err(self.err(format!(
+                "`{name}` has {n} values along `forward_speed`, the coordinate {}",
+                self.forward_speeds()?.len()
+            )));
+        }
         let (ire, iim) = self.complex_parts()?;
         let dofs = self.dof_map(dof_dim)?;
         let heads = self.dense("wave_direction")?.data;
@@ -475,6 +594,7 @@ impl CapytaineDataset {
                             (fdim.as_str(), src_w),
                             ("wave_direction", ih),
                             (dof_dim, src_d),
+                            ("forward_speed", speed),
                         ]
                     };
                     let re = d.at(&idx(ire));
@@ -572,7 +692,116 @@ impl CapytaineDataset {
     /// default: undamped potential flow); the provenance says so. For RAOs
     /// with a known roll damping use [`CapytaineDataset::rebuilt_rao_set`].
     pub fn stored_rao_set(&self) -> Result<RaoSet> {
-        self.check_speed()?;
+        self.check_speed("stored_rao_set")?;
+        self.stored_rao_set_at(0, 0.0)
+    }
+
+    /// The RAOs `choice` names, one set per forward speed of the dataset
+    /// (module docs, "Forward speed"): `(speed in m/s, set)` by increasing
+    /// speed. A zero-speed dataset gives one set at 0 m/s, the set of
+    /// [`Self::raos`]; rebuilt RAOs are refused at a nonzero speed.
+    pub fn raos_by_speed(&self, choice: &CapytaineRaos) -> Result<Vec<(f64, RaoSet)>> {
+        match *choice {
+            CapytaineRaos::Stored => self.stored_rao_sets_by_speed(),
+            CapytaineRaos::Rebuilt { roll_damping } => {
+                let speeds = self.forward_speeds()?;
+                if speeds.len() > 1 || speeds[0] != 0.0 {
+                    return Err(self.err(format!(
+                        "forward_speed = {speeds:?} m/s: RAOs are rebuilt from the \
+                         coefficients at zero speed only (with forward speed the added mass \
+                         and damping depend on the heading and are solved at the encounter \
+                         frequency, not implemented here); use the dataset's stored RAO \
+                         (raos = \"stored\"), computed by post_pro.rao with the roll damping \
+                         passed as dissipation"
+                    )));
+                }
+                Ok(vec![(0.0, self.rebuilt_rao_set(roll_damping)?.raos)])
+            }
+        }
+    }
+
+    /// The stored `RAO` variable at each of the dataset's forward speeds
+    /// (module docs, "Forward speed"): `(speed in m/s, set)` by increasing
+    /// speed, each indexed by wave frequency, at G, in the toolkit's
+    /// convention.
+    pub fn stored_rao_sets_by_speed(&self) -> Result<Vec<(f64, RaoSet)>> {
+        let speeds = self.forward_speeds()?;
+        let mut order: Vec<usize> = (0..speeds.len()).collect();
+        order.sort_by(|&a, &b| speeds[a].total_cmp(&speeds[b]));
+        order
+            .into_iter()
+            .map(|i| Ok((speeds[i], self.stored_rao_set_at(i, speeds[i])?)))
+            .collect()
+    }
+
+    /// Encounter frequencies `w - k U cos(beta)` (rad/s, signed) of the
+    /// `speed`-th speed `u` on the grid (`heads` x the file's frequencies
+    /// `omegas_raw`), checked against the `encounter_omega` coordinate when
+    /// the dataset has it. `fdim` is the frequency dimension.
+    fn encounter_check(
+        &self,
+        speed: usize,
+        u: f64,
+        fdim: &str,
+        omegas_raw: &[f64],
+        heads: &[f64],
+    ) -> Result<()> {
+        let (g, h) = (self.g()?, self.water_depth()?);
+        let stored = if u != 0.0 && self.has("encounter_omega")? {
+            let e = self.dense("encounter_omega")?;
+            for (x, n) in e.dims.iter().zip(&e.shape) {
+                if ![fdim, "wave_direction", "forward_speed"].contains(&x.as_str()) && *n != 1 {
+                    return Err(self.err(format!(
+                        "`encounter_omega` has extra dimension `{x}` of size {n}: expected \
+                         (forward_speed, wave_direction, {fdim})"
+                    )));
+                }
+            }
+            Some(e)
+        } else {
+            None
+        };
+        for (ih, &beta) in heads.iter().enumerate() {
+            for (iw, &w) in omegas_raw.iter().enumerate() {
+                let k = wavenumber(w, g, h);
+                let we = w - k * u * beta.cos();
+                if u != 0.0 && we <= 0.0 {
+                    let limit = if beta.cos() > 0.0 {
+                        format!(
+                            " (deep water: omega < g / (U cos(beta)) = {:.4} rad/s)",
+                            g / (u * beta.cos())
+                        )
+                    } else {
+                        String::new()
+                    };
+                    return Err(self.err(format!(
+                        "forward_speed {u} m/s, wave_direction {beta} rad ({:.1} deg), omega {w} \
+                         rad/s: encounter frequency {we:.6} rad/s <= 0 (the ship keeps pace with \
+                         or overtakes these following waves; Capytaine then turns the wave \
+                         direction by pi and solves at |we|, a representation not converted \
+                         here): leave these frequencies out of the dataset{limit}",
+                        beta.to_degrees()
+                    )));
+                }
+                if let Some(e) = &stored {
+                    let v = e.at(&[("forward_speed", speed), ("wave_direction", ih), (fdim, iw)]);
+                    if (v - we.abs()).abs() > 1e-6 * we.abs().max(1e-3) {
+                        return Err(self.err(format!(
+                            "encounter_omega {v} rad/s at forward_speed {u} m/s, wave_direction \
+                             {beta} rad, omega {w} rad/s differs from |omega - k U \
+                             cos(wave_direction)| = {} rad/s: the dataset's frequency dimension \
+                             must be the wave frequency (Capytaine's convention)",
+                            we.abs()
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The stored `RAO` at the `speed`-th forward speed `u` (m/s).
+    fn stored_rao_set_at(&self, speed: usize, u: f64) -> Result<RaoSet> {
         let dof_dim = {
             let d = self.dense("RAO")?;
             if d.dims.iter().any(|x| x == "radiating_dof") {
@@ -581,7 +810,12 @@ impl CapytaineDataset {
                 "influenced_dof"
             }
         };
-        let (omegas, heads, mut values) = self.complex_field("RAO", dof_dim)?;
+        let (omegas, heads, mut values) = self.complex_field_at("RAO", dof_dim, speed)?;
+        if u != 0.0 {
+            let d = self.dense("RAO")?;
+            let (fdim, omegas_raw) = self.frequencies("RAO", &d)?;
+            self.encounter_check(speed, u, &fdim, &omegas_raw, &heads)?;
+        }
         let geometry = self.geometry()?;
         let cg = self.vec3("center_of_mass")?;
         let (g, h) = (self.g()?, self.water_depth()?);
@@ -592,12 +826,22 @@ impl CapytaineDataset {
                 *v = to_motions_at_g(v, mu, wavenumber(w, g, h), &geometry, cg);
             }
         }
+        let speed_text = if u == 0.0 {
+            String::new()
+        } else {
+            format!(
+                " at forward_speed {u} m/s ({:.3} kn; Capytaine's approximate forward-speed \
+                 model: encounter frequency, pitch and yaw m-terms, U d/dx in the pressure; \
+                 indexed by wave frequency)",
+                u / KNOT
+            )
+        };
         let provenance = RaoProvenance {
             fidelity: Fidelity::PanelCode,
             source: format!(
-                "Capytaine dataset {}: its stored RAO variable, as written (damping: whatever \
-                 the writer passed to post_pro.rao as dissipation, not recorded in the file; \
-                 none by default, i.e. undamped potential flow)",
+                "Capytaine dataset {}: its stored RAO variable{speed_text}, as written \
+                 (damping: whatever the writer passed to post_pro.rao as dissipation, not \
+                 recorded in the file; none by default, i.e. undamped potential flow)",
                 self.path.display()
             ),
             convention: self.convention_text(),
@@ -608,7 +852,7 @@ impl CapytaineDataset {
     /// The hydrodynamic coefficients (`added_mass`, `radiation_damping`,
     /// `excitation_force`, `hydrostatic_stiffness`), about `rotation_center`.
     pub fn coefficients(&self) -> Result<HydroCoefficients> {
-        self.check_speed()?;
+        self.check_speed("the coefficients' reader (RAOs rebuilt)")?;
         let (w_a, am) = self.matrix_field("added_mass", true)?;
         let (w_b, bm) = self.matrix_field("radiation_damping", true)?;
         let (w_f, heads, f) = self.complex_field("excitation_force", "influenced_dof")?;

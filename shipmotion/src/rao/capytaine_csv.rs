@@ -22,11 +22,27 @@
 //!   `capytaine.io.xarray.separate_complex_values`: a `complex` column
 //!   (`re` / `im`) and a value column, each (frequency, direction, DOF)
 //!   then taking two rows;
-//! - optional `g` (m/s^2), `water_depth` (m, `inf` for deep water),
-//!   `forward_speed` (m/s, must be 0): constant over the file; they override
-//!   [`CapytaineCsvOptions::g`] and [`CapytaineCsvOptions::water_depth`].
+//! - optional `g` (m/s^2), `water_depth` (m, `inf` for deep water):
+//!   constant over the file; they override [`CapytaineCsvOptions::g`] and
+//!   [`CapytaineCsvOptions::water_depth`];
+//! - optional `forward_speed` (m/s, >= 0; absent: 0) and `encounter_omega`
+//!   (rad/s, checked; below).
 //!
-//! Every (frequency, direction) pair must have each of the six DOFs once.
+//! Every (frequency, direction) pair must have each of the six DOFs once
+//! (at each speed).
+//!
+//! # Forward speed
+//!
+//! As in the NetCDF datasets ([`super::capytaine`], "Forward speed"):
+//! Capytaine's approximate forward-speed model, results **indexed by wave
+//! frequency** (no conversion; an `encounter_omega` column, as
+//! `to_dataframe()` writes it, must equal `|omega - k U cos(wave_direction)|`,
+//! and a table with only `encounter_omega` is refused).
+//! [`parse_capytaine_csv_by_speed`] gives one set per distinct
+//! `forward_speed`; [`parse_capytaine_csv`] takes zero-speed tables only.
+//! Refused, naming the line: a negative speed; an encounter frequency `<= 0`
+//! (following waves kept pace with or overtaken, which Capytaine represents
+//! with the wave turned by pi: not converted).
 //!
 //! Conventions converted, as for the NetCDF datasets ([`super::capytaine`]):
 //! Capytaine's `exp(-i w t)` values are conjugated to the toolkit's
@@ -146,7 +162,8 @@ enum Value {
 type Part = Option<(f64, usize)>;
 
 /// One parsed row: line, omega (rad/s), heading (rad), DOF index, value
-/// (Capytaine convention), and for the split form which part.
+/// (Capytaine convention), for the split form which part, the forward
+/// speed (m/s, 0 without the column) and the `encounter_omega` given.
 struct Row {
     line: usize,
     omega: f64,
@@ -154,16 +171,120 @@ struct Row {
     dof: usize,
     value: Complex64,
     part: Option<bool>,
+    speed: f64,
+    encounter: Option<f64>,
 }
 
-/// Parse Capytaine RAO CSV text (module docs); `label` names it in errors.
-/// Every refusal names the file, the line and the column.
+/// A table's rows and its constants.
+struct Table {
+    path: PathBuf,
+    hline: usize,
+    rows: Vec<Row>,
+    g: f64,
+    depth: Option<f64>,
+}
+
+/// Parse Capytaine RAO CSV text of zero speed (module docs); `label` names
+/// it in errors. Every refusal names the file, the line and the column. A
+/// table with a nonzero `forward_speed` is refused: read it with
+/// [`parse_capytaine_csv_by_speed`].
 pub fn parse_capytaine_csv(
     text: &str,
     label: impl Into<PathBuf>,
     options: &CapytaineCsvOptions,
 ) -> Result<RaoSet> {
-    let path = label.into();
+    let t = parse_table(text, label.into(), options)?;
+    if let Some(r) = t.rows.iter().find(|r| r.speed != 0.0) {
+        return Err(Error::parse(
+            &t.path,
+            r.line,
+            format!(
+                "forward_speed = {} m/s: this reader takes zero-speed tables; a table with \
+                 forward speed gives one RAO set per speed (parse_capytaine_csv_by_speed, \
+                 read_capytaine_csv_by_speed)",
+                r.speed
+            ),
+        ));
+    }
+    let rows: Vec<&Row> = t.rows.iter().collect();
+    build_set(&t, &rows, 0.0, options)
+}
+
+/// Read a Capytaine RAO CSV file with any forward speeds (module docs,
+/// "Forward speed"), through [`crate::io::read_text`]: `(speed in m/s,
+/// set)` by increasing speed.
+pub fn read_capytaine_csv_by_speed(
+    path: impl AsRef<Path>,
+    options: &CapytaineCsvOptions,
+) -> Result<Vec<(f64, RaoSet)>> {
+    let path = path.as_ref();
+    let text = crate::io::read_text(path)?;
+    parse_capytaine_csv_by_speed(&text, path, options)
+}
+
+/// Parse Capytaine RAO CSV text with a `forward_speed` column of one or
+/// several speeds (or none: one set at 0 m/s), module docs "Forward
+/// speed": one set per distinct speed, `(speed in m/s, set)` by increasing
+/// speed, each indexed by wave frequency. Refused, naming the line: a
+/// negative speed, an encounter frequency `<= 0`, an `encounter_omega`
+/// that is not `|omega - k U cos(wave_direction)|`, and per speed what
+/// [`parse_capytaine_csv`] refuses.
+pub fn parse_capytaine_csv_by_speed(
+    text: &str,
+    label: impl Into<PathBuf>,
+    options: &CapytaineCsvOptions,
+) -> Result<Vec<(f64, RaoSet)>> {
+    let t = parse_table(text, label.into(), options)?;
+    let mut speeds: Vec<f64> = t.rows.iter().map(|r| r.speed).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * b.abs().max(1.0));
+    for r in &t.rows {
+        if r.speed == 0.0 {
+            continue;
+        }
+        let (u, beta, w) = (r.speed, r.heading, r.omega);
+        let we = w - wavenumber(w, t.g, t.depth) * u * beta.cos();
+        if we <= 0.0 {
+            return Err(Error::parse(
+                &t.path,
+                r.line,
+                format!(
+                    "forward_speed {u} m/s, wave_direction {beta} rad, omega {w} rad/s: \
+                     encounter frequency {we:.6} rad/s <= 0 (following waves kept pace with or \
+                     overtaken; Capytaine then turns the wave by pi and solves at |we|, not \
+                     converted here): leave these frequencies out (deep water: omega < g / \
+                     (U cos(wave_direction)))"
+                ),
+            ));
+        }
+        if let Some(e) = r.encounter
+            && (e - we).abs() > 1e-6 * we.max(1e-3)
+        {
+            return Err(Error::parse(
+                &t.path,
+                r.line,
+                format!(
+                    "encounter_omega {e} rad/s differs from |omega - k U cos(wave_direction)| = \
+                     {we} rad/s: the table's frequency must be the wave frequency (Capytaine's \
+                     convention)"
+                ),
+            ));
+        }
+    }
+    let mut out = Vec::with_capacity(speeds.len());
+    for &u in &speeds {
+        let rows: Vec<&Row> = t
+            .rows
+            .iter()
+            .filter(|r| (r.speed - u).abs() <= 1e-9 * u.max(1.0))
+            .collect();
+        out.push((u, build_set(&t, &rows, u, options)?));
+    }
+    Ok(out)
+}
+
+/// Read the rows and constants of a table (module docs).
+fn parse_table(text: &str, path: PathBuf, options: &CapytaineCsvOptions) -> Result<Table> {
     let err = |line: usize, msg: String| Error::parse(&path, line, msg);
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
@@ -191,6 +312,14 @@ pub fn parse_capytaine_csv(
         Freq::Period(c)
     } else if let Some(c) = col("freq") {
         Freq::Hz(c)
+    } else if col("encounter_omega").is_some() {
+        return Err(err(
+            hline,
+            "only an encounter_omega column: expected the wave frequency, omega (rad/s), \
+             period (s) or freq (Hz); Capytaine indexes its results by wave frequency, and \
+             the encounter frequency does not determine it in following seas"
+                .into(),
+        ));
     } else {
         return Err(err(
             hline,
@@ -249,12 +378,9 @@ pub fn parse_capytaine_csv(
                 .into(),
         ));
     };
-    let consts = [
-        ("g", col("g")),
-        ("water_depth", col("water_depth")),
-        ("forward_speed", col("forward_speed")),
-    ];
-    let mut const_values: [Option<(f64, usize)>; 3] = [None; 3];
+    let consts = [("g", col("g")), ("water_depth", col("water_depth"))];
+    let mut const_values: [Option<(f64, usize)>; 2] = [None; 2];
+    let (scol, ecol) = (col("forward_speed"), col("encounter_omega"));
 
     let mut rows = Vec::new();
     for (ln, line) in lines {
@@ -410,6 +536,24 @@ pub fn parse_capytaine_csv(
                 (Complex64::new(num(value)?, 0.0), Some(is_re))
             }
         };
+        let speed = match scol {
+            None => 0.0,
+            Some(c) => {
+                let u = num(c)?;
+                if u < 0.0 {
+                    return Err(err(
+                        ln,
+                        format!(
+                            "forward_speed {u} (column {}): negative speeds (the body moving \
+                             astern, towards -x) are not supported: expected >= 0 m/s",
+                            c + 1
+                        ),
+                    ));
+                }
+                u
+            }
+        };
+        let encounter = ecol.map(num).transpose()?;
         rows.push(Row {
             line: ln,
             omega,
@@ -417,18 +561,12 @@ pub fn parse_capytaine_csv(
             dof,
             value,
             part,
+            speed,
+            encounter,
         });
     }
     if rows.is_empty() {
         return Err(err(hline, "no data rows after the header".into()));
-    }
-    if let Some((u, ln)) = const_values[2]
-        && u.abs() > 1e-12
-    {
-        return Err(err(
-            ln,
-            format!("forward_speed = {u} m/s: only zero-speed RAOs are supported"),
-        ));
     }
     let g = const_values[0].map_or(options.g, |c| c.0);
     let depth = match const_values[1] {
@@ -439,7 +577,24 @@ pub fn parse_capytaine_csv(
         let line = const_values[0].map_or(hline, |c| c.1);
         return Err(err(line, format!("g = {g}: expected gravity > 0 m/s^2")));
     }
+    Ok(Table {
+        path,
+        hline,
+        rows,
+        g,
+        depth,
+    })
+}
 
+/// The set of `rows` (one speed `speed`, m/s, of table `t`) on their grid.
+fn build_set(
+    t: &Table,
+    rows: &[&Row],
+    speed: f64,
+    options: &CapytaineCsvOptions,
+) -> Result<RaoSet> {
+    let (path, hline, g, depth) = (&t.path, t.hline, t.g, t.depth);
+    let err = |line: usize, msg: String| Error::parse(path, line, msg);
     // The grid.
     let mut omegas: Vec<f64> = rows.iter().map(|r| r.omega).collect();
     omegas.sort_by(f64::total_cmp);
@@ -450,7 +605,7 @@ pub fn parse_capytaine_csv(
     let (nw, nh) = (omegas.len(), heads.len());
     // Per cell and DOF: (re, im) parts with the line that gave them.
     let mut grid: Vec<[[Part; 2]; 6]> = vec![[[None; 2]; 6]; nw * nh];
-    for r in &rows {
+    for r in rows {
         let iw = omegas
             .iter()
             .position(|&x| (x - r.omega).abs() <= 1e-9 * x)
@@ -505,9 +660,14 @@ pub fn parse_capytaine_csv(
                     return Err(err(
                         hline,
                         format!(
-                            "no row for {}{what} at omega {w} rad/s, wave_direction {mu} rad: \
-                             every frequency and direction needs all six DOFs",
-                            d.seakeeping_name()
+                            "no row for {}{what} at omega {w} rad/s, wave_direction {mu} \
+                             rad{}: every frequency and direction needs all six DOFs",
+                            d.seakeeping_name(),
+                            if speed == 0.0 {
+                                String::new()
+                            } else {
+                                format!(", forward_speed {speed} m/s")
+                            }
                         ),
                     ));
                 };
@@ -527,7 +687,16 @@ pub fn parse_capytaine_csv(
     let c = options.center_of_mass;
     let provenance = RaoProvenance {
         fidelity: Fidelity::PanelCode,
-        source: format!("Capytaine RAO CSV {}", path.display()),
+        source: if speed == 0.0 {
+            format!("Capytaine RAO CSV {}", path.display())
+        } else {
+            format!(
+                "Capytaine RAO CSV {}: its rows at forward_speed {speed} m/s ({:.3} kn; \
+                 Capytaine's approximate forward-speed model; indexed by wave frequency)",
+                path.display(),
+                speed * 3600.0 / 1852.0
+            )
+        },
         convention: format!(
             "Capytaine: exp(-i w t) (conjugated), wave_direction = propagation direction from +x, \
              phases on the crest at x = y = 0, motions of rotation_center ({}, {}, {}) m; moved \
@@ -644,5 +813,134 @@ mod tests {
         assert!(e.contains("forward_speed = 2"), "{e}");
         let e = m("omega,wave_direction,radiating_dof,RAO\n1,0,Surge\n");
         assert!(e.starts_with("c.csv:2:") && e.contains("3 fields"), "{e}");
+    }
+
+    /// A table with a forward_speed column: speed `u` m/s rows at omega
+    /// 0.5 and 1.0 rad/s, headings 0 and pi, value `v` on every DOF.
+    fn speed_rows(u: f64, v: &str) -> String {
+        let mut s = String::new();
+        for w in [0.5, 1.0] {
+            for h in [0.0, std::f64::consts::PI] {
+                for d in ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"] {
+                    s.push_str(&format!("{w},{h},{d},{u},{v}\n"));
+                }
+            }
+        }
+        s
+    }
+
+    const SPEED_HEADER: &str = "omega,wave_direction,radiating_dof,forward_speed,RAO\n";
+
+    #[test]
+    fn forward_speed_column_gives_one_set_per_speed() {
+        let opts = CapytaineCsvOptions::default();
+        // Speeds listed out of order: the sets come by increasing speed.
+        let text = format!(
+            "{SPEED_HEADER}{}{}",
+            speed_rows(2.0, "(0.25+0.5j)"),
+            speed_rows(0.0, "(1-0j)")
+        );
+        let sets = parse_capytaine_csv_by_speed(&text, "s.csv", &opts).unwrap();
+        assert_eq!(sets.len(), 2);
+        assert_relative_eq!(sets[0].0, 0.0);
+        assert_relative_eq!(sets[1].0, 2.0);
+        for (ih, iw) in [(0, 0), (1, 1)] {
+            // Conjugated; G at the rotation centre, so no transport.
+            assert_relative_eq!(sets[0].1.value(ih, iw)[2].re, 1.0);
+            assert_relative_eq!(sets[0].1.value(ih, iw)[2].im, 0.0);
+            assert_relative_eq!(sets[1].1.value(ih, iw)[4].re, 0.25);
+            assert_relative_eq!(sets[1].1.value(ih, iw)[4].im, -0.5);
+        }
+        assert_eq!(sets[1].1.omegas(), &[0.5, 1.0]);
+        assert!(
+            sets[1]
+                .1
+                .provenance()
+                .source
+                .contains("forward_speed 2 m/s")
+        );
+        // The one-set reader refuses it, naming the first nonzero speed's line.
+        let e = parse_capytaine_csv(&text, "s.csv", &opts)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("s.csv:2:")
+                && e.contains("forward_speed = 2 m/s")
+                && e.contains("by_speed"),
+            "{e}"
+        );
+        // A zero-speed table: one set, the one-set reader's.
+        let zero = format!("{SPEED_HEADER}{}", speed_rows(0.0, "(1-0j)"));
+        let by = parse_capytaine_csv_by_speed(&zero, "z.csv", &opts).unwrap();
+        let one = parse_capytaine_csv(&zero, "z.csv", &opts).unwrap();
+        assert_eq!(by.len(), 1);
+        assert_eq!(by[0].1.value(1, 1), one.value(1, 1));
+        // A missing DOF at one speed names that speed.
+        let cut = format!(
+            "{SPEED_HEADER}{}{}",
+            speed_rows(0.0, "1"),
+            &speed_rows(2.0, "1")[..]
+                .lines()
+                .take(23)
+                .map(|l| format!("{l}\n"))
+                .collect::<String>()
+        );
+        let e = parse_capytaine_csv_by_speed(&cut, "s.csv", &opts)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("no row for yaw") && e.contains("forward_speed 2 m/s"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn bad_forward_speed_rows_are_refused_with_their_line() {
+        let opts = CapytaineCsvOptions::default();
+        let m = |text: &str| {
+            parse_capytaine_csv_by_speed(text, "s.csv", &opts)
+                .unwrap_err()
+                .to_string()
+        };
+        let e = m(&format!("{SPEED_HEADER}{}", speed_rows(-1.0, "1")));
+        assert!(
+            e.starts_with("s.csv:2:") && e.contains("forward_speed -1 (column 4): negative"),
+            "{e}"
+        );
+        // 12 m/s in following seas: we = 1 - 12/9.81 < 0 at omega 1 rad/s
+        // (line 14: the first row at omega 1, heading 0).
+        let e = m(&format!("{SPEED_HEADER}{}", speed_rows(12.0, "1")));
+        assert!(
+            e.starts_with("s.csv:14:")
+                && e.contains("omega 1 rad/s")
+                && e.contains("<= 0")
+                && e.contains("leave these frequencies out"),
+            "{e}"
+        );
+        // encounter_omega must be |omega - k U cos(beta)|.
+        let we = |w: f64| w - w * w / DEFAULT_G * 2.0;
+        let mut good =
+            String::from("omega,wave_direction,radiating_dof,forward_speed,encounter_omega,RAO\n");
+        for w in [0.5, 1.0] {
+            for d in ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"] {
+                good.push_str(&format!("{w},0,{d},2,{},1\n", we(w)));
+            }
+        }
+        assert_eq!(
+            parse_capytaine_csv_by_speed(&good, "s.csv", &opts)
+                .unwrap()
+                .len(),
+            1
+        );
+        let e = m(&good.replacen(&format!(",{},", we(0.5)), ",1,", 1));
+        assert!(
+            e.starts_with("s.csv:2:") && e.contains("must be the wave frequency"),
+            "{e}"
+        );
+        let e = m("encounter_omega,wave_direction,radiating_dof,RAO\n1,0,Surge,1\n");
+        assert!(
+            e.starts_with("s.csv:1:") && e.contains("only an encounter_omega column"),
+            "{e}"
+        );
     }
 }
