@@ -1,6 +1,7 @@
 //! Strip theory: speed-dependent RAOs from hull offsets.
 //!
 //! - [`hull`]: half-section offsets, validation, hydrostatics, mass check;
+//! - [`pdstrip`]: PDStrip's section offset file read into a [`hull::Hull`];
 //! - [`frank`]: 2-D sway, heave, roll added mass and damping by Frank's
 //!   close-fit source method ([`expint`]: the exponential integral of its
 //!   Green function);
@@ -47,5 +48,6 @@ pub mod frank;
 pub mod hull;
 pub mod ikeda;
 pub mod lewis;
+pub mod pdstrip;
 pub mod sections;
 pub mod stf;
