@@ -8,14 +8,17 @@
 //!
 //! * `batch_20_stations_18000_samples`: `ShipState::from_sample` and the
 //!   batch kernel (`GrahamBatch::evaluate_into`);
-//! * `reference_kernel_...`: the original kernel, for comparison.
+//! * `reference_kernel_...`: the original kernel, for comparison;
+//! * `paired_rows_kernel_...`: the previous upright kernel (rows of one
+//!   station in pairs, `(Fz, Mz)` among them), kept here to compare the
+//!   current one against on a loaded machine.
 //!
 //! Run: `cargo bench --bench graham`
 
 use criteria::indices::Reaction;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use mii::models::graham::{GrahamBatch, GrahamBlock};
-use shipmotion::frames::ShVec;
+use mii::models::graham::{GrahamBatch, GrahamBlock, SharedSample};
+use shipmotion::frames::{MoVec, ShVec};
 use shipmotion::kinematics::{Dof, ShipState, StationFrame};
 use shipmotion::motion::MotionSource;
 use shipmotion::motion::analytic::{SineComponent, SineMotion};
@@ -49,6 +52,77 @@ fn stations() -> Vec<(GrahamBlock, StationFrame)> {
         .collect()
 }
 
+/// The previous upright kernel: per station, the rows in the pairs
+/// `(Fx, Fy)`, `(Mx, My)`, `(Fz, Mz)`, column by column, skipping the
+/// columns where both rows of a pair are zero.
+struct PairedRows {
+    pairs: Vec<[[[f64; 2]; 3]; 12]>,
+}
+
+const PAIR_ROWS: [[usize; 2]; 3] = [[0, 1], [3, 4], [2, 5]];
+
+/// Columns where both rows of a pair are zero for the upright block.
+const PAIR_ZEROS: [[bool; 12]; 3] = {
+    const F: bool = false;
+    const T: bool = true;
+    [
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [F, F, T, F, F, F, F, F, F, F, F, F],
+        [T, T, F, F, F, F, F, F, T, T, F, F],
+    ]
+};
+
+/// `C u` for one station in the pairs layout (the previous kernel's body).
+#[inline(always)]
+fn apply_pairs(c: &[[[f64; 2]; 3]; 12], u: &[f64; 12]) -> [[f64; 2]; 3] {
+    let mut r = [[0.0; 2]; 3];
+    for k in 0..12 {
+        let uk = u[k];
+        for p in 0..3 {
+            if PAIR_ZEROS[p][k] {
+                continue;
+            }
+            for l in 0..2 {
+                r[p][l] += c[k][p][l] * uk;
+            }
+        }
+    }
+    r
+}
+
+impl PairedRows {
+    fn new(batch: &GrahamBatch) -> Self {
+        let pairs = (0..batch.len())
+            .map(|i| {
+                let c = batch.coefficients(i);
+                std::array::from_fn(|k| std::array::from_fn(|p| PAIR_ROWS[p].map(|row| c[row][k])))
+            })
+            .collect();
+        Self { pairs }
+    }
+
+    #[inline]
+    fn evaluate_into(&self, batch: &GrahamBatch, shared: &SharedSample, out: &mut [Reaction]) {
+        let u = &shared.u;
+        if !batch.skips_upright_zeros() || !u.iter().all(|v| v.is_finite()) {
+            return batch.evaluate_into_reference(shared, out);
+        }
+        for (c, o) in self.pairs.iter().zip(out.iter_mut()) {
+            let r = apply_pairs(c, u);
+            let mut v = [0.0; 6];
+            for p in 0..3 {
+                for l in 0..2 {
+                    v[PAIR_ROWS[p][l]] = r[p][l];
+                }
+            }
+            *o = Reaction {
+                force: MoVec::new(v[0], v[1], v[2]),
+                moment: MoVec::new(v[3], v[4], v[5]),
+            };
+        }
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let rec = record();
     let batch = GrahamBatch::new(&stations()).unwrap();
@@ -73,6 +147,18 @@ fn bench(c: &mut Criterion) {
             for s in &rec {
                 let ship = ShipState::from_sample(black_box(s), seq);
                 batch.evaluate_into_reference(&batch.shared(&ship), &mut out);
+                acc += out[7].force.z();
+            }
+            black_box(acc)
+        })
+    });
+    let paired = PairedRows::new(&batch);
+    g.bench_function("paired_rows_kernel_20_stations_18000_samples", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for s in &rec {
+                let ship = ShipState::from_sample(black_box(s), seq);
+                paired.evaluate_into(&batch, &batch.shared(&ship), &mut out);
                 acc += out[7].force.z();
             }
             black_box(acc)

@@ -1,4 +1,4 @@
-//! The Graham batch's paired-row kernel and its fast ship state give the
+//! The Graham batch's upright kernel and its fast ship state give the
 //! same bits as the reference kernel and `ShipState::from_sample`.
 
 use criteria::indices::Reaction;
@@ -133,5 +133,36 @@ fn edge_samples_have_the_reference_bits() {
         batch.evaluate_into(&shared, &mut a);
         batch.evaluate_into_reference(&shared, &mut b);
         assert_eq!(bits(&a), bits(&b), "{s:?}");
+    }
+}
+
+/// An output slice shorter or longer than the batch: the stations it has
+/// room for get the reference bits (an odd count ends inside a pair of
+/// stations), and the entries past the batch are left alone.
+#[test]
+fn output_shorter_or_longer_than_the_batch() {
+    let s = sample(&std::array::from_fn(|i| 0.37 * i as f64 - 2.9), 0.4);
+    let ship = ShipState::from_sample(&s, AngleSequence::Xyz);
+    for n in [1, 2, 5, 6, 20] {
+        let batch = GrahamBatch::new(&stations(n, false, 0.8)).unwrap();
+        assert!(batch.skips_upright_zeros());
+        let shared = batch.shared(&ship);
+        let mut full = vec![Reaction::default(); n];
+        batch.evaluate_into_reference(&shared, &mut full);
+        for len in [0, n.saturating_sub(1), n, n + 3] {
+            let marker = Reaction {
+                force: MoVec::new(7.0, 7.0, 7.0),
+                moment: MoVec::new(7.0, 7.0, 7.0),
+            };
+            let mut out = vec![marker; len];
+            batch.evaluate_into(&shared, &mut out);
+            let k = len.min(n);
+            assert_eq!(bits(&out[..k]), bits(&full[..k]), "n {n} len {len}");
+            assert_eq!(
+                bits(&out[k..]),
+                bits(&vec![marker; len - k]),
+                "n {n} len {len}"
+            );
+        }
     }
 }

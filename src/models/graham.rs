@@ -29,6 +29,7 @@ use criteria::indices::Reaction;
 use nalgebra::{Matrix3, Vector3};
 use shipmotion::frames::{InVec, MoVec};
 use shipmotion::kinematics::{STANDARD_GRAVITY, ShipState, StationFrame, StationState};
+use wide::f64x2;
 
 /// Mass properties of a rigid block standing at a station.
 #[derive(Clone, Debug, PartialEq)]
@@ -207,31 +208,44 @@ pub struct GrahamBatch {
     /// Per station, the matrix stored column by column (`cols[k][row]`): the
     /// reference kernel's layout ([`GrahamBatch::evaluate_into_reference`]).
     cols: Vec<[[f64; 6]; 12]>,
-    /// For the upright kernel: per station, column by column, the rows in
-    /// the pairs of [`PAIR_ROWS`] (`pairs[k][p] = [C[r0][k], C[r1][k]]`).
-    pairs: Vec<[[[f64; 2]; 3]; 12]>,
+    /// For the upright kernel: the stations two at a time, column by
+    /// column, in the slots of [`TWIN_SLOTS`] (`twins[i][k][slot]` holds
+    /// stations `2i` and `2i + 1`; a missing second station is zeros).
+    twins: Vec<[[f64x2; 6]; 12]>,
     /// True when every station's matrix is zero wherever [`UPRIGHT_ZEROS`]
     /// says (the upright symmetric block), so those terms can be skipped.
     upright: bool,
 }
 
-/// The rows of a station's matrix taken two at a time by the upright
-/// kernel (one SSE2 multiply and add per pair and column): `(Fx, Fy)`,
-/// `(Mx, My)`, `(Fz, Mz)`, so that the pairs share their zero columns.
-const PAIR_ROWS: [[usize; 2]; 3] = [[0, 1], [3, 4], [2, 5]];
+/// The six packed accumulators of the upright kernel, each two
+/// `(station, row)` entries of a pair of stations `(a, b) = (0, 1)`:
+/// `(Fx, Fy)` and `(Mx, My)` of `a`, the same of `b`, then `Fz` of both
+/// and `Mz` of both. The rows go together where they share their zero
+/// columns ([`UPRIGHT_ZEROS`]): `Fx, Fy, Mx, My` all lack only `g_z`, while
+/// `Fz` (7 terms) and `Mz` (1 term) are paired across the two stations, so
+/// no packed operation is spent on a zero (52 per station, the number of
+/// non-zero entries; pairing `(Fz, Mz)` of one station took 60).
+const TWIN_SLOTS: [[(usize, usize); 2]; 6] = [
+    [(0, 0), (0, 1)],
+    [(0, 3), (0, 4)],
+    [(1, 0), (1, 1)],
+    [(1, 3), (1, 4)],
+    [(0, 2), (1, 2)],
+    [(0, 5), (1, 5)],
+];
 
-/// Columns `k` where both rows of a pair of [`PAIR_ROWS`] are zero for the
-/// upright block ([`UPRIGHT_ZEROS`]): skipped by the upright kernel.
-const PAIR_ZEROS: [[bool; 12]; 3] = {
-    let mut z = [[false; 12]; 3];
-    let mut p = 0;
-    while p < 3 {
+/// Columns `k` where both entries of a slot of [`TWIN_SLOTS`] are zero for
+/// the upright block ([`UPRIGHT_ZEROS`]): skipped by the upright kernel.
+const TWIN_ZEROS: [[bool; 12]; 6] = {
+    let mut z = [[false; 12]; 6];
+    let mut s = 0;
+    while s < 6 {
         let mut k = 0;
         while k < 12 {
-            z[p][k] = UPRIGHT_ZEROS[PAIR_ROWS[p][0]][k] && UPRIGHT_ZEROS[PAIR_ROWS[p][1]][k];
+            z[s][k] = UPRIGHT_ZEROS[TWIN_SLOTS[s][0].1][k] && UPRIGHT_ZEROS[TWIN_SLOTS[s][1].1][k];
             k += 1;
         }
-        p += 1;
+        s += 1;
     }
     z
 };
@@ -279,10 +293,18 @@ impl GrahamBatch {
                 std::array::from_fn(|k| std::array::from_fn(|row| c[row][k]))
             })
             .collect();
-        let pairs = cols
-            .iter()
-            .map(|c| {
-                std::array::from_fn(|k| std::array::from_fn(|p| PAIR_ROWS[p].map(|row| c[k][row])))
+        let twins = cols
+            .chunks(2)
+            .map(|two| {
+                let entry = |station: usize, row: usize, k: usize| {
+                    two.get(station).map_or(0.0, |c| c[k][row])
+                };
+                std::array::from_fn(|k| {
+                    std::array::from_fn(|slot| {
+                        let [(s0, r0), (s1, r1)] = TWIN_SLOTS[slot];
+                        f64x2::new([entry(s0, r0, k), entry(s1, r1, k)])
+                    })
+                })
             })
             .collect();
         let upright = cols
@@ -291,7 +313,7 @@ impl GrahamBatch {
         Ok(Self {
             gravity,
             cols,
-            pairs,
+            twins,
             upright,
         })
     }
@@ -328,32 +350,37 @@ impl GrahamBatch {
     ///
     /// The same bits as [`GrahamBatch::evaluate_into_reference`]. When every
     /// block is upright ([`GrahamBatch::skips_upright_zeros`]) the kernel
-    /// takes the rows in pairs that share their zero columns and skips those
-    /// terms; each entry's sum still runs over `k = 0..12` in the same order
-    /// with the same products, and a skipped term changes nothing: a sum
-    /// that starts at `+0` is never `-0` (in round-to-nearest `x + y` is
-    /// `-0` only when both are), so adding `0 * u_k = +-0` leaves it as it
-    /// is. That needs a finite `u`; a sample with a non-finite quantity, and
-    /// any batch with a block that is not upright, goes through the
-    /// reference kernel.
+    /// takes the stations two at a time in packed pairs of entries
+    /// ([`TWIN_SLOTS`]) and skips the terms where both entries of a pair are
+    /// zero; each entry's sum still runs over `k = 0..12` in the same order
+    /// with the same products (a packed multiply or add is the scalar IEEE
+    /// operation on each half, and Rust never fuses them), and a skipped
+    /// term changes nothing: a sum that starts at `+0` is never `-0` (in
+    /// round-to-nearest `x + y` is `-0` only when both are), so adding
+    /// `0 * u_k = +-0` leaves it as it is. That needs a finite `u`; a sample
+    /// with a non-finite quantity, and any batch with a block that is not
+    /// upright, goes through the reference kernel.
     #[inline]
     pub fn evaluate_into(&self, shared: &SharedSample, out: &mut [Reaction]) {
         let u = &shared.u;
         if !self.upright || !u.iter().all(|v| v.is_finite()) {
             return self.evaluate_into_reference(shared, out);
         }
-        for (c, o) in self.pairs.iter().zip(out.iter_mut()) {
-            let r = apply_pairs(c, u);
-            let mut v = [0.0; 6];
-            for p in 0..3 {
-                for l in 0..2 {
-                    v[PAIR_ROWS[p][l]] = r[p][l];
-                }
-            }
-            *o = Reaction {
-                force: MoVec::new(v[0], v[1], v[2]),
-                moment: MoVec::new(v[3], v[4], v[5]),
-            };
+        let mut splat = [f64x2::ZERO; 12];
+        for (s, &uk) in splat.iter_mut().zip(u) {
+            *s = f64x2::splat(uk);
+        }
+        let u = &splat;
+        let n = out.len().min(self.len());
+        let (full, rest) = out[..n].as_chunks_mut::<2>();
+        for (t, o) in self.twins.iter().zip(full.iter_mut()) {
+            let r = apply_twin(t, u);
+            *o = [twin_reaction(&r, 0), twin_reaction(&r, 1)];
+        }
+        if let [o] = rest
+            && let Some(t) = self.twins.get(n / 2)
+        {
+            *o = twin_reaction(&apply_twin(t, u), 0);
         }
     }
 
@@ -396,24 +423,50 @@ impl GrahamBatch {
     }
 }
 
-/// `C u` for one upright station in the [`PAIR_ROWS`] layout, skipping
-/// [`PAIR_ZEROS`] (constant bounds: unrolled, the skips resolved at compile
-/// time).
+/// Column `K` of a pair of upright stations ([`TWIN_SLOTS`]) added to
+/// the sums `r`, the zero slots ([`TWIN_ZEROS`]) skipped at compile time.
 #[inline(always)]
-fn apply_pairs(c: &[[[f64; 2]; 3]; 12], u: &[f64; 12]) -> [[f64; 2]; 3] {
-    let mut r = [[0.0; 2]; 3];
-    for k in 0..12 {
-        let uk = u[k];
-        for p in 0..3 {
-            if PAIR_ZEROS[p][k] {
-                continue;
-            }
-            for l in 0..2 {
-                r[p][l] += c[k][p][l] * uk;
-            }
+fn twin_column<const K: usize>(r: &mut [f64x2; 6], c: &[[f64x2; 6]; 12], u: &[f64x2; 12]) {
+    for slot in 0..6 {
+        if !TWIN_ZEROS[slot][K] {
+            r[slot] = r[slot] + c[K][slot] * u[K];
         }
     }
+}
+
+/// `C u` for a pair of upright stations in the [`TWIN_SLOTS`] layout: the
+/// columns in order `k = 0..12`, unrolled (the compiler does not fully
+/// unroll a loop this size on its own, and the skips are only free when it
+/// does).
+#[inline(always)]
+fn apply_twin(c: &[[f64x2; 6]; 12], u: &[f64x2; 12]) -> [f64x2; 6] {
+    let mut r = [f64x2::ZERO; 6];
+    twin_column::<0>(&mut r, c, u);
+    twin_column::<1>(&mut r, c, u);
+    twin_column::<2>(&mut r, c, u);
+    twin_column::<3>(&mut r, c, u);
+    twin_column::<4>(&mut r, c, u);
+    twin_column::<5>(&mut r, c, u);
+    twin_column::<6>(&mut r, c, u);
+    twin_column::<7>(&mut r, c, u);
+    twin_column::<8>(&mut r, c, u);
+    twin_column::<9>(&mut r, c, u);
+    twin_column::<10>(&mut r, c, u);
+    twin_column::<11>(&mut r, c, u);
     r
+}
+
+/// Station `l` (0 or 1) of a pair's sums ([`TWIN_SLOTS`]) as a reaction.
+#[inline(always)]
+fn twin_reaction(r: &[f64x2; 6], l: usize) -> Reaction {
+    // (Plain element reads: `[T; N]::map` here is not always inlined.)
+    let f = r[2 * l].to_array();
+    let m = r[2 * l + 1].to_array();
+    let (fz, mz) = (r[4].to_array()[l], r[5].to_array()[l]);
+    Reaction {
+        force: MoVec::new(f[0], f[1], fz),
+        moment: MoVec::new(m[0], m[1], mz),
+    }
 }
 
 /// `(F, M)` of a block at a station as an explicitly linear function of
