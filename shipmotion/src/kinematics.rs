@@ -345,14 +345,23 @@ impl ShipState {
 
     /// Motion of the point fixed to the ship at `p` (SH components, m, from G).
     pub fn point(&self, p: &ShVec) -> PointMotion {
-        let w = self.omega;
-        let wxp = w.cross(p);
-        let acc_sh = self.alpha.cross(p) + w.cross(&wxp);
+        let wxp = self.omega.cross(p);
         PointMotion {
             position: self.origin.position + self.rotation * *p,
             velocity: self.origin.velocity + self.rotation * wxp,
-            acceleration: self.origin.acceleration + self.rotation * acc_sh,
+            acceleration: self.point_acceleration(p),
         }
+    }
+
+    /// Acceleration (IN, m/s^2) of the point fixed to the ship at `p` (SH
+    /// components, m, from G): [`ShipState::point`]'s acceleration alone, by
+    /// the same operations (the same bits), for callers that need nothing
+    /// else of the point's motion.
+    #[inline]
+    pub fn point_acceleration(&self, p: &ShVec) -> InVec {
+        let w = self.omega;
+        let acc_sh = self.alpha.cross(p) + w.cross(&w.cross(p));
+        self.origin.acceleration + self.rotation * acc_sh
     }
 
     /// The state of a station's model frame MO.

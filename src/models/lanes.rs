@@ -50,6 +50,9 @@ pub trait Real:
     fn zip3_map(self, b: Self, c: Self, f: impl Fn(f64, f64, f64) -> f64) -> Self;
     /// Whether any lane is non-zero (NaN counts as non-zero).
     fn any_nonzero(self) -> bool;
+    /// Whether `f` holds for any lane (every lane is tested, no short
+    /// circuit).
+    fn any(self, f: impl Fn(f64) -> bool) -> bool;
     /// Sine and cosine of each lane ([`sin_cos`]).
     fn sin_cos(self) -> (Self, Self);
 }
@@ -186,6 +189,10 @@ impl Real for f64 {
         self != 0.0
     }
     #[inline(always)]
+    fn any(self, f: impl Fn(f64) -> bool) -> bool {
+        f(self)
+    }
+    #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         sin_cos(self)
     }
@@ -247,6 +254,10 @@ impl Real for Lanes {
     #[inline(always)]
     fn any_nonzero(self) -> bool {
         self.0.iter().any(|&x| x != 0.0)
+    }
+    #[inline(always)]
+    fn any(self, f: impl Fn(f64) -> bool) -> bool {
+        self.0.iter().fold(false, |a, &x| a | f(x))
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {

@@ -310,6 +310,8 @@ pub struct Pendulum {
     inertia: Matrix3<f64>,
     inertia_a: Matrix3<f64>,
     c: Vector3<f64>,
+    /// `|c|`, m (the fall check's inclination divides by it).
+    c_norm: f64,
     joint: JointModel,
     stiffness: [f64; 2],
     damping: [f64; 2],
@@ -518,6 +520,7 @@ impl Pendulum {
             inertia: cfg.inertia,
             inertia_a,
             c,
+            c_norm: c.norm(),
             joint: cfg.joint,
             stiffness: cfg.stiffness,
             damping: cfg.damping,
@@ -723,13 +726,25 @@ impl Pendulum {
                 continue;
             }
             let [lo, hi] = self.torque_limits[k];
-            ankle[k] = cmd[k].map(|x| x.clamp(lo, hi));
+            // Within the torque range (nearly always) the clamp returns its
+            // argument: the lane-wise clamp only when some lane is outside.
+            ankle[k] = if cmd[k].any(|x| x < lo || x > hi) {
+                cmd[k].map(|x| x.clamp(lo, hi))
+            } else {
+                cmd[k]
+            };
             let [qlo, qhi] = self.limits[k];
             let stop = self.stop;
-            tau[k] = ankle[k]
-                + q[k].zip3_map(qd[k], joint_inertia[k], |q, qd, i| {
+            // `StopParams::force` is +0 unless `q > hi` or `q < lo`: the
+            // lane-wise stop force only when some lane is against a stop.
+            let stop_force = if q[k].any(|q| q > qhi || q < qlo) {
+                q[k].zip3_map(qd[k], joint_inertia[k], |q, qd, i| {
                     stop.force(q, qd, qlo, qhi, i)
-                });
+                })
+            } else {
+                zero
+            };
+            tau[k] = ankle[k] + stop_force;
         }
 
         // Deck kinematics in LO.
@@ -824,7 +839,7 @@ impl Pendulum {
     /// [`Pendulum::inclination_cos`] from the sines and cosines of `q`.
     #[inline]
     fn inclination_cos_pre(&self, sc: [(f64, f64); 2], st: &StationState) -> f64 {
-        let n = self.c.norm();
+        let n = self.c_norm;
         if n == 0.0 {
             return 1.0;
         }

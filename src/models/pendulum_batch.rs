@@ -11,8 +11,9 @@
 //! computes those once per sample (the ship, by [`ShipState::from_sample`], the same
 //! bits as `ShipState::from_sample` with fewer `sin_cos`) or once per sample and heading
 //! (the frame's attitude, the vertical angles) and keeps per case only what
-//! is the case's own: its state (stored structure-of-arrays), the position
-//! of its station point, and the equations of motion.
+//! is the case's own: its state and solution (kept in the lanes of its
+//! block between steps), the acceleration of its station point, and the
+//! equations of motion.
 //!
 //! # Same bits as the single-case run
 //!
@@ -55,21 +56,21 @@
 //! # Cost
 //!
 //! Per step and case: four evaluations of the equations of motion (each two
-//! `sin_cos`, one 3 x 3 solve), the motion of the station point at two
-//! instants, the fall check. Per step and heading: the frame attitude and
+//! `sin_cos`, one 3 x 3 solve), the acceleration of the station point at
+//! two instants (its position and velocity are not needed), the fall check. Per step and heading: the frame attitude and
 //! vertical angles at two instants. Per step: two motion samples and ship
 //! states. No allocation in the step (the event buffer grows only when
 //! events happen and keeps its capacity).
 
 use crate::error::{Error, Result};
 use crate::models::coupled::{CoupledConfig, CoupledRun, FallAction, Integrator, PersonConfig};
-use crate::models::lanes::{LANES, Lanes, Real, V3, sin_cos};
+use crate::models::lanes::{LANES, Lanes, Real, V3};
 use crate::models::pendulum::{
     CheckPre, Deck, Pendulum, PendulumSolution, Solution, vertical_angles,
 };
 use crate::models::stepper::{Channels, Event, Model, ModelOutput, StopReason};
 use criteria::indices::Reaction;
-use shipmotion::frames::{In, Mo, MoVec, Rot};
+use shipmotion::frames::{InVec, MoVec};
 use shipmotion::kinematics::{AngleSequence, ShipState, StationFrame, StationState};
 use shipmotion::motion::MotionSource;
 
@@ -114,9 +115,12 @@ pub enum CaseStatus {
 /// (the parts of [`StationState`] that do not depend on the station point).
 #[derive(Copy, Clone, Debug)]
 struct FrameMotion {
-    q: Rot<Mo, In>,
-    omega: MoVec,
-    alpha: MoVec,
+    /// The group's station state with its point left at rest at the origin:
+    /// only its attitude is read (the fall check's vertical, `up`).
+    st: StationState,
+    /// Its attitude and angular motion as the equations read them (the
+    /// acceleration, a zero here, is each case's own: [`deck_lanes`]).
+    deck: Deck<f64>,
     vert: Vert,
 }
 
@@ -135,22 +139,27 @@ impl FrameMotion {
             ([0.0; 2], [0.0; 2])
         };
         Self {
-            q: st.q,
-            omega: st.omega,
-            alpha: st.alpha,
+            st,
+            deck: Deck::of(&st),
             vert,
         }
     }
+}
 
-    #[inline]
-    fn station(&self, ship: &ShipState, frame: &StationFrame) -> StationState {
-        StationState {
-            origin: ship.point(&frame.position),
-            q: self.q,
-            omega: self.omega,
-            alpha: self.alpha,
-        }
-    }
+/// Up to [`LANES`] cases of equal dynamics stepped in the lanes of one
+/// solve, and their state and solution kept in lanes between steps.
+#[derive(Copy, Clone, Debug)]
+struct Block {
+    /// The cases, the last one repeated to fill a short block.
+    idx: [usize; LANES],
+    /// How many lanes are distinct cases.
+    real: usize,
+    /// The state `qi, qj, qi', qj'`.
+    y: [Lanes; 4],
+    /// The solution at the current time (derivative and output).
+    sol: Solution<Lanes>,
+    /// Sines and cosines of `qi` and `qj` at the current time.
+    sc: [(Lanes, Lanes); 2],
 }
 
 /// Many pendulum persons on one ship motion, stepped together (module docs).
@@ -171,26 +180,17 @@ pub struct PendulumBatch<'m> {
     index: usize,
     on_fall: FallAction,
     ship: ShipState,
-    // The state, structure of arrays: qi, qj, qi', qj'.
-    y: [Vec<f64>; 4],
-    // At the current time, per case: the full solution (derivative and
-    // output).
-    sol: Vec<PendulumSolution>,
-    // Per heading group at the current, mid and end instants.
-    frame_now: Vec<FrameMotion>,
+    // Per heading group at the mid and end instants.
     frame_mid: Vec<FrameMotion>,
     frame_end: Vec<FrameMotion>,
     status: Vec<CaseStatus>,
+    /// How many cases are still running.
+    running: usize,
     events: Vec<Event>,
-    // Per-step scratch (allocated once): running flags, the station states
-    // at mid and end, the end state's sines and cosines.
-    active: Vec<bool>,
-    st_mid: Vec<StationState>,
-    st_end: Vec<StationState>,
-    sc: Vec<[(f64, f64); 2]>,
-    /// The lane blocks: up to [`LANES`] cases of equal dynamics (the last
-    /// index repeated to fill a short block), and how many are real.
-    blocks: Vec<([usize; LANES], usize)>,
+    /// The lane blocks (cases of equal dynamics, in case order within each
+    /// kind), and where each case lives: its block and lane.
+    blocks: Vec<Block>,
+    at: Vec<(usize, usize)>,
 }
 
 impl std::fmt::Debug for PendulumBatch<'_> {
@@ -280,22 +280,32 @@ impl<'m> PendulumBatch<'m> {
             .iter()
             .map(|(f, c)| FrameMotion::new(&ship, f, *c))
             .collect();
-        let mut y: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n]);
-        let mut sol = Vec::with_capacity(n);
-        for (i, m) in models.iter().enumerate() {
-            let mut yi = [0.0; 4];
-            m.initial_state(&mut yi);
-            for k in 0..4 {
-                y[k][i] = yi[k];
+        let mut blocks = Vec::new();
+        let mut at = vec![(0, 0); n];
+        for (idx, real) in lane_blocks(&models) {
+            let model = &models[idx[0]];
+            let y0: [[f64; 4]; LANES] = std::array::from_fn(|l| {
+                let mut yi = [0.0; 4];
+                models[idx[l]].initial_state(&mut yi);
+                yi
+            });
+            let y: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| y0[l][k]));
+            let deck = deck_lanes(&idx, &group, &frame_now, &frames, &ship);
+            let vert = vert_lanes(&idx, &group, &frame_now);
+            let sc = [y[0].sin_cos(), y[1].sin_cos()];
+            let sol = model.solve_generic([y[0], y[1]], [y[2], y[3]], sc, &deck, Some(&vert), None);
+            for (l, &i) in idx[..real].iter().enumerate() {
+                at[i] = (blocks.len(), l);
             }
-            let fm = &frame_now[group[i]];
-            let s = fm.station(&ship, &frames[i]);
-            let c = [sin_cos(yi[0]), sin_cos(yi[1])];
-            sol.push(m.solve_pre([yi[0], yi[1]], [yi[2], yi[3]], c, &s, Some(&fm.vert), None));
+            blocks.push(Block {
+                idx,
+                real,
+                y,
+                sol,
+                sc,
+            });
         }
         let steps = (first.duration / first.dt + 1e-9).floor() as usize;
-        let st0 = ship.station(&frames[0]);
-        let blocks = lane_blocks(&models);
         Ok(Self {
             motion,
             sequence,
@@ -304,8 +314,7 @@ impl<'m> PendulumBatch<'m> {
             frames,
             group,
             frame_mid: frame_now.clone(),
-            frame_end: frame_now.clone(),
-            frame_now,
+            frame_end: frame_now,
             heads,
             start: first.start,
             dt: first.dt,
@@ -313,15 +322,11 @@ impl<'m> PendulumBatch<'m> {
             index: 0,
             on_fall: first.on_fall,
             ship,
-            y,
-            sol,
             status: vec![CaseStatus::Running; n],
+            running: n,
             events: Vec::new(),
-            active: vec![false; n],
-            st_mid: vec![st0; n],
-            st_end: vec![st0; n],
-            sc: vec![[(0.0, 1.0); 2]; n],
             blocks,
+            at,
         })
     }
 
@@ -352,7 +357,8 @@ impl<'m> PendulumBatch<'m> {
 
     /// The state `[qi, qj, qi', qj']` of case `i` (rad, rad/s).
     pub fn state(&self, i: usize) -> [f64; 4] {
-        std::array::from_fn(|k| self.y[k][i])
+        let (b, l) = self.at[i];
+        self.blocks[b].y.map(|v| v.0[l])
     }
 
     /// How case `i` stands.
@@ -363,12 +369,17 @@ impl<'m> PendulumBatch<'m> {
     /// The output of case `i` at the current time (what its coupled run's
     /// row holds for the person).
     pub fn output(&self, i: usize) -> ModelOutput {
-        output_of(&self.sol[i], &self.state(i), self.models[i].channel_names())
+        output_of(
+            &self.solution(i),
+            &self.state(i),
+            self.models[i].channel_names(),
+        )
     }
 
     /// The full solution of case `i` at the current time.
-    pub fn solution(&self, i: usize) -> &PendulumSolution {
-        &self.sol[i]
+    pub fn solution(&self, i: usize) -> PendulumSolution {
+        let (b, l) = self.at[i];
+        lane_solution(&self.blocks[b].sol, l)
     }
 
     /// Deliver the initial rows (time `start`) of every case.
@@ -391,7 +402,7 @@ impl<'m> PendulumBatch<'m> {
     /// row. Returns `false` (without stepping) once the run is complete or
     /// no case is running.
     pub fn step(&mut self, sink: &mut dyn BatchSink) -> Result<bool> {
-        if self.index >= self.steps || !self.status.contains(&CaseStatus::Running) {
+        if self.index >= self.steps || self.running == 0 {
             return Ok(false);
         }
         let t = self.time();
@@ -404,35 +415,26 @@ impl<'m> PendulumBatch<'m> {
             self.frame_end[g] = FrameMotion::new(&end_ship, f, *c);
         }
         let h6 = h / 6.0;
-        let n = self.len();
-        // The station kinematics of every running case at mid and end step.
-        for i in 0..n {
-            self.active[i] = self.status[i] == CaseStatus::Running;
-            if !self.active[i] {
-                continue;
-            }
-            let frame = &self.frames[i];
-            let g = self.group[i];
-            self.st_mid[i] = self.frame_mid[g].station(&mid_ship, frame);
-            self.st_end[i] = self.frame_end[g].station(&end_ship, frame);
-        }
         // The stages of `stepper::rk4` and the end solution, operation for
         // operation per case, a block of cases of equal dynamics at a time in
         // the lanes of one solve (`lanes` module docs). Stage 1 is the
         // solution at the start of the step, kept from the previous one.
-        for &(idx, real) in &self.blocks {
-            if !idx[..real].iter().any(|&i| self.active[i]) {
+        for b in 0..self.blocks.len() {
+            let blk = &self.blocks[b];
+            let idx = blk.idx;
+            let running: [bool; LANES] =
+                std::array::from_fn(|l| self.status[idx[l]] == CaseStatus::Running);
+            if !running[..blk.real].iter().any(|&r| r) {
                 continue;
             }
             let model = &self.models[idx[0]];
             let locked = self.locked[idx[0]];
-            let deck_mid = deck_lanes(&idx, &self.st_mid);
-            let deck_end = deck_lanes(&idx, &self.st_end);
+            let deck_mid = deck_lanes(&idx, &self.group, &self.frame_mid, &self.frames, &mid_ship);
+            let deck_end = deck_lanes(&idx, &self.group, &self.frame_end, &self.frames, &end_ship);
             let vert_mid = vert_lanes(&idx, &self.group, &self.frame_mid);
             let vert_end = vert_lanes(&idx, &self.group, &self.frame_end);
-            let y: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| self.y[k][idx[l]]));
-            let qdd1 = [0, 1].map(|k| Lanes::from_fn(|l| self.sol[idx[l]].qdd[k]));
-            let k1 = derivative(&y, qdd1, locked);
+            let y = blk.y;
+            let k1 = derivative(&y, blk.sol.qdd, locked);
             let half = Lanes::splat(0.5 * h);
             let t2: [Lanes; 4] = std::array::from_fn(|k| y[k] + half * k1[k]);
             let k2 = stage_lanes(model, &t2, &deck_mid, &vert_mid, locked);
@@ -455,47 +457,62 @@ impl<'m> PendulumBatch<'m> {
                 Some(&vert_end),
                 None,
             );
-            for (l, &i) in idx[..real].iter().enumerate() {
-                if !self.active[i] {
-                    continue;
-                }
-                let yi: [f64; 4] = std::array::from_fn(|k| yn[k].0[l]);
-                if !yi.iter().all(|v| v.is_finite()) {
-                    self.status[i] = CaseStatus::Failed {
+            // A lane takes the new state when its case runs and the state is
+            // finite (a repeated lane mirrors its case: same inputs, same
+            // bits); a case whose state is not finite fails here.
+            let keep: [bool; LANES] =
+                std::array::from_fn(|l| running[l] && yn.iter().all(|v| v.0[l].is_finite()));
+            for l in 0..blk.real {
+                if running[l] && !keep[l] {
+                    self.status[idx[l]] = CaseStatus::Failed {
                         quantity: "coupled state (is dt too large for the link, stop or \
                                    controller stiffness? try a smaller dt or the adaptive \
                                    integrator)"
                             .into(),
                         t: t_end,
                     };
-                    self.active[i] = false;
-                    continue;
+                    self.running -= 1;
                 }
-                for k in 0..4 {
-                    self.y[k][i] = yi[k];
-                }
-                self.sol[i] = lane_solution(&sol, l);
-                self.sc[i] = [(sc[0].0.0[l], sc[0].1.0[l]), (sc[1].0.0[l], sc[1].1.0[l])];
+            }
+            let blk = &mut self.blocks[b];
+            if keep.iter().all(|&k| k) {
+                blk.y = yn;
+                blk.sol = sol;
+                blk.sc = sc;
+            } else {
+                store_lanes(blk, &yn, &sol, &sc, &keep);
             }
         }
-        for i in 0..n {
-            if !self.active[i] {
+        for i in 0..self.len() {
+            if self.status[i] != CaseStatus::Running {
                 continue;
             }
-            let yn: [f64; 4] = std::array::from_fn(|k| self.y[k][i]);
+            let (b, l) = self.at[i];
+            let blk = &self.blocks[b];
+            let yn: [f64; 4] = blk.y.map(|v| v.0[l]);
             let fe = &self.frame_end[self.group[i]];
             self.events.clear();
             let pre = CheckPre {
                 vert: fe.vert,
-                sc: self.sc[i],
+                sc: [
+                    (blk.sc[0].0.0[l], blk.sc[0].1.0[l]),
+                    (blk.sc[1].0.0[l], blk.sc[1].1.0[l]),
+                ],
             };
-            self.models[i].check_pre(t_end, &yn, &self.st_end[i], Some(&pre), &mut self.events);
-            let out = output_of(&self.sol[i], &yn, self.models[i].channel_names());
+            // The check reads only the station's attitude (its `up`) and,
+            // with `pre`, nothing else of the station state.
+            self.models[i].check_pre(t_end, &yn, &fe.st, Some(&pre), &mut self.events);
+            let out = output_of(
+                &lane_solution(&blk.sol, l),
+                &yn,
+                self.models[i].channel_names(),
+            );
             if !out.is_finite() {
                 self.status[i] = CaseStatus::Failed {
                     quantity: "person output".into(),
                     t: t_end,
                 };
+                self.running -= 1;
                 continue;
             }
             for e in &self.events {
@@ -506,10 +523,10 @@ impl<'m> PendulumBatch<'m> {
                 && self.on_fall == FallAction::Stop
             {
                 self.status[i] = CaseStatus::Fell { t: t_end };
+                self.running -= 1;
             }
         }
         self.ship = end_ship;
-        std::mem::swap(&mut self.frame_now, &mut self.frame_end);
         self.index += 1;
         Ok(true)
     }
@@ -522,6 +539,44 @@ impl<'m> PendulumBatch<'m> {
         while self.step(sink)? {}
         Ok(())
     }
+}
+
+/// Store the lanes `keep` of a step's state, solution and sines into the
+/// block (the others keep their values).
+fn store_lanes(
+    blk: &mut Block,
+    y: &[Lanes; 4],
+    sol: &Solution<Lanes>,
+    sc: &[(Lanes, Lanes); 2],
+    keep: &[bool; LANES],
+) {
+    let pick = |old: &mut Lanes, new: Lanes| {
+        for l in 0..LANES {
+            if keep[l] {
+                old.0[l] = new.0[l];
+            }
+        }
+    };
+    for k in 0..4 {
+        pick(&mut blk.y[k], y[k]);
+    }
+    for k in 0..2 {
+        pick(&mut blk.sc[k].0, sc[k].0);
+        pick(&mut blk.sc[k].1, sc[k].1);
+        pick(&mut blk.sol.qdd[k], sol.qdd[k]);
+        pick(&mut blk.sol.joint_torque[k], sol.joint_torque[k]);
+        pick(&mut blk.sol.ankle_command[k], sol.ankle_command[k]);
+        pick(&mut blk.sol.ankle_torque[k], sol.ankle_torque[k]);
+    }
+    for (o, n) in [
+        (&mut blk.sol.force, sol.force),
+        (&mut blk.sol.moment, sol.moment),
+    ] {
+        pick(&mut o.x, n.x);
+        pick(&mut o.y, n.y);
+        pick(&mut o.z, n.z);
+    }
+    pick(&mut blk.sol.constraint_moment, sol.constraint_moment);
 }
 
 /// The RK4 stage derivative at `y` from the joint accelerations `qdd` of
@@ -554,11 +609,21 @@ fn stage_lanes(
     derivative(y, sol.qdd, locked)
 }
 
-/// The station kinematics of a block's cases, lane by lane.
-fn deck_lanes(idx: &[usize; LANES], st: &[StationState]) -> Deck<Lanes> {
-    let d: [Deck<f64>; LANES] = std::array::from_fn(|l| Deck::of(&st[idx[l]]));
+/// The station kinematics of a block's cases, lane by lane: the attitude
+/// and angular motion of each case's heading group, and the acceleration of
+/// its station point (the same operations as `ShipState::station`).
+fn deck_lanes(
+    idx: &[usize; LANES],
+    group: &[usize],
+    frames: &[FrameMotion],
+    stations: &[StationFrame],
+    ship: &ShipState,
+) -> Deck<Lanes> {
+    let d: [&Deck<f64>; LANES] = std::array::from_fn(|l| &frames[group[idx[l]]].deck);
+    let acc: [InVec; LANES] =
+        std::array::from_fn(|l| ship.point_acceleration(&stations[idx[l]].position));
     let v = |f: fn(&Deck<f64>) -> V3<f64>| {
-        let e: [V3<f64>; LANES] = std::array::from_fn(|l| f(&d[l]));
+        let e: [V3<f64>; LANES] = std::array::from_fn(|l| f(d[l]));
         V3::new(
             Lanes::from_fn(|l| e[l].x),
             Lanes::from_fn(|l| e[l].y),
@@ -571,7 +636,11 @@ fn deck_lanes(idx: &[usize; LANES], st: &[StationState]) -> Deck<Lanes> {
             v(|d| d.q.rows[1]),
             v(|d| d.q.rows[2]),
         ]),
-        acceleration: v(|d| d.acceleration),
+        acceleration: V3::new(
+            Lanes::from_fn(|l| acc[l].x()),
+            Lanes::from_fn(|l| acc[l].y()),
+            Lanes::from_fn(|l| acc[l].z()),
+        ),
         omega: v(|d| d.omega),
         alpha: v(|d| d.alpha),
     }
