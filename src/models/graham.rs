@@ -223,8 +223,9 @@ pub struct GrahamBatch {
 /// and `Mz` of both. The rows go together where they share their zero
 /// columns ([`UPRIGHT_ZEROS`]): `Fx, Fy, Mx, My` all lack only `g_z`, while
 /// `Fz` (7 terms) and `Mz` (1 term) are paired across the two stations, so
-/// no packed operation is spent on a zero (52 per station, the number of
-/// non-zero entries; pairing `(Fz, Mz)` of one station took 60).
+/// no packed operation is spent on a zero: 26 packed multiplies and 26
+/// packed adds per station for its 52 non-zero entries (pairing `(Fz, Mz)`
+/// of one station, as the previous kernel did, took 30 and 30).
 const TWIN_SLOTS: [[(usize, usize); 2]; 6] = [
     [(0, 0), (0, 1)],
     [(0, 3), (0, 4)],
@@ -350,9 +351,9 @@ impl GrahamBatch {
     ///
     /// The same bits as [`GrahamBatch::evaluate_into_reference`]. When every
     /// block is upright ([`GrahamBatch::skips_upright_zeros`]) the kernel
-    /// takes the stations two at a time in packed pairs of entries
-    /// ([`TWIN_SLOTS`]) and skips the terms where both entries of a pair are
-    /// zero; each entry's sum still runs over `k = 0..12` in the same order
+    /// takes the stations two at a time in packed pairs of entries (`Fx, Fy`
+    /// and `Mx, My` of each station, `Fz` and `Mz` of both) and skips the
+    /// terms where both entries of a pair are zero; each entry's sum still runs over `k = 0..12` in the same order
     /// with the same products (a packed multiply or add is the scalar IEEE
     /// operation on each half, and Rust never fuses them), and a skipped
     /// term changes nothing: a sum that starts at `+0` is never `-0` (in
