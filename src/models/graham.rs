@@ -430,7 +430,7 @@ impl GrahamBatch {
 fn twin_column<const K: usize>(r: &mut [f64x2; 6], c: &[[f64x2; 6]; 12], u: &[f64x2; 12]) {
     for slot in 0..6 {
         if !TWIN_ZEROS[slot][K] {
-            r[slot] = r[slot] + c[K][slot] * u[K];
+            r[slot] += c[K][slot] * u[K];
         }
     }
 }
