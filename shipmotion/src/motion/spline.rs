@@ -203,8 +203,11 @@ impl SplineColumn {
 
     /// Value and derivatives at `t`, on interval `i` of `knots` (as given by
     /// [`Knots::locate`]; any valid interval gives the cubic of that
-    /// interval, extended beyond it if `t` lies outside).
-    #[inline]
+    /// interval, extended beyond it if `t` lies outside). Always inlined:
+    /// a motion sample evaluates up to 18 columns at one `t`, which then
+    /// share the interval's weights, and a caller that reads only the value
+    /// drops the derivatives.
+    #[inline(always)]
     pub fn eval_in(&self, knots: &Knots, i: usize, t: f64) -> SplineValue {
         let x = knots.as_slice();
         let (x0, x1) = (x[i], x[i + 1]);
