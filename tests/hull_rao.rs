@@ -366,3 +366,70 @@ fn methods_figures_are_the_committed_ones() {
         );
     }
 }
+
+#[test]
+fn a_pdstrip_offset_file_is_a_hull_file_offsets() {
+    // The box barge of BOX, as PDStrip's offset file (z from the keel,
+    // waterline at z = 3) and as the toolkit's CSV: the same hull.
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("section,x_m,point,y_m,z_m\n");
+    let mut pd = String::from("5 T 3.0\n");
+    for (i, x) in [-25.0, -12.5, 0.0, 12.5, 25.0].iter().enumerate() {
+        pd.push_str(&format!("{x} 4 0\n0 5 5 5\n0 0 1.5 3\n"));
+        for (k, (y, z)) in [(0.0, -3.0), (5.0, -3.0), (5.0, -1.5), (5.0, 0.0)]
+            .iter()
+            .enumerate()
+        {
+            csv.push_str(&format!("S{i},{x},{},{y},{z}\n", k + 1));
+        }
+    }
+    std::fs::write(dir.path().join("box.csv"), csv).unwrap();
+    std::fs::write(dir.path().join("box.pdstrip"), &pd).unwrap();
+    let hp = dir.path().join("hull.toml");
+    std::fs::write(&hp, BOX).unwrap();
+    let a = mii::hull::load(&hp).unwrap();
+    let pp = dir.path().join("hull-pd.toml");
+    std::fs::write(
+        &pp,
+        BOX.replace(
+            "offsets = \"box.csv\"",
+            "offsets = \"box.pdstrip\"\nformat = \"pdstrip\"",
+        ),
+    )
+    .unwrap();
+    let b = mii::hull::load(&pp).unwrap();
+    assert_relative_eq!(
+        b.input.hull.volume(),
+        50.0 * 10.0 * 3.0,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(
+        b.input.hull.volume(),
+        a.input.hull.volume(),
+        max_relative = 1e-12
+    );
+    for (p, q) in b.input.hull.sections().iter().zip(a.input.hull.sections()) {
+        assert_eq!(p.points, q.points);
+    }
+    // A malformed file: the hull file, the field and the offsets' line.
+    std::fs::write(
+        dir.path().join("box.pdstrip"),
+        pd.replace("5 T 3.0", "5 F 3.0"),
+    )
+    .unwrap();
+    let e = mii::hull::load(&pp).unwrap_err().to_string();
+    assert!(
+        e.contains("hull-pd.toml") && e.contains("box.pdstrip:1:") && e.contains("sym = F"),
+        "{e}"
+    );
+    std::fs::write(
+        &pp,
+        BOX.replace(
+            "offsets = \"box.csv\"",
+            "offsets = \"box.csv\"\nformat = \"dxf\"",
+        ),
+    )
+    .unwrap();
+    let e = mii::hull::load(&pp).unwrap_err().to_string();
+    assert!(e.contains("hull.format = \"dxf\""), "{e}");
+}

@@ -256,3 +256,81 @@ fn a_csv_with_a_speed_column_is_a_per_speed_set() {
         "{e}"
     );
 }
+
+/// A synthetic Capytaine forward-speed dataset of `shipmotion`'s tests
+/// (`shipmotion/tests/data/capytaine_box/make_forward_speed.py`).
+fn capytaine_data(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("shipmotion/tests/data/capytaine_box")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn a_capytaine_dataset_with_forward_speeds_is_a_per_speed_set() {
+    use shipmotion::rao::capytaine::{CapytaineDataset, CapytaineRaos};
+    let dir = tempfile::tempdir().unwrap();
+    let sets = CapytaineDataset::open(capytaine_data("box_speeds_nc3.nc"))
+        .unwrap()
+        .raos_by_speed(&CapytaineRaos::Stored)
+        .unwrap();
+    // 2 m/s = 3.8877 kn: the study's 3.888 kn is that speed (within 0.01 kn);
+    // 1.944 kn lies halfway.
+    let file = capytaine_data("box_speeds_nc3.nc");
+    let rao = format!("{{ file = {file:?}, raos = \"stored\" }}");
+    let s = Study::load(&study_text(dir.path(), &rao, "[0.0, 1.944, 3.888]")).unwrap();
+    let half = 1.944 / 3.888;
+    for (i, want) in [
+        (0, vec![(1.0, &sets[0].1)]),
+        (1, vec![(1.0 - half, &sets[0].1), (half, &sets[1].1)]),
+        (2, vec![(1.0, &sets[1].1)]),
+    ] {
+        let got = s.rao(i);
+        for ih in 0..got.headings().len() {
+            for iw in 0..got.omegas().len() {
+                for d in 0..6 {
+                    let q: Complex64 = want.iter().map(|(w, set)| set.value(ih, iw)[d] * *w).sum();
+                    let p = got.value(ih, iw)[d];
+                    assert!(
+                        (p - q).norm() <= 1e-12 * (1.0 + q.norm()),
+                        "{i}: {p} vs {q}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(
+        s.rao_label.contains("capytaine forward speeds"),
+        "{}",
+        s.rao_label
+    );
+    // A one-speed dataset in a list: its speed_kn must agree with the file's.
+    let one = capytaine_data("box_speed2_nc3.nc");
+    let zero = capytaine_data("box_nc3.nc");
+    let list = |kn: f64| {
+        format!(
+            "[ {{ file = {zero:?}, raos = \"stored\", speed_kn = 0.0 }}, \
+             {{ file = {one:?}, raos = \"stored\", speed_kn = {kn} }} ]"
+        )
+    };
+    let s = Study::load(&study_text(dir.path(), &list(3.888), "[0.0, 3.888]")).unwrap();
+    let (p, q) = (s.rao(1).value(2, 3)[2], sets[1].1.value(2, 3)[2]);
+    assert!((p - q).norm() <= 1e-12, "{p} vs {q}");
+    let e = Study::load(&study_text(dir.path(), &list(10.0), "[0.0, 10.0]"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("ship.rao[1]")
+            && e.contains("box_speed2_nc3.nc")
+            && e.contains("2 m/s (3.888 kn)")
+            && e.contains("speed_kn = 10 kn"),
+        "{e}"
+    );
+    // Rebuilt RAOs are zero-speed only.
+    let rao = format!("{{ file = {file:?}, roll_damping = 0.05 }}");
+    let e = Study::load(&study_text(dir.path(), &rao, "[0.0]"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("zero speed only"), "{e}");
+}

@@ -83,7 +83,7 @@ fn pdstrip_frigate_reads_back_to_the_csv_hull() {
 fn pdstrip_list_directed_forms_are_read() {
     // A box barge, L 20, B 4, T 2, three stations; commas, `r*v`,
     // Fortran exponents and logicals, remarks after the values.
-    let text = "3,.true., 2.0  three sections\n\
+    let text = "3,.true., 2.0  three sections / remark: 2*T is not read\n\
                 -10 3 0\n0 2 2\n0 0 2D0   z (a remark after the read's last value)\n\
                 0.0 3 0\n0 2*2\n0 0 2\n\
                 1.0E1 3 0\n0 2 2 0 0 2\n";

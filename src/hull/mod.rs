@@ -148,8 +148,17 @@ pub fn load(path: &Path) -> Result<HullFile> {
 fn resolve(path: &Path, raw: RawHullFile) -> Result<HullFile> {
     let base = path.parent().unwrap_or(Path::new("."));
     let offsets = base.join(&raw.hull.offsets);
-    let hull = Hull::read_csv(&offsets)
-        .map_err(|e| cfg(path, format!("hull.offsets = {:?}: {e}", raw.hull.offsets)))?;
+    let hull = match raw.hull.format.as_deref() {
+        None | Some("csv") => Hull::read_csv(&offsets),
+        Some("pdstrip") => Hull::read_pdstrip(&offsets),
+        Some(other) => {
+            return Err(cfg(
+                path,
+                format!("hull.format = {other:?}: expected \"csv\" (default) or \"pdstrip\""),
+            ));
+        }
+    }
+    .map_err(|e| cfg(path, format!("hull.offsets = {:?}: {e}", raw.hull.offsets)))?;
     let env = &raw.environment;
     let rho = env.rho.unwrap_or(DEFAULT_RHO);
     let g = env.g.unwrap_or(crate::spec::DEFAULT_GRAVITY);

@@ -34,8 +34,12 @@ pub struct RawHullFile {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawHull {
-    /// The sections CSV, relative to the hull file.
+    /// The offsets file, relative to the hull file.
     pub offsets: String,
+    /// Its format: `"csv"` (the toolkit's sections CSV, default) or
+    /// `"pdstrip"` (PDStrip's section offset file).
+    #[serde(default)]
+    pub format: Option<String>,
     /// A pair of bilge keels (optional).
     #[serde(default)]
     pub bilge_keels: Option<RawBilgeKeels>,

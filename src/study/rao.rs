@@ -136,12 +136,16 @@ fn capytaine_choice(
 
 /// Resolve `{ file, format, ... }` or `{ particulars = { ... } }`. RAOs read from a file are the same for
 /// every speed (zero-speed panel-code results used at the encounter
-/// frequency).
+/// frequency), except a file with sets per speed (a CSV `speed_kn` column,
+/// a Capytaine dataset with `forward_speed`). `listed_kn`: the entry's
+/// `speed_kn` in a per-speed list, which a Capytaine dataset's nonzero
+/// speed must agree with (its set at that speed is taken).
 fn resolve_rao_table(
     t: &toml::Table,
     speeds_kn: &[f64],
     path: &Path,
     base: &Path,
+    listed_kn: Option<f64>,
 ) -> Result<(Vec<Arc<RaoSet>>, String)> {
     if let Some(v) = t.get("particulars") {
         if t.len() > 1 {
@@ -291,9 +295,13 @@ fn resolve_rao_table(
         }
         "capytaine" => {
             let choice = capytaine_choice(t, path)?;
-            shipmotion::rao::capytaine::CapytaineDataset::open(&file)
-                .and_then(|d| d.raos(&choice))
-                .map_err(|e| file_err(path, e))?
+            let mut sets = shipmotion::rao::capytaine::CapytaineDataset::open(&file)
+                .and_then(|d| d.raos_by_speed(&choice))
+                .map_err(|e| file_err(path, e))?;
+            if sets.len() > 1 || sets[0].0 != 0.0 {
+                return capytaine_speeds(sets, &file, speeds_kn, path, listed_kn);
+            }
+            sets.remove(0).1
         }
         other => {
             return Err(cfg(
@@ -330,7 +338,7 @@ pub fn resolve_rao(
                 "ship.rao = {s:?}: expected \"builtin:frigate\", {{ file = ..., format = ... }} or {{ particulars = {{ ... }} }}"
             ),
         )),
-        toml::Value::Table(t) => resolve_rao_table(t, speeds_kn, path, base),
+        toml::Value::Table(t) => resolve_rao_table(t, speeds_kn, path, base, None),
         toml::Value::Array(items) => per_speed(items, speeds_kn, path, base),
         other => Err(cfg(
             path,
@@ -410,16 +418,81 @@ fn per_speed(
         }
         let mut t = t.clone();
         t.remove("speed_kn");
-        let (mut one, _) = resolve_rao_table(&t, &[speed], path, base).map_err(|e| match e {
-            Error::Config { path, message } => Error::config(path, format!("{field}: {message}")),
-            other => other,
-        })?;
+        let (mut one, _) =
+            resolve_rao_table(&t, &[speed], path, base, Some(speed)).map_err(|e| match e {
+                Error::Config { path, message } => {
+                    Error::config(path, format!("{field}: {message}"))
+                }
+                other => other,
+            })?;
         let set = one.remove(0);
         sets.push((speed, set));
     }
     by_speed(&sets, speeds_kn, path, "ship.rao", &|i| {
         format!("ship.rao[{i}]")
     })
+}
+
+/// A Capytaine dataset's sets per forward speed (`(m/s, set)`, increasing):
+/// in a per-speed list (`listed_kn`), the set whose speed agrees with the
+/// entry's `speed_kn` (within 0.01 kn; refused otherwise, naming the file
+/// and both speeds); alone, one set per study speed as for per-speed sets
+/// ([`by_speed`]), a dataset speed within 0.01 kn of a study speed taken
+/// as that speed (m/s in the file, kn in the study).
+fn capytaine_speeds(
+    sets: Vec<(f64, RaoSet)>,
+    file: &Path,
+    speeds_kn: &[f64],
+    path: &Path,
+    listed_kn: Option<f64>,
+) -> Result<(Vec<Arc<RaoSet>>, String)> {
+    const TOL_KN: f64 = 0.01;
+    let kn = |u: f64| u / crate::spec::KNOT;
+    let list = sets
+        .iter()
+        .map(|(u, _)| format!("{u} m/s ({:.3} kn)", kn(*u)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if let Some(v) = listed_kn {
+        let Some((_, set)) = sets.into_iter().find(|(u, _)| (kn(*u) - v).abs() <= TOL_KN) else {
+            return Err(cfg(
+                path,
+                format!(
+                    "ship.rao.file {}: its forward_speed ({list}) does not agree with the \
+                     entry's speed_kn = {v} kn (within {TOL_KN} kn); give the speed the \
+                     dataset was computed for",
+                    file.display()
+                ),
+            ));
+        };
+        let label = format!(
+            "{} (capytaine at {v} kn, {})",
+            file.display(),
+            set.fidelity().label()
+        );
+        return Ok((vec![Arc::new(set)], label));
+    }
+    let sets: Vec<(f64, Arc<RaoSet>)> = sets
+        .into_iter()
+        .map(|(u, s)| {
+            let v = speeds_kn
+                .iter()
+                .copied()
+                .find(|v| (kn(u) - v).abs() <= TOL_KN)
+                .unwrap_or(kn(u));
+            (v, Arc::new(s))
+        })
+        .collect();
+    let (out, label) = by_speed(&sets, speeds_kn, path, "ship.rao.file", &|_| {
+        "ship.rao.file".into()
+    })?;
+    Ok((
+        out,
+        format!(
+            "{} (capytaine forward speeds {list}: {label})",
+            file.display()
+        ),
+    ))
 }
 
 /// One set per study speed from sets at increasing ship speeds (`sets`,

@@ -97,36 +97,15 @@ impl<'a> ListReader<'a> {
         Error::parse(self.label, line, msg)
     }
 
-    /// Values of line `i` (0-based), `r*v` expanded.
-    fn values_of(&self, i: usize) -> Result<Vec<(String, usize)>> {
-        let ln = i + 1;
-        let mut out = Vec::new();
-        for tok in self.lines[i]
+    /// The raw items of line `i` (0-based), with its number (1-based):
+    /// checked and expanded only when read, so that a remark after a
+    /// read's last value may hold anything.
+    fn items_of(&self, i: usize) -> Vec<(String, usize)> {
+        self.lines[i]
             .split(|c: char| c.is_whitespace() || c == ',')
             .filter(|t| !t.is_empty())
-        {
-            if tok.starts_with('/') {
-                return Err(self.err(
-                    ln,
-                    "`/` (end of the values of a read) is not supported: give every value",
-                ));
-            }
-            if let Some((r, v)) = tok.split_once('*') {
-                let n: usize = r.parse().map_err(|_| {
-                    self.err(ln, format!("`{tok}`: expected a repetition `r*value`"))
-                })?;
-                if v.is_empty() {
-                    return Err(self.err(
-                        ln,
-                        format!("`{tok}`: null values (`r*`) are not supported: give every value"),
-                    ));
-                }
-                out.extend(std::iter::repeat_n((v.to_string(), ln), n));
-            } else {
-                out.push((tok.to_string(), ln));
-            }
-        }
-        Ok(out)
+            .map(|t| (t.to_string(), i + 1))
+            .collect()
     }
 }
 
@@ -140,11 +119,38 @@ impl Statement<'_, '_> {
                 let last = r.lines.len().max(1);
                 return Err(r.err(last, format!("the file ends while reading {}", self.what)));
             }
-            let vals = r.values_of(r.next_line)?;
+            let items = r.items_of(r.next_line);
             r.next_line += 1;
-            self.pending.extend(vals);
+            self.pending.extend(items);
         }
-        Ok(self.pending.pop_front().expect("not empty"))
+        let (tok, ln) = self.pending.pop_front().expect("not empty");
+        if tok.starts_with('/') {
+            return Err(self.reader.err(
+                ln,
+                format!(
+                    "`/` (end of the values of a read) while reading {}: not supported, give \
+                     every value",
+                    self.what
+                ),
+            ));
+        }
+        let Some((r, v)) = tok.split_once('*') else {
+            return Ok((tok, ln));
+        };
+        let n: usize = r.parse().ok().filter(|&n| n > 0).ok_or_else(|| {
+            self.reader
+                .err(ln, format!("`{tok}`: expected a repetition `r*value` (r >= 1)"))
+        })?;
+        if v.is_empty() {
+            return Err(self.reader.err(
+                ln,
+                format!("`{tok}`: null values (`r*`) are not supported: give every value"),
+            ));
+        }
+        for _ in 1..n {
+            self.pending.push_front((v.to_string(), ln));
+        }
+        Ok((v.to_string(), ln))
     }
 
     fn real(&mut self, name: &str) -> Result<(f64, usize)> {
