@@ -138,8 +138,10 @@ impl Statement<'_, '_> {
             return Ok((tok, ln));
         };
         let n: usize = r.parse().ok().filter(|&n| n > 0).ok_or_else(|| {
-            self.reader
-                .err(ln, format!("`{tok}`: expected a repetition `r*value` (r >= 1)"))
+            self.reader.err(
+                ln,
+                format!("`{tok}`: expected a repetition `r*value` (r >= 1)"),
+            )
         })?;
         if v.is_empty() {
             return Err(self.reader.err(
