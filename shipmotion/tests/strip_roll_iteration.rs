@@ -10,10 +10,11 @@ use shipmotion::spectrum::Spectrum;
 use shipmotion::strip::hull::Hull;
 use shipmotion::strip::ikeda::IkedaHull;
 use shipmotion::strip::roll_iteration::{
-    EQUIVALENT_AMPLITUDE_FACTOR, IterationOptions, LinearisationMethod, iterate_roll_amplitude,
+    EQUIVALENT_AMPLITUDE_FACTOR, IterationOptions, LinearisationMethod, iterate_conditions,
+    iterate_roll_amplitude,
 };
 use shipmotion::strip::sections::GridOptions;
-use shipmotion::strip::stf::{RollDampingModel, StripInput, StripModel};
+use shipmotion::strip::stf::{Conditions, RollDampingModel, StripInput, StripModel};
 use std::f64::consts::PI;
 
 fn wigley() -> Hull {
@@ -307,7 +308,7 @@ fn iteration_errors() {
             0.0,
             &opts
         ))
-        .contains("no roll")
+        .contains("zero on every frequency")
     );
     assert!(
         err(iterate_roll_amplitude(
@@ -341,5 +342,80 @@ fn iteration_errors() {
             &opts
         ))
         .contains("encounter frequency 0")
+    );
+}
+
+/// Head seas on a symmetric hull: no roll, reported as such (not an error),
+/// and the batch over conditions agrees with the single runs; RAOs at the
+/// iterated amplitudes equal those of a model built at that amplitude.
+#[test]
+fn no_roll_in_head_seas_and_the_batch() {
+    let m = model(ikeda_at(5f64.to_radians()));
+    let sea = Spectrum::bretschneider(3.0, 9.0).unwrap();
+    let opts = IterationOptions::default();
+    let conditions = Conditions {
+        omegas: grid(),
+        headings: vec![PI, PI / 2.0],
+        speeds: vec![0.0, 4.0],
+    };
+    let all = iterate_conditions(&m, &|w| sea.density(w), &conditions, &opts).unwrap();
+    for (iu, row) in all.iter().enumerate() {
+        assert_eq!(row[0].method, LinearisationMethod::NoRoll);
+        assert!(row[0].roll_std < 1e-9);
+        assert_relative_eq!(row[0].roll_amplitude, opts.initial_amplitude);
+        let single = iterate_roll_amplitude(
+            &m,
+            &|w| sea.density(w),
+            &conditions.omegas,
+            PI / 2.0,
+            conditions.speeds[iu],
+            &opts,
+        )
+        .unwrap();
+        assert_eq!(row[1], single);
+    }
+    let amps: Vec<Vec<f64>> = all
+        .iter()
+        .map(|r| r.iter().map(|l| l.roll_amplitude).collect())
+        .collect();
+    let sets = m
+        .rao_sets_at_roll_amplitudes(&conditions, "<wigley>", &amps, "iterated")
+        .unwrap();
+    assert!(sets[1].raos.provenance().source.contains("iterated"));
+    // The set's beam-sea RAO at 0.71 rad/s equals a model built at that
+    // speed's amplitude.
+    let m2 = model(ikeda_at(amps[1][1]));
+    let iw = conditions
+        .omegas
+        .iter()
+        .position(|w| (w - 0.71).abs() < 1e-9)
+        .unwrap();
+    let ih = sets[1]
+        .raos
+        .headings()
+        .iter()
+        .position(|h| (h - PI / 2.0).abs() < 1e-12)
+        .unwrap();
+    let iw = sets[1]
+        .raos
+        .omegas()
+        .iter()
+        .position(|w| (w - conditions.omegas[iw]).abs() < 1e-12)
+        .unwrap();
+    let from_set = sets[1].raos.value(ih, iw);
+    let direct = m2.rao(sets[1].raos.omegas()[iw], PI / 2.0, 4.0).unwrap();
+    let scale = direct.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    for j in 0..6 {
+        assert!(
+            (from_set[j] - direct[j]).norm() <= 1e-9 * scale,
+            "{j}: {} vs {}",
+            from_set[j],
+            direct[j]
+        );
+    }
+    assert!(direct[3].norm() > 0.0);
+    assert!(
+        m.rao_sets_at_roll_amplitudes(&conditions, "x", &amps[..1], "n")
+            .is_err()
     );
 }

@@ -48,10 +48,12 @@
 //! dominates `T ~ 1/phi` and the plain iteration `phi <- T(phi)` would
 //! oscillate for ever), until `|T(phi)/phi - 1| <= tolerance`; an error when
 //! that does not happen within the iteration limit, when the amplitude goes
-//! above 90 deg, or when the sea produces no roll.
+//! above 90 deg, or when the spectrum is zero on the grid. A sea that gives
+//! no roll at the heading (head and following seas) is reported as
+//! [`LinearisationMethod::NoRoll`].
 
 use super::ikeda::IkedaComponents;
-use super::stf::{RollDampingModel, StripModel};
+use super::stf::{Conditions, RollDampingModel, StripModel};
 use crate::error::{Error, Result};
 use crate::rao::Complex64;
 use nalgebra::Matrix6;
@@ -89,7 +91,16 @@ pub enum LinearisationMethod {
     /// The model's own fixed damping (a fraction of critical, a linear
     /// coefficient, or none): nothing iterated.
     Fixed,
+    /// The sea gives no roll at this heading (head or following seas on a
+    /// symmetric hull: roll standard deviation below [`NO_ROLL_RAD`]):
+    /// nothing to linearise; the amplitude reported is the starting one,
+    /// which the (zero) roll does not depend on.
+    NoRoll,
 }
+
+/// Roll standard deviation below which a sea state is taken to give no
+/// roll, rad.
+pub const NO_ROLL_RAD: f64 = 1e-9;
 
 /// The converged roll linearisation at one speed and heading in one sea
 /// state.
@@ -152,8 +163,8 @@ fn roll_stds(
 /// at least 2; they should cover the spectrum and the roll resonance).
 /// Models other than Ikeda's give their fixed damping
 /// ([`LinearisationMethod::Fixed`]). Errors: bad grid, a spectrum value
-/// that is negative or not finite, zero encounter frequency on the grid, no
-/// roll, no convergence (module docs).
+/// that is negative or not finite or zero everywhere, zero encounter
+/// frequency on the grid, no convergence (module docs).
 pub fn iterate_roll_amplitude(
     model: &StripModel,
     spectrum: &dyn Fn(f64) -> f64,
@@ -215,9 +226,14 @@ pub fn iterate_roll_amplitude(
         .iter()
         .map(|&w| model.equations(w, heading, speed))
         .collect::<Result<Vec<_>>>()?;
+    if weights.iter().all(|w| *w == 0.0) {
+        return Err(Error::Invalid(
+            "roll iteration: the wave spectrum is zero on every frequency of the grid".into(),
+        ));
+    }
     let no_roll = || {
         Error::Invalid(format!(
-            "roll iteration: the sea state gives no roll at heading {:.1} deg, U = {speed} m/s (spectrum zero on the grid, or no roll excitation)",
+            "roll iteration: no roll at heading {:.1} deg, U = {speed} m/s",
             heading.to_degrees()
         ))
     };
@@ -255,6 +271,21 @@ pub fn iterate_roll_amplitude(
         );
     }
     let mut phi = options.initial_amplitude;
+    let (roll0, rate0) = roll_stds(model, &eqs, &weights, speed, phi)?;
+    if roll0 < NO_ROLL_RAD {
+        return Ok(RollLinearisation {
+            method: LinearisationMethod::NoRoll,
+            speed,
+            heading,
+            roll_amplitude: phi,
+            roll_std: roll0,
+            roll_rate_std: rate0,
+            mean_frequency: 0.0,
+            components: None,
+            b44_viscous: 0.0,
+            iterations: 0,
+        });
+    }
     for it in 1..=options.max_iterations {
         let (roll, rate) = roll_stds(model, &eqs, &weights, speed, phi)?;
         let target = EQUIVALENT_AMPLITUDE_FACTOR * roll;
@@ -279,4 +310,42 @@ pub fn iterate_roll_amplitude(
         phi.to_degrees(),
         options.tolerance
     )))
+}
+
+/// [`iterate_roll_amplitude`] at every speed and heading of `conditions`
+/// (integrated on its wave frequencies), in parallel: `[speed][heading]`.
+/// The first error (with its speed and heading) is returned.
+pub fn iterate_conditions(
+    model: &StripModel,
+    spectrum: &(dyn Fn(f64) -> f64 + Sync),
+    conditions: &Conditions,
+    options: &IterationOptions,
+) -> Result<Vec<Vec<RollLinearisation>>> {
+    use rayon::prelude::*;
+    let jobs: Vec<(usize, usize)> = (0..conditions.speeds.len())
+        .flat_map(|iu| (0..conditions.headings.len()).map(move |ih| (iu, ih)))
+        .collect();
+    let done: Vec<Result<RollLinearisation>> = jobs
+        .par_iter()
+        .map(|&(iu, ih)| {
+            iterate_roll_amplitude(
+                model,
+                spectrum,
+                &conditions.omegas,
+                conditions.headings[ih],
+                conditions.speeds[iu],
+                options,
+            )
+        })
+        .collect();
+    let mut out = Vec::with_capacity(conditions.speeds.len());
+    let mut it = done.into_iter();
+    for _ in &conditions.speeds {
+        let mut row = Vec::with_capacity(conditions.headings.len());
+        for _ in &conditions.headings {
+            row.push(it.next().expect("one result per job")?);
+        }
+        out.push(row);
+    }
+    Ok(out)
 }

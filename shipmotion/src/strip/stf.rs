@@ -668,9 +668,65 @@ impl StripModel {
         Ok(to_motions_at_g(&xi, mu, k, &geom, self.reference_point))
     }
 
+    /// RAOs of the reference point at one condition with an Ikeda model
+    /// linearised at roll amplitude `phi_a` (rad) instead of its own (other
+    /// models: their fixed damping, as [`StripModel::rao`]).
+    pub fn rao_at_roll_amplitude(
+        &self,
+        omega: f64,
+        mu: f64,
+        u: f64,
+        phi_a: f64,
+    ) -> Result<[Complex64; 6]> {
+        let (z, f, we) = self.equations(omega, mu, u)?;
+        let b = self.roll_damping_at_amplitude(we, u, phi_a)?;
+        let xi = Self::solve_with_roll_damping(&z, &f, we, b).ok_or_else(|| {
+            Error::Invalid(format!(
+                "strip theory: singular equations of motion at w = {omega} rad/s, heading {:.1} deg, U = {u} m/s",
+                mu.to_degrees()
+            ))
+        })?;
+        let k = omega * omega / self.g;
+        let geom = ReferenceGeometry {
+            reference_point: [0.0; 3],
+            phase_origin: [0.0; 2],
+        };
+        Ok(to_motions_at_g(&xi, mu, k, &geom, self.reference_point))
+    }
+
     /// RAO sets at every speed of `conditions` (in parallel over speeds and
     /// headings).
     pub fn rao_sets(&self, conditions: &Conditions, label: &str) -> Result<Vec<SpeedRaos>> {
+        self.rao_sets_with(conditions, label, None, &self.roll_damping.label())
+    }
+
+    /// RAO sets with an Ikeda model linearised at roll amplitude
+    /// `amplitudes[speed][heading]` (rad; e.g. from
+    /// [`super::roll_iteration::iterate_conditions`]); `damping_note` replaces
+    /// the roll-damping label in the provenance.
+    pub fn rao_sets_at_roll_amplitudes(
+        &self,
+        conditions: &Conditions,
+        label: &str,
+        amplitudes: &[Vec<f64>],
+        damping_note: &str,
+    ) -> Result<Vec<SpeedRaos>> {
+        let (ns, nh) = (conditions.speeds.len(), conditions.headings.len());
+        if amplitudes.len() != ns || amplitudes.iter().any(|r| r.len() != nh) {
+            return Err(Error::Invalid(format!(
+                "roll amplitudes: {ns} speeds x {nh} headings expected"
+            )));
+        }
+        self.rao_sets_with(conditions, label, Some(amplitudes), damping_note)
+    }
+
+    fn rao_sets_with(
+        &self,
+        conditions: &Conditions,
+        label: &str,
+        amplitudes: Option<&[Vec<f64>]>,
+        damping_note: &str,
+    ) -> Result<Vec<SpeedRaos>> {
         let nw = conditions.omegas.len();
         let mut jobs = Vec::new();
         for (iu, _) in conditions.speeds.iter().enumerate() {
@@ -685,7 +741,10 @@ impl StripModel {
                 conditions
                     .omegas
                     .iter()
-                    .map(|&w| self.rao(w, mu, u))
+                    .map(|&w| match amplitudes {
+                        Some(a) => self.rao_at_roll_amplitude(w, mu, u, a[iu][ih]),
+                        None => self.rao(w, mu, u),
+                    })
                     .collect()
             })
             .collect();
@@ -701,7 +760,7 @@ impl StripModel {
                 source: format!(
                     "strip theory (Salvesen-Tuck-Faltinsen 1970, Frank close-fit 2-D sections) from hull offsets {label}, speed {u:.3} m/s ({:.2} kn); {}; {}",
                     u / 0.514_444,
-                    self.roll_damping.label(),
+                    damping_note,
                     self.mass_check.note()
                 ),
                 convention: "computed in the toolkit convention (motions of the reference point, crest there at t = 0)".into(),
@@ -718,13 +777,10 @@ impl StripModel {
     }
 }
 
-/// Build the model for `input` and solve `conditions`: one RAO set per
-/// speed. `label` names the offsets in the provenance.
-pub fn strip_raos(
-    input: &StripInput,
-    conditions: &Conditions,
-    label: &str,
-) -> Result<(StripModel, Vec<SpeedRaos>)> {
+/// Build the model for `input` with its sectional tables reaching the
+/// highest encounter frequency of `conditions` (speeds checked: finite, >=
+/// 0).
+pub fn model_for_conditions(input: &StripInput, conditions: &Conditions) -> Result<StripModel> {
     for (i, &u) in conditions.speeds.iter().enumerate() {
         if !u.is_finite() || u < 0.0 {
             return Err(Error::param(
@@ -743,7 +799,17 @@ pub fn strip_raos(
             }
         }
     }
-    let model = StripModel::new(input, we_max * 1.001)?;
+    StripModel::new(input, we_max * 1.001)
+}
+
+/// Build the model for `input` and solve `conditions`: one RAO set per
+/// speed. `label` names the offsets in the provenance.
+pub fn strip_raos(
+    input: &StripInput,
+    conditions: &Conditions,
+    label: &str,
+) -> Result<(StripModel, Vec<SpeedRaos>)> {
+    let model = model_for_conditions(input, conditions)?;
     let sets = model.rao_sets(conditions, label)?;
     Ok((model, sets))
 }
