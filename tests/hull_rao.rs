@@ -366,3 +366,87 @@ fn methods_figures_are_the_committed_ones() {
         );
     }
 }
+
+/// `roll_damping.ikeda.sea_state`: the built-in frigate's lines (no bilge
+/// keels), Ikeda's damping iterated per speed and heading in a
+/// Bretschneider sea (Hs 4 m, Tp 10 s); summary.json lists the amplitude
+/// (1.880 sigma), the components per condition, head seas without roll.
+#[test]
+fn frigate_ikeda_iterated_in_a_sea_state() {
+    let dir = tempfile::tempdir().unwrap();
+    let sections = root().join("examples/frigate-sections.csv");
+    let text = std::fs::read_to_string(root().join("examples/frigate-hull.toml"))
+        .unwrap()
+        .replace(
+            "offsets = \"frigate-sections.csv\"",
+            &format!("offsets = {:?}", sections.display().to_string()),
+        )
+        .replace(
+            "fraction_of_critical = 0.07         # as the built-in frigate",
+            "ikeda = { sea_state = { hs_m = 4.0, tp_s = 10.0 } }",
+        )
+        .replace(
+            "speeds_kn = [0.0, 10.0, 15.0, 20.0, 25.0]",
+            "speeds_kn = [0.0, 20.0]",
+        )
+        .replace(
+            "headings_deg = { from = 0.0, to = 180.0, step = 15.0 }",
+            "headings_deg = [90.0, 135.0, 180.0]",
+        )
+        .replace(
+            "omega_rad_s = { from = 0.1, to = 2.0, step = 0.025 }",
+            "omega_rad_s = { from = 0.2, to = 1.6, step = 0.025 }",
+        );
+    let hull = dir.path().join("hull.toml");
+    std::fs::write(&hull, text).unwrap();
+    let out = dir.path().join("rao");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_mii"))
+        .arg("rao")
+        .arg(&hull)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = json(&out.join("summary.json"));
+    let rd = &s["roll_damping"];
+    assert_eq!(rd["model"], "ikeda");
+    assert!(rd["linearisation"].as_str().unwrap().contains("iterated"));
+    let per = rd["per_condition"].as_array().unwrap();
+    assert_eq!(per.len(), 6);
+    for p in per {
+        println!("{p}");
+        let heading = p["heading_deg"].as_f64().unwrap();
+        if (heading - 180.0).abs() < 1e-9 {
+            assert_eq!(p["method"], "no_roll");
+            continue;
+        }
+        assert_eq!(p["method"], "ikeda_iterated");
+        let (a, sd) = (
+            p["roll_amplitude_deg"].as_f64().unwrap(),
+            p["roll_std_deg"].as_f64().unwrap(),
+        );
+        assert_relative_eq!(a, (9.0 * PI / 8.0).sqrt() * sd, max_relative = 1e-5);
+        let c = &p["components_at_mean_frequency_n_m_s_rad"];
+        assert!(c["eddy"].as_f64().unwrap() > 0.0);
+        assert!(c["friction"].as_f64().unwrap() > 0.0);
+        let lift = c["lift"].as_f64().unwrap();
+        if p["speed_kn"].as_f64().unwrap() > 0.0 {
+            assert!(lift > 0.0);
+        } else {
+            assert!(lift.abs() < 1e-9);
+        }
+    }
+    let sets = read_csv_by_speed(out.join("raos.csv")).unwrap();
+    let src = &sets[0].1.provenance().source;
+    assert!(src.contains("Hs = 4 m, Tp = 10 s"), "{src}");
+    // Beam seas at zero speed: the library's iteration gives the same.
+    let hf = mii::hull::load(&hull).unwrap();
+    let (_, _, lin) = mii::hull::compute_with_roll(&hf).unwrap();
+    let l = &lin.unwrap()[0][0];
+    assert_relative_eq!(
+        l.roll_amplitude.to_degrees(),
+        per[0]["roll_amplitude_deg"].as_f64().unwrap(),
+        max_relative = 1e-9
+    );
+}

@@ -21,11 +21,17 @@ use raw::{RawGrid, RawHullFile};
 use serde_json::{Value, json};
 use shipmotion::rao::RaoSet;
 use shipmotion::rao::csv::format_csv_by_speed;
+use shipmotion::spectrum::{Spectrum, SpectrumChoice};
 use shipmotion::strip::hull::Hull;
+use shipmotion::strip::ikeda::IkedaComponents;
 use shipmotion::strip::ikeda::IkedaHull;
+use shipmotion::strip::roll_iteration::{
+    IterationOptions, LinearisationMethod, RollLinearisation, iterate_conditions,
+};
 use shipmotion::strip::sections::GridOptions;
 use shipmotion::strip::stf::{
-    Conditions, RollDampingModel, SpeedRaos, StripInput, StripModel, strip_raos,
+    Conditions, RollDampingModel, SpeedRaos, StripInput, StripModel, model_for_conditions,
+    strip_raos,
 };
 use std::path::{Path, PathBuf};
 
@@ -67,6 +73,21 @@ pub struct HullFile {
     /// What the user should be told (e.g. bilge keels that the chosen roll
     /// damping does not use).
     pub notices: Vec<String>,
+    /// The sea state of Ikeda's amplitude iteration, when given
+    /// (`roll_damping.ikeda.sea_state`).
+    pub roll_sea_state: Option<RollSeaState>,
+}
+
+/// `roll_damping.ikeda.sea_state`: the long-crested sea whose roll
+/// amplitude Ikeda's damping is linearised at, per speed and heading.
+#[derive(Debug, Clone)]
+pub struct RollSeaState {
+    /// Significant wave height, m.
+    pub hs_m: f64,
+    /// Peak (modal) period, s.
+    pub tp_s: f64,
+    /// The spectrum.
+    pub spectrum: Spectrum,
 }
 
 fn cfg(path: &Path, message: String) -> Error {
@@ -204,6 +225,7 @@ fn resolve(path: &Path, raw: RawHullFile) -> Result<HullFile> {
         }
     }
     let rd = &raw.roll_damping;
+    let mut roll_sea_state = None;
     let roll_damping = match (rd.fraction_of_critical, rd.ikeda) {
         (Some(z), None) => {
             if !(z.is_finite() && (0.0..1.0).contains(&z)) {
@@ -223,15 +245,49 @@ fn resolve(path: &Path, raw: RawHullFile) -> Result<HullFile> {
             RollDampingModel::FractionOfCritical(z)
         }
         (None, Some(ik)) => {
-            let a = ik.roll_amplitude_deg;
-            if !(a.is_finite() && a > 0.0 && a <= 45.0) {
-                return Err(cfg(
-                    path,
-                    format!(
-                        "roll_damping.ikeda.roll_amplitude_deg = {a}: expected an amplitude above 0 and up to 45 deg"
-                    ),
-                ));
-            }
+            let a = match (ik.roll_amplitude_deg, ik.sea_state) {
+                (Some(a), None) => {
+                    if !(a.is_finite() && a > 0.0 && a <= 45.0) {
+                        return Err(cfg(
+                            path,
+                            format!(
+                                "roll_damping.ikeda.roll_amplitude_deg = {a}: expected an amplitude above 0 and up to 45 deg"
+                            ),
+                        ));
+                    }
+                    a
+                }
+                (None, Some(ss)) => {
+                    let choice = ss.spectrum.unwrap_or_default();
+                    if matches!(choice, SpectrumChoice::OchiHubble) {
+                        return Err(cfg(
+                            path,
+                            "roll_damping.ikeda.sea_state.spectrum = \"ochi-hubble\": expected \"bretschneider\" or { jonswap = { gamma = g } } (a spectrum of hs_m and tp_s)".into(),
+                        ));
+                    }
+                    let spectrum = choice.build(ss.hs_m, ss.tp_s).map_err(|e| {
+                        cfg(
+                            path,
+                            format!(
+                                "roll_damping.ikeda.sea_state = {{ hs_m = {}, tp_s = {} }}: {e}",
+                                ss.hs_m, ss.tp_s
+                            ),
+                        )
+                    })?;
+                    roll_sea_state = Some(RollSeaState {
+                        hs_m: ss.hs_m,
+                        tp_s: ss.tp_s,
+                        spectrum,
+                    });
+                    IterationOptions::default().initial_amplitude.to_degrees()
+                }
+                _ => {
+                    return Err(cfg(
+                        path,
+                        "roll_damping.ikeda: give exactly one of roll_amplitude_deg = a or sea_state = { hs_m = h, tp_s = t }".into(),
+                    ));
+                }
+            };
             let ih = IkedaHull::from_hull(&hull, m.cog[2], bilge_keels, rho)
                 .map_err(|e| cfg(path, format!("roll_damping.ikeda: {e}")))?;
             RollDampingModel::Ikeda {
@@ -242,7 +298,7 @@ fn resolve(path: &Path, raw: RawHullFile) -> Result<HullFile> {
         _ => {
             return Err(cfg(
                 path,
-                "[roll_damping]: give exactly one of fraction_of_critical = f or ikeda = { roll_amplitude_deg = a }".into(),
+                "[roll_damping]: give exactly one of fraction_of_critical = f or ikeda = { roll_amplitude_deg = a } (or ikeda = { sea_state = { hs_m = h, tp_s = t } })".into(),
             ));
         }
     };
@@ -390,6 +446,7 @@ fn resolve(path: &Path, raw: RawHullFile) -> Result<HullFile> {
         bilge_keels,
         plots: raw.output.plots.unwrap_or(true),
         notices,
+        roll_sea_state,
     })
 }
 
@@ -397,8 +454,62 @@ fn resolve(path: &Path, raw: RawHullFile) -> Result<HullFile> {
 /// the computation (a zero encounter frequency, a negative GM with a
 /// fraction of critical) name the hull file.
 pub fn compute(hf: &HullFile) -> Result<(StripModel, Vec<SpeedRaos>)> {
+    let (model, sets, _) = compute_with_roll(hf)?;
+    Ok((model, sets))
+}
+
+/// Roll linearisations `[speed][heading]` of Ikeda's iteration.
+pub type RollLinearisations = Vec<Vec<RollLinearisation>>;
+
+/// [`compute`], and with `roll_damping.ikeda.sea_state` Ikeda's roll
+/// amplitude iterated per speed and heading in that sea
+/// ([`shipmotion::strip::roll_iteration`], integrated on the file's wave
+/// frequencies), each heading's RAOs at its own amplitude.
+pub fn compute_with_roll(
+    hf: &HullFile,
+) -> Result<(StripModel, Vec<SpeedRaos>, Option<RollLinearisations>)> {
     let label = hf.offsets.display().to_string();
-    strip_raos(&hf.input, &hf.conditions, &label).map_err(|e| cfg(&hf.path, e.to_string()))
+    let named = |e: shipmotion::Error| cfg(&hf.path, e.to_string());
+    let Some(ss) = &hf.roll_sea_state else {
+        let (model, sets) = strip_raos(&hf.input, &hf.conditions, &label).map_err(named)?;
+        return Ok((model, sets, None));
+    };
+    let model = model_for_conditions(&hf.input, &hf.conditions).map_err(named)?;
+    let spectrum = &ss.spectrum;
+    let lin = iterate_conditions(
+        &model,
+        &|w| spectrum.density(w),
+        &hf.conditions,
+        &IterationOptions::default(),
+    )
+    .map_err(|e| cfg(&hf.path, format!("roll_damping.ikeda.sea_state: {e}")))?;
+    let amps: Vec<Vec<f64>> = lin
+        .iter()
+        .map(|r| r.iter().map(|l| l.roll_amplitude).collect())
+        .collect();
+    let iterated: Vec<f64> = lin
+        .iter()
+        .flatten()
+        .filter(|l| l.method == LinearisationMethod::IkedaIterated)
+        .map(|l| l.roll_amplitude.to_degrees())
+        .collect();
+    let range = if iterated.is_empty() {
+        "no heading with roll".to_string()
+    } else {
+        format!(
+            "{:.2} to {:.2} deg over the speeds and headings",
+            iterated.iter().copied().fold(f64::INFINITY, f64::min),
+            iterated.iter().copied().fold(0.0, f64::max)
+        )
+    };
+    let note = format!(
+        "Ikeda roll damping (friction, lift, eddy, bilge keels) linearised per speed and heading at the equivalent roll amplitude 1.880 sigma of the sea state Hs = {} m, Tp = {} s ({}), iterated: {range}",
+        ss.hs_m, ss.tp_s, ss.spectrum
+    );
+    let sets = model
+        .rao_sets_at_roll_amplitudes(&hf.conditions, &label, &amps, &note)
+        .map_err(named)?;
+    Ok((model, sets, Some(lin)))
 }
 
 /// The RAO sets as the toolkit's CSV with a `speed_kn` column; the
@@ -430,6 +541,28 @@ pub fn raos_csv(hf: &HullFile, sets: &[SpeedRaos]) -> Result<String> {
 /// summary.json: every input as used (defaults filled in), the
 /// hydrostatics, the mass check, the roll damping, the grid.
 pub fn summary_json(hf: &HullFile, model: &StripModel) -> Value {
+    summary_json_with_roll(hf, model, None)
+}
+
+fn components_json(c: &IkedaComponents) -> Value {
+    json!({
+        "friction": c.friction,
+        "lift": c.lift,
+        "eddy": c.eddy,
+        "bilge_keel_normal_force": c.bilge_keel_normal,
+        "bilge_keel_hull_pressure": c.bilge_keel_hull_pressure,
+        "total": c.total(),
+    })
+}
+
+/// [`summary_json`] with the roll linearisations of
+/// [`compute_with_roll`], when iterated: the amplitude and the damping
+/// components per speed and heading.
+pub fn summary_json_with_roll(
+    hf: &HullFile,
+    model: &StripModel,
+    roll_lin: Option<&RollLinearisations>,
+) -> Value {
     let i = &hf.input;
     let h = model.hydrostatics();
     let mc = model.mass_check();
@@ -440,15 +573,53 @@ pub fn summary_json(hf: &HullFile, model: &StripModel) -> Value {
             "b44_viscous_n_m_s_rad": model.roll_damping_added(1.0, 0.0),
             "note": "about the origin, at the zero-speed roll natural frequency, the same at every speed and frequency",
         }),
-        RollDampingModel::Ikeda { roll_amplitude, .. } => json!({
-            "model": "ikeda",
-            "roll_amplitude_deg": roll_amplitude.to_degrees(),
-            "components": "friction (with speed), hull lift (with speed), bilge-keel normal force (zero speed); eddy not included",
-            "b44_viscous_at_roll_natural_frequency_n_m_s_rad": hf.conditions.speeds.iter().zip(&hf.speeds_kn).map(|(u, kn)| json!({
-                "speed_kn": kn,
-                "b44": model.roll_natural_frequency().map(|wn| model.roll_damping_added(wn, *u)),
-            })).collect::<Vec<_>>(),
-        }),
+        RollDampingModel::Ikeda {
+            roll_amplitude,
+            hull,
+        } => {
+            let what = "friction (with speed), hull lift (with speed), bare-hull eddy (with speed), bilge keels' normal force and hull pressure (zero-speed values); wave damping is the strip theory's own (docs/strip-theory.md)";
+            match (roll_lin, &hf.roll_sea_state) {
+                (Some(lin), Some(ss)) => json!({
+                    "model": "ikeda",
+                    "linearisation": "iterated per speed and heading: the equivalent roll amplitude 1.880 sigma_roll of the sea state (sigma_roll from the roll RAO with the damping at that amplitude), each heading's RAOs at its own amplitude",
+                    "components": what,
+                    "sea_state": {
+                        "hs_m": ss.hs_m,
+                        "tp_s": ss.tp_s,
+                        "spectrum": ss.spectrum.to_string(),
+                        "long_crested": true,
+                    },
+                    "per_condition": lin.iter().zip(&hf.speeds_kn).flat_map(|(row, kn)| row.iter().map(move |l| json!({
+                        "speed_kn": kn,
+                        "heading_deg": l.heading.to_degrees(),
+                        "method": match l.method {
+                            LinearisationMethod::IkedaIterated => "ikeda_iterated",
+                            LinearisationMethod::Fixed => "fixed",
+                            LinearisationMethod::NoRoll => "no_roll",
+                        },
+                        "roll_amplitude_deg": l.roll_amplitude.to_degrees(),
+                        "roll_std_deg": l.roll_std.to_degrees(),
+                        "mean_roll_frequency_rad_s": (l.mean_frequency > 0.0).then_some(l.mean_frequency),
+                        "iterations": l.iterations,
+                        "b44_viscous_at_mean_frequency_n_m_s_rad": l.components.map(|c| c.total()),
+                        "components_at_mean_frequency_n_m_s_rad": l.components.as_ref().map(components_json),
+                    }))).collect::<Vec<_>>(),
+                    "note": "no_roll: the sea gives no roll at that heading (head or following seas); its RAOs use the starting amplitude, which the zero roll does not depend on",
+                }),
+                _ => json!({
+                    "model": "ikeda",
+                    "linearisation": "at the given roll amplitude, every speed, heading and frequency",
+                    "roll_amplitude_deg": roll_amplitude.to_degrees(),
+                    "components": what,
+                    "eddy_evaluated": hull.eddy_d4_cr.is_some(),
+                    "b44_viscous_at_roll_natural_frequency_n_m_s_rad": hf.conditions.speeds.iter().zip(&hf.speeds_kn).map(|(u, kn)| json!({
+                        "speed_kn": kn,
+                        "b44": model.roll_natural_frequency().map(|wn| model.roll_damping_added(wn, *u)),
+                        "components": model.roll_natural_frequency().and_then(|wn| hull.components(wn, roll_amplitude, *u).ok()).as_ref().map(components_json),
+                    })).collect::<Vec<_>>(),
+                }),
+            }
+        }
         RollDampingModel::Linear(b) => json!({"model": "linear", "b44_viscous_n_m_s_rad": b}),
         RollDampingModel::None => json!({"model": "none"}),
     };
@@ -531,7 +702,7 @@ pub struct Outcome {
 /// `mii rao HULL --out DIR`: compute and write (module docs).
 pub fn rao(path: &Path, out: &Path, force: bool) -> Result<Outcome> {
     let hf = load(path)?;
-    let (model, sets) = compute(&hf)?;
+    let (model, sets, roll_lin) = compute_with_roll(&hf)?;
     let csv = raos_csv(&hf, &sets)?;
     let labels: Vec<String> = hf
         .input
@@ -541,7 +712,7 @@ pub fn rao(path: &Path, out: &Path, force: bool) -> Result<Outcome> {
         .map(|s| s.label.clone())
         .collect();
     let coeffs = model.tables().format_csv(&labels);
-    let summary = summary_json(&hf, &model);
+    let summary = summary_json_with_roll(&hf, &model, roll_lin.as_ref());
     let figures = if hf.plots {
         plots::rao_plots(&hf, &sets)?
     } else {

@@ -78,12 +78,32 @@ pub struct RawRollDamping {
     pub ikeda: Option<RawIkeda>,
 }
 
-/// `ikeda = { roll_amplitude_deg }`.
+/// `ikeda = { roll_amplitude_deg }` or `ikeda = { sea_state = { hs_m, tp_s
+/// } }`: exactly one.
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawIkeda {
     /// Roll amplitude of the linearisation, deg.
-    pub roll_amplitude_deg: f64,
+    #[serde(default)]
+    pub roll_amplitude_deg: Option<f64>,
+    /// The sea state whose roll amplitude is iterated per speed and
+    /// heading.
+    #[serde(default)]
+    pub sea_state: Option<RawSeaState>,
+}
+
+/// `sea_state = { hs_m, tp_s, spectrum }` (long-crested).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSeaState {
+    /// Significant wave height, m.
+    pub hs_m: f64,
+    /// Peak (modal) period, s.
+    pub tp_s: f64,
+    /// Spectral shape, as a study's `[seaway] spectrum` (default
+    /// Bretschneider).
+    #[serde(default)]
+    pub spectrum: Option<shipmotion::spectrum::SpectrumChoice>,
 }
 
 /// A list of values or `{ from, to, step }` (inclusive of `to` when on the
