@@ -224,7 +224,7 @@ pub fn per_sea_state_raos(
             ),
         ));
     }
-    let model = shipmotion::strip::stf::strip_model(&hf.input, &hf.conditions).map_err(wrap)?;
+    let model = shipmotion::strip::stf::model_for_conditions(&hf.input, &hf.conditions).map_err(wrap)?;
     let basis = shipmotion::strip::sea_state::RollBasis::new(&model, &hf.conditions).map_err(wrap)?;
     let options = shipmotion::strip::roll_iteration::IterationOptions {
         initial_amplitude: match hf.input.roll_damping {
