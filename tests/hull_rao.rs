@@ -480,7 +480,9 @@ fn a_study_runs_the_strip_theory_of_a_hull_file() {
     assert_eq!(study.raos.len(), 2);
     assert!(
         study.rao_label.contains("hull.toml")
-            && study.rao_label.contains("the hull file's speeds 3 kn not used"),
+            && study
+                .rao_label
+                .contains("the hull file's speeds 3 kn not used"),
         "{}",
         study.rao_label
     );
@@ -499,7 +501,10 @@ fn a_study_runs_the_strip_theory_of_a_hull_file() {
     }
     // Bad values.
     for (rao, needle) in [
-        ("rao = { hull = 3 }", "ship.rao.hull: expected the path of a hull file"),
+        (
+            "rao = { hull = 3 }",
+            "ship.rao.hull: expected the path of a hull file",
+        ),
         (
             "rao = { hull = \"hull.toml\", format = \"csv\" }",
             "ship.rao.format: with hull",
@@ -555,7 +560,11 @@ fn per_sea_state_roll_damping_in_a_study() {
         hull("ikeda = { roll_amplitude_deg = 5.0 }"),
     )
     .unwrap();
-    std::fs::write(dir.path().join("fixed.toml"), hull("fraction_of_critical = 0.05")).unwrap();
+    std::fs::write(
+        dir.path().join("fixed.toml"),
+        hull("fraction_of_critical = 0.05"),
+    )
+    .unwrap();
     let study_text = |rao: &str| {
         mii::study::DEFAULT_STUDY
             .replace("rao = \"builtin:frigate\"", rao)
@@ -585,7 +594,11 @@ fn per_sea_state_roll_damping_in_a_study() {
         study
             .roll_linearisation
             .iter()
-            .find(|r| r.sea == sea && (r.speed_kn - kn).abs() < 1e-9 && (r.heading_deg - 90.0).abs() < 1e-9)
+            .find(|r| {
+                r.sea == sea
+                    && (r.speed_kn - kn).abs() < 1e-9
+                    && (r.heading_deg - 90.0).abs() < 1e-9
+            })
             .unwrap()
             .linearisation
     };
@@ -607,7 +620,12 @@ fn per_sea_state_roll_damping_in_a_study() {
             .map(|w| study.rao_for(sea, 0).transfer(w, PI / 2.0).unwrap()[3].norm())
             .fold(0.0, f64::max)
     };
-    assert!(roll_peak(1) < roll_peak(0), "{} vs {}", roll_peak(1), roll_peak(0));
+    assert!(
+        roll_peak(1) < roll_peak(0),
+        "{} vs {}",
+        roll_peak(1),
+        roll_peak(0)
+    );
     // Refused.
     for (rao, needle) in [
         (

@@ -308,7 +308,7 @@ fn iteration_errors() {
             0.0,
             &opts
         ))
-        .contains("zero on every frequency")
+        .contains("no roll")
     );
     assert!(
         err(iterate_roll_amplitude(
@@ -352,7 +352,6 @@ fn iteration_errors() {
 #[test]
 fn roll_basis_matches_fresh_solves_and_the_iteration() {
     use shipmotion::strip::sea_state::RollBasis;
-    use shipmotion::strip::stf::Conditions;
     let m = model(ikeda_at(5f64.to_radians()));
     let conditions = Conditions {
         omegas: grid(),
@@ -417,6 +416,8 @@ fn roll_basis_matches_fresh_solves_and_the_iteration() {
     for (a, b) in lins.iter().zip(&lb) {
         assert!(b.roll_amplitude > a.roll_amplitude && b.b44_viscous > a.b44_viscous);
     }
+}
+
 /// Head seas on a symmetric hull: no roll, reported as such (not an error),
 /// and the batch over conditions agrees with the single runs; RAOs at the
 /// iterated amplitudes equal those of a model built at that amplitude.

@@ -198,7 +198,9 @@ pub fn per_sea_state_raos(
     if mode.as_str() != Some("per-sea-state") {
         return Err(cfg(
             path,
-            format!("ship.rao.roll_damping = {mode}: expected \"per-sea-state\" (with hull; leave it out to use the hull file's roll damping as written)"),
+            format!(
+                "ship.rao.roll_damping = {mode}: expected \"per-sea-state\" (with hull; leave it out to use the hull file's roll damping as written)"
+            ),
         ));
     }
     let hull_path = base.join(file);
@@ -208,9 +210,8 @@ pub fn per_sea_state_raos(
             format!("ship.rao.hull = {file:?} (roll damping per sea state): {e}"),
         )
     };
-    let (hf, _) = hull_at_speeds(&hull_path, speeds_kn).map_err(|e| {
-        cfg(path, format!("ship.rao.hull = {file:?}: {e}"))
-    })?;
+    let (hf, _) = hull_at_speeds(&hull_path, speeds_kn)
+        .map_err(|e| cfg(path, format!("ship.rao.hull = {file:?}: {e}")))?;
     if !matches!(
         hf.input.roll_damping,
         shipmotion::strip::stf::RollDampingModel::Ikeda { .. }
@@ -224,11 +225,15 @@ pub fn per_sea_state_raos(
             ),
         ));
     }
-    let model = shipmotion::strip::stf::model_for_conditions(&hf.input, &hf.conditions).map_err(wrap)?;
-    let basis = shipmotion::strip::sea_state::RollBasis::new(&model, &hf.conditions).map_err(wrap)?;
+    let model =
+        shipmotion::strip::stf::model_for_conditions(&hf.input, &hf.conditions).map_err(wrap)?;
+    let basis =
+        shipmotion::strip::sea_state::RollBasis::new(&model, &hf.conditions).map_err(wrap)?;
     let options = shipmotion::strip::roll_iteration::IterationOptions {
         initial_amplitude: match hf.input.roll_damping {
-            shipmotion::strip::stf::RollDampingModel::Ikeda { roll_amplitude, .. } => roll_amplitude,
+            shipmotion::strip::stf::RollDampingModel::Ikeda { roll_amplitude, .. } => {
+                roll_amplitude
+            }
             _ => unreachable!("checked above"),
         },
         ..Default::default()
@@ -239,7 +244,12 @@ pub fn per_sea_state_raos(
         let spectrum = |w: f64| c.spectrum.density(w);
         let (sets, lins) = basis
             .rao_sets(&model, &spectrum, &options, &label, &c.label)
-            .map_err(|e| cfg(path, format!("ship.rao.hull = {file:?}, sea state {}: {e}", c.label)))?;
+            .map_err(|e| {
+                cfg(
+                    path,
+                    format!("ship.rao.hull = {file:?}, sea state {}: {e}", c.label),
+                )
+            })?;
         for l in lins {
             out.records.push(RollRecord {
                 sea: c.label.clone(),

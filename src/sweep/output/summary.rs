@@ -81,7 +81,8 @@ pub(crate) fn summary_json(
 /// roll-rate standard deviations, mean frequency, viscous damping at it
 /// and Ikeda's components there, iterations).
 fn ship_json(study: &Study) -> serde_json::Value {
-    let mut ship = json!({ "rao": study.rao_label, "speeds_kn": study.speeds_kn, "lpp_m": study.lpp });
+    let mut ship =
+        json!({ "rao": study.rao_label, "speeds_kn": study.speeds_kn, "lpp_m": study.lpp });
     if !study.roll_linearisation.is_empty() {
         let rows: Vec<serde_json::Value> = study
             .roll_linearisation
