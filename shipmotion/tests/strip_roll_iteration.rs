@@ -308,7 +308,7 @@ fn iteration_errors() {
             0.0,
             &opts
         ))
-        .contains("no roll")
+        .contains("zero on every frequency")
     );
     assert!(
         err(iterate_roll_amplitude(
