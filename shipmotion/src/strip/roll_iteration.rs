@@ -203,10 +203,24 @@ pub fn iterate_roll_amplitude(
             "roll iteration options {options:?}: tolerance > 0, max_iterations > 0, initial_amplitude > 0 expected"
         )));
     }
-    // Trapezoidal weights times the spectrum.
+    let weights = spectral_weights(omegas, spectrum)?;
+    let eqs = omegas
+        .iter()
+        .map(|&w| model.equations(w, heading, speed))
+        .collect::<Result<Vec<_>>>()?;
+    linearise_with(model, heading, speed, options, &|phi| {
+        roll_stds(model, &eqs, &weights, speed, phi)
+    })
+}
+
+/// Trapezoidal weights on the wave frequencies `omegas` (ascending, at
+/// least 2) times the spectrum there: `sum w_i f(omega_i)` is then
+/// `int f S dw`. Errors: a spectral value negative or not finite, or zero
+/// on every frequency.
+pub(crate) fn spectral_weights(omegas: &[f64], spectrum: &dyn Fn(f64) -> f64) -> Result<Vec<f64>> {
     let n = omegas.len();
     let mut weights = vec![0.0; n];
-    for i in 0..n - 1 {
+    for i in 0..n.saturating_sub(1) {
         let h = 0.5 * (omegas[i + 1] - omegas[i]);
         weights[i] += h;
         weights[i + 1] += h;
@@ -222,15 +236,25 @@ pub fn iterate_roll_amplitude(
         }
         weights[i] *= s;
     }
-    let eqs = omegas
-        .iter()
-        .map(|&w| model.equations(w, heading, speed))
-        .collect::<Result<Vec<_>>>()?;
     if weights.iter().all(|w| *w == 0.0) {
         return Err(Error::Invalid(
             "roll iteration: the wave spectrum is zero on every frequency of the grid".into(),
         ));
     }
+    Ok(weights)
+}
+
+/// The fixed-point iteration of the module docs, shared by
+/// [`iterate_roll_amplitude`] and [`super::sea_state::RollBasis`]:
+/// `stds(phi)` gives `(sigma_roll, sigma_rate)` with Ikeda's damping at
+/// amplitude `phi` (for fixed-damping models, at any amplitude).
+pub(crate) fn linearise_with(
+    model: &StripModel,
+    heading: f64,
+    speed: f64,
+    options: &IterationOptions,
+    stds: &dyn Fn(f64) -> Result<(f64, f64)>,
+) -> Result<RollLinearisation> {
     let no_roll = || {
         Error::Invalid(format!(
             "roll iteration: no roll at heading {:.1} deg, U = {speed} m/s",
@@ -261,7 +285,7 @@ pub fn iterate_roll_amplitude(
             })
         };
     if !matches!(model.roll_damping_model(), RollDampingModel::Ikeda { .. }) {
-        let (roll, rate) = roll_stds(model, &eqs, &weights, speed, 1.0)?;
+        let (roll, rate) = stds(1.0)?;
         return finish(
             LinearisationMethod::Fixed,
             EQUIVALENT_AMPLITUDE_FACTOR * roll,
@@ -271,7 +295,7 @@ pub fn iterate_roll_amplitude(
         );
     }
     let mut phi = options.initial_amplitude;
-    let (roll0, rate0) = roll_stds(model, &eqs, &weights, speed, phi)?;
+    let (roll0, rate0) = stds(phi)?;
     if roll0 < NO_ROLL_RAD {
         return Ok(RollLinearisation {
             method: LinearisationMethod::NoRoll,
@@ -287,7 +311,7 @@ pub fn iterate_roll_amplitude(
         });
     }
     for it in 1..=options.max_iterations {
-        let (roll, rate) = roll_stds(model, &eqs, &weights, speed, phi)?;
+        let (roll, rate) = stds(phi)?;
         let target = EQUIVALENT_AMPLITUDE_FACTOR * roll;
         if !(target > 0.0 && target.is_finite()) {
             return Err(no_roll());

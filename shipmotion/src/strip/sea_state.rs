@@ -21,14 +21,13 @@
 //! every frequency (`B44v(we, U, phi_a)` of Ikeda's components). Headings
 //! where the sea gives no roll (head and following seas of a symmetric
 //! hull) keep the starting amplitude
-//! ([`LinearisationMethod::NoRoll`]): the damping does not change their
+//! ([`super::roll_iteration::LinearisationMethod::NoRoll`]): the damping does not change their
 //! motions.
 
 use super::roll_iteration::{
-    EQUIVALENT_AMPLITUDE_FACTOR, IterationOptions, LinearisationMethod, NO_ROLL_RAD,
-    RollLinearisation,
+    IterationOptions, RollLinearisation, linearise_with, spectral_weights,
 };
-use super::stf::{Conditions, RollDampingModel, SpeedRaos, StripModel};
+use super::stf::{Conditions, SpeedRaos, StripModel};
 use crate::error::{Error, Result};
 use crate::rao::{Complex64, Fidelity, RaoProvenance, RaoSet};
 use nalgebra::Vector6;
@@ -161,24 +160,8 @@ impl RollBasis {
                 "roll iteration: {n} wave frequencies, at least 2 expected"
             )));
         }
-        let mut weights = vec![0.0; n];
-        for i in 0..n - 1 {
-            let h = 0.5 * (pts[i + 1].omega - pts[i].omega);
-            weights[i] += h;
-            weights[i + 1] += h;
-        }
-        for (w, p) in weights.iter_mut().zip(pts) {
-            let s = spectrum(p.omega);
-            if !(s.is_finite() && s >= 0.0) {
-                return Err(Error::param(
-                    format!("spectrum({} rad/s)", p.omega),
-                    s,
-                    "a spectral density >= 0, m^2 s/rad",
-                ));
-            }
-            *w *= s;
-        }
-        let ikeda = matches!(model.roll_damping_model(), RollDampingModel::Ikeda { .. });
+        let omegas: Vec<f64> = pts.iter().map(|p| p.omega).collect();
+        let weights = spectral_weights(&omegas, spectrum)?;
         let stds = |phi: f64| -> Result<(f64, f64)> {
             let (mut m0, mut m2) = (0.0, 0.0);
             for (p, w) in pts.iter().zip(&weights) {
@@ -192,85 +175,7 @@ impl RollBasis {
             }
             Ok((m0.sqrt(), m2.sqrt()))
         };
-        let no_roll = || {
-            Error::Invalid(format!(
-                "roll iteration: the sea state gives no roll at heading {:.1} deg, U = {u} m/s",
-                mu.to_degrees()
-            ))
-        };
-        let finish = |method, phi: f64, roll: f64, rate: f64, iterations| {
-            if !(roll > 0.0 && rate > 0.0) {
-                return Err(no_roll());
-            }
-            let wm = rate / roll;
-            let components = match model.roll_damping_model() {
-                RollDampingModel::Ikeda { hull, .. } => Some(hull.components(wm, phi, u)?),
-                _ => None,
-            };
-            Ok(RollLinearisation {
-                method,
-                speed: u,
-                heading: mu,
-                roll_amplitude: phi,
-                roll_std: roll,
-                roll_rate_std: rate,
-                mean_frequency: wm,
-                components,
-                b44_viscous: model.roll_damping_at_amplitude(wm, u, phi)?,
-                iterations,
-            })
-        };
-        if !ikeda {
-            let (roll, rate) = stds(1.0)?;
-            return finish(
-                LinearisationMethod::Fixed,
-                EQUIVALENT_AMPLITUDE_FACTOR * roll,
-                roll,
-                rate,
-                0,
-            );
-        }
-        let mut phi = options.initial_amplitude;
-        let (roll0, rate0) = stds(phi)?;
-        if roll0 < NO_ROLL_RAD {
-            let wm = if roll0 > 0.0 { rate0 / roll0 } else { 0.0 };
-            let wb = if wm > 0.0 { wm } else { 1.0 };
-            return Ok(RollLinearisation {
-                method: LinearisationMethod::NoRoll,
-                speed: u,
-                heading: mu,
-                roll_amplitude: phi,
-                roll_std: roll0,
-                roll_rate_std: rate0,
-                mean_frequency: wm,
-                components: None,
-                b44_viscous: model.roll_damping_at_amplitude(wb, u, phi)?,
-                iterations: 0,
-            });
-        }
-        for it in 1..=options.max_iterations {
-            let (roll, rate) = stds(phi)?;
-            let target = EQUIVALENT_AMPLITUDE_FACTOR * roll;
-            if !(target > 0.0 && target.is_finite()) {
-                return Err(no_roll());
-            }
-            if (target / phi - 1.0).abs() <= options.tolerance {
-                return finish(LinearisationMethod::IkedaIterated, phi, roll, rate, it);
-            }
-            phi = (phi * target).sqrt();
-            if phi > std::f64::consts::FRAC_PI_2 {
-                return Err(Error::Invalid(format!(
-                    "roll iteration: the equivalent roll amplitude exceeds 90 deg at heading {:.1} deg, U = {u} m/s (iteration {it}): the linearisation does not apply",
-                    mu.to_degrees()
-                )));
-            }
-        }
-        Err(Error::Invalid(format!(
-            "roll iteration: no convergence in {} iterations at heading {:.1} deg, U = {u} m/s (last amplitude {:.3} deg)",
-            options.max_iterations,
-            mu.to_degrees(),
-            phi.to_degrees()
-        )))
+        linearise_with(model, mu, u, options, &stds)
     }
 
     /// One RAO set per speed for the sea state of wave spectrum `spectrum`:
