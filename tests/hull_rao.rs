@@ -435,12 +435,10 @@ fn builtin_frigate_strip_table_is_current() {
     }
 }
 
-/// `[ship] rao = { hull = "hull.toml" }`: the study runs the strip theory
-/// of the hull file at its own speeds (not the hull file's), the same sets
-/// as `mii rao` at those speeds; bad values are refused naming the field.
-#[test]
-fn a_study_runs_the_strip_theory_of_a_hull_file() {
-    let dir = tempfile::tempdir().unwrap();
+/// A hard-chine box (5 stations 12.5 m apart, 10 m beam, 3 m draught, 4
+/// points per half-section) written to `dir/box.csv`, for the hull files
+/// of the study tests.
+fn write_chine_box(dir: &Path) {
     let mut csv = String::from("section,x_m,point,y_m,z_m\n");
     for (i, x) in [-25.0, -12.5, 0.0, 12.5, 25.0].iter().enumerate() {
         for (k, (y, z)) in [(0.0, -3.0), (4.0, -2.5), (5.0, -1.0), (5.0, 0.0)]
@@ -450,7 +448,30 @@ fn a_study_runs_the_strip_theory_of_a_hull_file() {
             csv.push_str(&format!("S{i},{x},{},{y},{z}\n", k + 1));
         }
     }
-    std::fs::write(dir.path().join("box.csv"), csv).unwrap();
+    std::fs::write(dir.join("box.csv"), csv).unwrap();
+}
+
+/// The default study on the RAOs `rao`, at 0 and 8 kn, headings every 45 deg.
+fn small_study(rao: &str) -> String {
+    mii::study::DEFAULT_STUDY
+        .replace("rao = \"builtin:frigate\"", rao)
+        .replace(
+            "speeds_kn = [0.0, 10.0, 15.0, 20.0, 25.0]",
+            "speeds_kn = [0.0, 8.0]",
+        )
+        .replace(
+            "headings_deg = { from = 0.0, to = 345.0, step = 15.0 }",
+            "headings_deg = { from = 0.0, to = 315.0, step = 45.0 }",
+        )
+}
+
+/// `[ship] rao = { hull = "hull.toml" }`: the study runs the strip theory
+/// of the hull file at its own speeds (not the hull file's), the same sets
+/// as `mii rao` at those speeds; bad values are refused naming the field.
+#[test]
+fn a_study_runs_the_strip_theory_of_a_hull_file() {
+    let dir = tempfile::tempdir().unwrap();
+    write_chine_box(dir.path());
     let hull = BOX
         .replace("froude = [0.0, 0.2]", "speeds_kn = [3.0]")
         .replace(
@@ -462,18 +483,7 @@ fn a_study_runs_the_strip_theory_of_a_hull_file() {
             "omega_rad_s = { from = 0.2, to = 2.0, step = 0.05 }",
         );
     std::fs::write(dir.path().join("hull.toml"), &hull).unwrap();
-    let study_text = |rao: &str| {
-        mii::study::DEFAULT_STUDY
-            .replace("rao = \"builtin:frigate\"", rao)
-            .replace(
-                "speeds_kn = [0.0, 10.0, 15.0, 20.0, 25.0]",
-                "speeds_kn = [0.0, 8.0]",
-            )
-            .replace(
-                "headings_deg = { from = 0.0, to = 345.0, step = 15.0 }",
-                "headings_deg = { from = 0.0, to = 315.0, step = 45.0 }",
-            )
-    };
+    let study_text = small_study;
     let sp = dir.path().join("study.toml");
     std::fs::write(&sp, study_text("rao = { hull = \"hull.toml\" }")).unwrap();
     let study = Study::load(&sp).unwrap();
@@ -525,16 +535,7 @@ fn a_study_runs_the_strip_theory_of_a_hull_file() {
 #[test]
 fn per_sea_state_roll_damping_in_a_study() {
     let dir = tempfile::tempdir().unwrap();
-    let mut csv = String::from("section,x_m,point,y_m,z_m\n");
-    for (i, x) in [-25.0, -12.5, 0.0, 12.5, 25.0].iter().enumerate() {
-        for (k, (y, z)) in [(0.0, -3.0), (4.0, -2.5), (5.0, -1.0), (5.0, 0.0)]
-            .iter()
-            .enumerate()
-        {
-            csv.push_str(&format!("S{i},{x},{},{y},{z}\n", k + 1));
-        }
-    }
-    std::fs::write(dir.path().join("box.csv"), csv).unwrap();
+    write_chine_box(dir.path());
     let hull = |damping: &str| {
         BOX.replace("froude = [0.0, 0.2]", "speeds_kn = [3.0]")
             .replace(
@@ -566,17 +567,7 @@ fn per_sea_state_roll_damping_in_a_study() {
     )
     .unwrap();
     let study_text = |rao: &str| {
-        mii::study::DEFAULT_STUDY
-            .replace("rao = \"builtin:frigate\"", rao)
-            .replace(
-                "speeds_kn = [0.0, 10.0, 15.0, 20.0, 25.0]",
-                "speeds_kn = [0.0, 8.0]",
-            )
-            .replace(
-                "headings_deg = { from = 0.0, to = 345.0, step = 15.0 }",
-                "headings_deg = { from = 0.0, to = 315.0, step = 45.0 }",
-            )
-            .replace("sea_states = [3, 4, 5, 6, 7, 8]", "sea_states = [3, 6]")
+        small_study(rao).replace("sea_states = [3, 4, 5, 6, 7, 8]", "sea_states = [3, 6]")
     };
     let sp = dir.path().join("study.toml");
     std::fs::write(
