@@ -285,7 +285,7 @@ impl Study {
     }
 
     /// The RAO set at speed index `i` (with per-sea-state roll damping: the
-    /// hull file's own damping; the grid, fidelity and label are those of
+    /// first sea condition's, whose grid, fidelity and label are those of
     /// every set; the motions of a condition come from [`Self::rao_for`]).
     pub fn rao(&self, i: usize) -> &RaoSet {
         &self.raos[i.min(self.raos.len() - 1)]

@@ -118,15 +118,26 @@ fn hull_raos(
     };
     let (hf, given) = hull_at_speeds(&hull_path, speeds_kn).map_err(wrap)?;
     let (model, sets) = crate::hull::compute(&hf).map_err(wrap)?;
-    let label = format!(
+    let label = hull_label(&hull_path, &given, &hf, &model);
+    Ok((sets.into_iter().map(|s| Arc::new(s.raos)).collect(), label))
+}
+
+/// The RAO label of a hull file run at the study's speeds (`given`: the
+/// hull file's own speeds, kn, not used).
+fn hull_label(
+    hull_path: &Path,
+    given: &[String],
+    hf: &crate::hull::HullFile,
+    model: &shipmotion::strip::stf::StripModel,
+) -> String {
+    format!(
         "strip theory (Salvesen-Tuck-Faltinsen) from hull file {} at the study's speeds \
          (the hull file's speeds {} kn not used); {}; {}",
         hull_path.display(),
         given.join(", "),
         hf.input.roll_damping.label(),
         model.mass_check().note()
-    );
-    Ok((sets.into_iter().map(|s| Arc::new(s.raos)).collect(), label))
+    )
 }
 
 /// The hull file at `hull_path` with the study's speeds in place of its
@@ -166,6 +177,8 @@ pub struct PerSeaStateRaos {
     pub sets: Vec<Vec<Arc<RaoSet>>>,
     /// By sea, speed, heading.
     pub records: Vec<RollRecord>,
+    /// The RAO source for reports (the hull file, speeds, mass check).
+    pub label: String,
 }
 
 /// `[ship] rao = { hull = "HULL.toml", roll_damping = "per-sea-state" }`:
@@ -210,7 +223,7 @@ pub fn per_sea_state_raos(
             format!("ship.rao.hull = {file:?} (roll damping per sea state): {e}"),
         )
     };
-    let (hf, _) = hull_at_speeds(&hull_path, speeds_kn)
+    let (hf, given) = hull_at_speeds(&hull_path, speeds_kn)
         .map_err(|e| cfg(path, format!("ship.rao.hull = {file:?}: {e}")))?;
     if !matches!(
         hf.input.roll_damping,
@@ -239,7 +252,11 @@ pub fn per_sea_state_raos(
         ..Default::default()
     };
     let label = hf.offsets.display().to_string();
-    let mut out = PerSeaStateRaos::default();
+    let mut out = PerSeaStateRaos {
+        label: hull_label(&hull_path, &given, &hf, &model)
+            + "; Ikeda's roll damping linearised at each sea state's roll amplitude per speed and heading (summary.json ship.roll_linearisation)",
+        ..PerSeaStateRaos::default()
+    };
     for c in conditions {
         let spectrum = |w: f64| c.spectrum.density(w);
         let (sets, lins) = basis
@@ -342,6 +359,11 @@ fn resolve_rao_table(
                     "ship.rao.{k}: with hull (a hull file of `mii rao`) only roll_damping = \"per-sea-state\" may be given, not file, format or other fields"
                 ),
             ));
+        }
+        if t.get("roll_damping").and_then(toml::Value::as_str) == Some("per-sea-state") {
+            // Solved once per sea condition by `per_sea_state_raos` when the
+            // conditions are known: no fixed-damping sets to build here.
+            return Ok((Vec::new(), String::new()));
         }
         return hull_raos(v, speeds_kn, path, base);
     }

@@ -187,13 +187,17 @@ pub fn resolve(
         base,
     )?
     .unwrap_or_default();
-    let rao_label = if per_sea.sets.is_empty() {
-        rao_label
-    } else {
-        format!(
-            "{rao_label}; Ikeda's roll damping linearised at each sea state's roll amplitude per speed and heading (summary.json ship.roll_linearisation)"
-        )
+    // Per-sea-state damping: `Study::rao` (grid, fidelity, label) is the
+    // first sea condition's sets; every condition's motions come from its own.
+    let (raos, rao_label) = match per_sea.sets.first() {
+        Some(first) => (first.clone(), per_sea.label.clone()),
+        None => (raos, rao_label),
     };
+    if raos.is_empty() {
+        return Err(Error::Internal(
+            "ship.rao: no RAO set resolved (per-sea-state damping without sea conditions)".into(),
+        ));
+    }
     let persons = resolve_persons(&raw.persons, path, &mut defaults)?;
     let (loads, loads_given) = resolve_loads(&raw.loads, method, path, &mut defaults)?;
     let dynamics_dt = defaults.or(
