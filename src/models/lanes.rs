@@ -30,6 +30,18 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 /// or one AVX register, and keep the batch's blocks small.
 pub const LANES: usize = 4;
 
+/// `[f(0), f(1), ..., f(N - 1)]` by a plain loop. The hot paths use it
+/// rather than `std::array::from_fn`, whose closure the compiler does not
+/// always inline (profiled: a separate call per element in the batch step).
+#[inline(always)]
+pub fn build<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut a = [T::default(); N];
+    for (i, v) in a.iter_mut().enumerate() {
+        *v = f(i);
+    }
+    a
+}
+
 /// A number the equations of motion can be written over: `f64` (one case)
 /// or [`Lanes`] (several cases, element-wise).
 pub trait Real:
@@ -53,6 +65,9 @@ pub trait Real:
     /// Whether `f` holds for any lane (every lane is tested, no short
     /// circuit).
     fn any(self, f: impl Fn(f64) -> bool) -> bool;
+    /// Whether `f` holds lane by lane for three values in every lane (every
+    /// lane is tested, no short circuit).
+    fn all3(self, b: Self, c: Self, f: impl Fn(f64, f64, f64) -> bool) -> bool;
     /// Sine and cosine of each lane ([`sin_cos`]).
     fn sin_cos(self) -> (Self, Self);
 }
@@ -129,19 +144,23 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 pub const SIN_COS_SMALL_MAX: f64 = 0.78;
 
 /// The Taylor polynomials of [`sin_cos`] in `z = r^2`: `(sin r - r) / r^3`
-/// and `(cos r - 1 + r^2/2) / r^4`, by Horner's rule.
+/// and `(cos r - 1 + r^2/2) / r^4`, by Horner's rule (over any [`Real`]:
+/// each lane the `f64` operations).
 #[inline(always)]
-fn sin_cos_poly(z: f64) -> (f64, f64) {
-    let ps = SIN_C[0]
-        + z * (SIN_C[1]
-            + z * (SIN_C[2]
-                + z * (SIN_C[3]
-                    + z * (SIN_C[4] + z * (SIN_C[5] + z * (SIN_C[6] + z * SIN_C[7]))))));
-    let pc = COS_C[0]
-        + z * (COS_C[1]
-            + z * (COS_C[2]
-                + z * (COS_C[3]
-                    + z * (COS_C[4] + z * (COS_C[5] + z * (COS_C[6] + z * COS_C[7]))))));
+fn sin_cos_poly<T: Real>(z: T) -> (T, T) {
+    let c = T::splat;
+    let ps = c(SIN_C[0])
+        + z * (c(SIN_C[1])
+            + z * (c(SIN_C[2])
+                + z * (c(SIN_C[3])
+                    + z * (c(SIN_C[4])
+                        + z * (c(SIN_C[5]) + z * (c(SIN_C[6]) + z * c(SIN_C[7])))))));
+    let pc = c(COS_C[0])
+        + z * (c(COS_C[1])
+            + z * (c(COS_C[2])
+                + z * (c(COS_C[3])
+                    + z * (c(COS_C[4])
+                        + z * (c(COS_C[5]) + z * (c(COS_C[6]) + z * c(COS_C[7])))))));
     (ps, pc)
 }
 
@@ -150,16 +169,19 @@ fn sin_cos_poly(z: f64) -> (f64, f64) {
 /// `-0` becomes `+0`, as the reduction makes it), `lo = +0`; then
 /// `lo (1 - hz)` is `+0`, `r lo` is a signed zero, and adding or
 /// subtracting them leaves every sum's bits unchanged (the sums they enter
-/// are nonzero or `+0` either way). Branch-free.
+/// are nonzero or `+0` either way). Branch-free, and written over any
+/// [`Real`] so that the lanes' form is packed arithmetic throughout (each
+/// lane the `f64` operations, hence the `f64` bits).
 #[inline(always)]
-fn sin_cos_small(x: f64) -> (f64, f64) {
-    let r = x + 0.0;
+fn sin_cos_small<T: Real>(x: T) -> (T, T) {
+    let r = x + T::splat(0.0);
     let z = r * r;
     let (ps, pc) = sin_cos_poly(z);
-    let hz = 0.5 * z;
+    let hz = T::splat(0.5) * z;
     let s = r + r * z * ps;
-    let w = 1.0 - hz;
-    let c = w + (((1.0 - w) - hz) + z * z * pc);
+    let one = T::splat(1.0);
+    let w = one - hz;
+    let c = w + (((one - w) - hz) + z * z * pc);
     (s, c)
 }
 
@@ -230,6 +252,10 @@ impl Real for f64 {
         f(self)
     }
     #[inline(always)]
+    fn all3(self, b: Self, c: Self, f: impl Fn(f64, f64, f64) -> bool) -> bool {
+        f(self, b, c)
+    }
+    #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         sin_cos(self)
     }
@@ -297,6 +323,10 @@ impl Real for Lanes {
         self.0.iter().fold(false, |a, &x| a | f(x))
     }
     #[inline(always)]
+    fn all3(self, b: Self, c: Self, f: impl Fn(f64, f64, f64) -> bool) -> bool {
+        (0..LANES).fold(true, |a, l| a & f(self.0[l], b.0[l], c.0[l]))
+    }
+    #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         // Every lane branch-free: all lanes small (the usual case) without
         // the reduction (the same bits, `sin_cos`), otherwise reduced, and
@@ -304,11 +334,12 @@ impl Real for Lanes {
         // function's fallback.
         let mut s = [0.0; LANES];
         let mut c = [0.0; LANES];
-        if self.0.iter().all(|x| x.abs() <= SIN_COS_SMALL_MAX) {
-            for l in 0..LANES {
-                (s[l], c[l]) = sin_cos_small(self.0[l]);
-            }
-            return (Lanes(s), Lanes(c));
+        if self
+            .0
+            .iter()
+            .fold(true, |a, x| a & (x.abs() <= SIN_COS_SMALL_MAX))
+        {
+            return sin_cos_small(self);
         }
         for l in 0..LANES {
             (s[l], c[l]) = sin_cos_reduced(self.0[l]);
@@ -323,7 +354,7 @@ impl Real for Lanes {
 }
 
 /// A 3-vector of [`Real`] components (frame given by the caller).
-#[derive(Copy, Clone, Debug, PartialEq)]
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct V3<T> {
     /// x component.
     pub x: T,

@@ -919,20 +919,30 @@ fn solve3<T: Real>(cols: &[V3<T>; 3], r: &V3<T>) -> [T; 3] {
         cols[2].norm_squared(),
     );
     let p2 = n0 * n1 * n2;
-    let singular = det.zip3_map(p2, n0, |det, p2, _| {
-        let d2 = det * det;
-        let clear = d2.is_finite() && p2.is_finite() && p2 > f64::MIN_POSITIVE && d2 >= 1e-24 * p2;
-        if clear { 0.0 } else { 1.0 }
-    });
+    let d2 = det * det;
+    let bound = T::splat(1e-24) * p2;
+    // `d2` and `p2` are >= 0, +inf or NaN, so `v < inf` is `v.is_finite()`;
+    // every comparison false for NaN. Each lane tested, no short circuit
+    // (packed compares in the lanes' form).
+    let clear = |d2: f64, p2: f64, bound: f64| {
+        (d2 < f64::INFINITY) & (p2 < f64::INFINITY) & (p2 > f64::MIN_POSITIVE) & (d2 >= bound)
+    };
     let inv = T::splat(1.0) / det;
     let x = [
         r.dot(c12) * inv,
         cols[0].dot(r.cross(cols[2])) * inv,
         cols[0].dot(cols[1].cross(*r)) * inv,
     ];
-    if !singular.any_nonzero() {
+    if d2.all3(p2, bound, clear) {
         return x;
     }
+    let singular = d2.zip3_map(
+        p2,
+        bound,
+        |d2, p2, bound| {
+            if clear(d2, p2, bound) { 0.0 } else { 1.0 }
+        },
+    );
     let scale = n0.map(f64::sqrt) * n1.map(f64::sqrt) * n2.map(f64::sqrt);
     let bad = det.zip3_map(scale, singular, |det, scale, s| {
         if s != 0.0 && (det.is_nan() || det.abs() <= 1e-13 * scale) {

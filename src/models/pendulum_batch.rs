@@ -64,7 +64,7 @@
 
 use crate::error::{Error, Result};
 use crate::models::coupled::{CoupledConfig, CoupledRun, FallAction, Integrator, PersonConfig};
-use crate::models::lanes::{LANES, Lanes, Real, V3};
+use crate::models::lanes::{LANES, Lanes, Real, V3, build};
 use crate::models::pendulum::{
     CheckPre, Deck, Pendulum, PendulumSolution, Solution, vertical_angles,
 };
@@ -422,8 +422,7 @@ impl<'m> PendulumBatch<'m> {
         for b in 0..self.blocks.len() {
             let blk = &self.blocks[b];
             let idx = blk.idx;
-            let running: [bool; LANES] =
-                std::array::from_fn(|l| self.status[idx[l]] == CaseStatus::Running);
+            let running: [bool; LANES] = build(|l| self.status[idx[l]] == CaseStatus::Running);
             if !running[..blk.real].iter().any(|&r| r) {
                 continue;
             }
@@ -436,16 +435,15 @@ impl<'m> PendulumBatch<'m> {
             let y = blk.y;
             let k1 = derivative(&y, blk.sol.qdd, locked);
             let half = Lanes::splat(0.5 * h);
-            let t2: [Lanes; 4] = std::array::from_fn(|k| y[k] + half * k1[k]);
+            let t2: [Lanes; 4] = build(|k| y[k] + half * k1[k]);
             let k2 = stage_lanes(model, &t2, &deck_mid, &vert_mid, locked);
-            let t3: [Lanes; 4] = std::array::from_fn(|k| y[k] + half * k2[k]);
+            let t3: [Lanes; 4] = build(|k| y[k] + half * k2[k]);
             let k3 = stage_lanes(model, &t3, &deck_mid, &vert_mid, locked);
             let full = Lanes::splat(h);
-            let t4: [Lanes; 4] = std::array::from_fn(|k| y[k] + full * k3[k]);
+            let t4: [Lanes; 4] = build(|k| y[k] + full * k3[k]);
             let k4 = stage_lanes(model, &t4, &deck_end, &vert_end, locked);
             let (h6, two) = (Lanes::splat(h6), Lanes::splat(2.0));
-            let yn: [Lanes; 4] =
-                std::array::from_fn(|k| y[k] + h6 * (k1[k] + two * (k2[k] + k3[k]) + k4[k]));
+            let yn: [Lanes; 4] = build(|k| y[k] + h6 * (k1[k] + two * (k2[k] + k3[k]) + k4[k]));
             // The end of the step: its solution is this row's output and the
             // next step's first stage.
             let sc = [yn[0].sin_cos(), yn[1].sin_cos()];
@@ -461,7 +459,7 @@ impl<'m> PendulumBatch<'m> {
             // finite (a repeated lane mirrors its case: same inputs, same
             // bits); a case whose state is not finite fails here.
             let keep: [bool; LANES] =
-                std::array::from_fn(|l| running[l] && yn.iter().all(|v| v.0[l].is_finite()));
+                build(|l| running[l] && yn.iter().all(|v| v.0[l].is_finite()));
             for l in 0..blk.real {
                 if running[l] && !keep[l] {
                     self.status[idx[l]] = CaseStatus::Failed {
@@ -619,17 +617,16 @@ fn deck_lanes(
     stations: &[StationFrame],
     ship: &ShipState,
 ) -> Deck<Lanes> {
-    let d: [&Deck<f64>; LANES] = std::array::from_fn(|l| &frames[group[idx[l]]].deck);
-    let acc: [InVec; LANES] =
-        std::array::from_fn(|l| ship.point_acceleration(&stations[idx[l]].position));
+    let d = |l: usize| &frames[group[idx[l]]].deck;
     let v = |f: fn(&Deck<f64>) -> V3<f64>| {
-        let e: [V3<f64>; LANES] = std::array::from_fn(|l| f(d[l]));
+        let e: [V3<f64>; LANES] = build(|l| f(d(l)));
         V3::new(
             Lanes::from_fn(|l| e[l].x),
             Lanes::from_fn(|l| e[l].y),
             Lanes::from_fn(|l| e[l].z),
         )
     };
+    let acc: [InVec; LANES] = build(|l| ship.point_acceleration(&stations[idx[l]].position));
     Deck {
         q: crate::models::lanes::M3::from_rows([
             v(|d| d.q.rows[0]),
