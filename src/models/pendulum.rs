@@ -244,26 +244,44 @@ pub struct PendulumSolution {
 pub(crate) struct Deck<T> {
     /// `Q` (MO to IN) by rows.
     pub q: M3<T>,
-    /// Acceleration of the station point A, IN, m/s^2.
-    pub acceleration: V3<T>,
+    /// The apparent acceleration of A in MO components, `Q^T (a_A + g Z)`,
+    /// m/s^2 (gravity as an upward acceleration of the deck; shared by the
+    /// evaluations at one instant).
+    pub apparent: V3<T>,
     /// Angular velocity of MO, MO components, rad/s.
     pub omega: V3<T>,
     /// Angular acceleration of MO, MO components, rad/s^2.
     pub alpha: V3<T>,
 }
 
-impl Deck<f64> {
-    /// The kinematics of one station.
+impl<T: Real> Deck<T> {
+    /// The kinematics from `Q` (by rows), the acceleration of A (IN) and
+    /// the angular motion (MO), under gravity `gravity` (m/s^2).
     #[inline(always)]
-    pub fn of(st: &StationState) -> Self {
+    pub fn new(q: M3<T>, acceleration: V3<T>, omega: V3<T>, alpha: V3<T>, gravity: f64) -> Self {
+        let up = V3::new(T::splat(0.0), T::splat(0.0), T::splat(gravity));
+        Self {
+            q,
+            apparent: q.tr_mul_vec(acceleration + up),
+            omega,
+            alpha,
+        }
+    }
+}
+
+impl Deck<f64> {
+    /// The kinematics of one station under gravity `gravity` (m/s^2).
+    #[inline(always)]
+    pub fn of(st: &StationState, gravity: f64) -> Self {
         let m = st.q.matrix();
         let a = &st.origin.acceleration;
-        Self {
-            q: M3::splat(m.transpose().into()),
-            acceleration: V3::new(a.x(), a.y(), a.z()),
-            omega: V3::new(st.omega.x(), st.omega.y(), st.omega.z()),
-            alpha: V3::new(st.alpha.x(), st.alpha.y(), st.alpha.z()),
-        }
+        Self::new(
+            M3::splat(m.transpose().into()),
+            V3::new(a.x(), a.y(), a.z()),
+            V3::new(st.omega.x(), st.omega.y(), st.omega.z()),
+            V3::new(st.alpha.x(), st.alpha.y(), st.alpha.z()),
+            gravity,
+        )
     }
 }
 
@@ -297,6 +315,19 @@ pub fn vertical_angles(st: &StationState) -> ([f64; 2], [f64; 2]) {
     (qv, qvd)
 }
 
+/// `S = Rx(qi) Ry(qj)` (LO to MO) by rows, from the sines and cosines
+/// `[(sin qi, cos qi), (sin qj, cos qj)]`, over any [`Real`].
+#[inline(always)]
+fn lo_to_mo<T: Real>(sc: [(T, T); 2]) -> M3<T> {
+    let [(si, ci), (sj, cj)] = sc;
+    let zero = T::splat(0.0);
+    M3::from_rows([
+        V3::new(cj, zero, sj),
+        V3::new(si * sj, ci, -si * cj),
+        V3::new(-ci * sj, si, ci * cj),
+    ])
+}
+
 /// `S = Rx(qi) Ry(qj)` from the sines and cosines.
 #[inline]
 pub(crate) fn s_matrix(si: f64, ci: f64, sj: f64, cj: f64) -> Matrix3<f64> {
@@ -312,7 +343,18 @@ pub struct Pendulum {
     gravity: f64,
     inertia: Matrix3<f64>,
     inertia_a: Matrix3<f64>,
+    /// First moment of mass about A, `m c` (LO), kg m.
+    mass_moment: Vector3<f64>,
     c: Vector3<f64>,
+    /// Whether the 3 x 3 system of every evaluation is regular beyond
+    /// [`solve3`]'s singularity test for any finite state: the ideal joint
+    /// with both DOFs free, whose columns `I_A j1, I_A j2, -n` (`n = j1 x
+    /// j2`, unit) have `|det| = det(I_A) n^T I_A^-1 n >= lambda_min^2` while
+    /// `|c0| |c1| |c2| <= lambda_max^2` (eigenvalues of `I_A`); so
+    /// `(lambda_min / lambda_max)^2 >= 1e-11`, a hundred times the test's
+    /// 1e-13 and far above the rounding of the determinant, means it never
+    /// fires. Test `regular_systems_pass_the_singularity_test`.
+    regular: bool,
     /// `|c|`, m (the fall check's inclination divides by it).
     c_norm: f64,
     joint: JointModel,
@@ -522,6 +564,11 @@ impl Pendulum {
             gravity: cfg.gravity,
             inertia: cfg.inertia,
             inertia_a,
+            regular: cfg.joint == JointModel::Ideal
+                && !cfg.locked[0]
+                && !cfg.locked[1]
+                && (eig.min() / eig.max()) * (eig.min() / eig.max()) >= 1e-11,
+            mass_moment: c * cfg.mass,
             c,
             c_norm: c.norm(),
             joint: cfg.joint,
@@ -549,6 +596,11 @@ impl Pendulum {
     /// Mass, kg.
     pub fn mass(&self) -> f64 {
         self.mass
+    }
+
+    /// Gravitational acceleration, m/s^2.
+    pub fn gravity(&self) -> f64 {
+        self.gravity
     }
 
     /// Inertia about A, LO axes, kg m^2.
@@ -664,7 +716,7 @@ impl Pendulum {
         link: Option<&InVec>,
     ) -> PendulumSolution {
         let link = link.map(|l| V3::new(l.x(), l.y(), l.z()));
-        let s = self.solve_generic(q, qd, sc, &Deck::of(st), vert, link.as_ref());
+        let s = self.solve_generic(q, qd, sc, &Deck::of(st, self.gravity), vert, link.as_ref());
         PendulumSolution {
             qdd: s.qdd,
             force: MoVec::new(s.force.x, s.force.y, s.force.z),
@@ -699,13 +751,8 @@ impl Pendulum {
         };
         let zero = T::splat(0.0);
         let cmd = self.command(&q, &qd, vert);
-        let [(si, ci), (sj, cj)] = sc;
-        // S = Rx(qi) Ry(qj), LO to MO.
-        let s = M3::from_rows([
-            V3::new(cj, zero, sj),
-            V3::new(si * sj, ci, -si * cj),
-            V3::new(-ci * sj, si, ci * cj),
-        ]);
+        let [_, (sj, cj)] = sc;
+        let s = lo_to_mo(sc);
         let c = V3::splat(self.c.into());
         let m = T::splat(self.mass);
         let j1 = V3::new(cj, zero, sj);
@@ -751,8 +798,7 @@ impl Pendulum {
         }
 
         // Deck kinematics in LO.
-        let g_acc = deck.acceleration + V3::splat([0.0, 0.0, self.gravity]);
-        let a_a = s.tr_mul_vec(deck.q.tr_mul_vec(g_acc));
+        let a_a = s.tr_mul_vec(deck.apparent);
         let wm = s.tr_mul_vec(deck.omega);
         let am = s.tr_mul_vec(deck.alpha);
 
@@ -760,28 +806,20 @@ impl Pendulum {
         let jdq = V3::new(-qd[0] * qd[1] * sj, zero, qd[0] * qd[1] * cj);
         let w = wm + w_r;
         let alpha0 = am + wm.cross(w_r) + jdq;
-        let wrc = w_r.cross(c);
-        let a0 = a_a
-            + am.cross(c)
-            + wm.cross(wm.cross(c))
-            + wm.cross(wrc).scale(T::splat(2.0))
-            + jdq.cross(c)
-            + w_r.cross(wrc);
 
-        // External forces in LO and their moments about the CG.
+        // External forces in LO and their moments about A.
         let mut f_ext = V3::zeros();
         let mut m_ext = V3::zeros();
         if let Some(link) = link {
             let link_lo = s.tr_mul_vec(deck.q.tr_mul_vec(*link));
             f_ext = f_ext + link_lo;
-            m_ext = m_ext + (V3::splat(self.link_point.into()) - c).cross(link_lo);
+            m_ext = m_ext + V3::splat(self.link_point.into()).cross(link_lo);
         }
         if let Some((fe, pe)) = &self.external {
             let fl = s.tr_mul_vec(deck.q.tr_mul_vec(V3::splat((*fe).into())));
             f_ext = f_ext + fl;
-            m_ext = m_ext + (V3::splat((*pe).into()) - c).cross(fl);
+            m_ext = m_ext + V3::splat((*pe).into()).cross(fl);
         }
-        let f0 = a0.scale(m) - f_ext;
 
         // The three moment axes (LO).
         let axes = match self.joint {
@@ -794,15 +832,18 @@ impl Pendulum {
                 m_known = m_known + axes[k].scale(tau[k]);
             }
         }
-        let inertia = M3::splat(self.inertia.transpose().into());
-        let iw = inertia.mul_vec(w);
-        let rhs = m_known - c.cross(f0) + m_ext - inertia.mul_vec(alpha0) - w.cross(iw);
+        // Euler about A (module docs): the known moments less those of the
+        // apparent acceleration of A and of the motion at `q'' = 0`.
+        let inertia_a = M3::splat(self.inertia_a.transpose().into());
+        let mc = V3::splat(self.mass_moment.into());
+        let iaw = inertia_a.mul_vec(w);
+        let rhs = m_known + m_ext - mc.cross(a_a) - inertia_a.mul_vec(alpha0) - w.cross(iaw);
         let cols = [
             if self.locked[0] { -axes[0] } else { ia_j1 },
             if self.locked[1] { -axes[1] } else { ia_j2 },
             -axes[2],
         ];
-        let x = solve3(&cols, &rhs);
+        let x = solve3(&cols, &rhs, !self.regular);
         let mut qdd = [zero; 2];
         let mut mu = [tau[0], tau[1], x[2]];
         for k in 0..2 {
@@ -812,8 +853,10 @@ impl Pendulum {
                 qdd[k] = x[k];
             }
         }
-        let jq = j1.scale(qdd[0]) + j2.scale(qdd[1]);
-        let f_lo = f0 + jq.cross(c).scale(m);
+        // Newton: the deck force from the CG acceleration (module docs).
+        let alpha = alpha0 + j1.scale(qdd[0]) + j2.scale(qdd[1]);
+        let a_b = a_a + alpha.cross(c) + w.cross(w.cross(c));
+        let f_lo = a_b.scale(m) - f_ext;
         let m_lo = axes[0].scale(mu[0]) + axes[1].scale(mu[1]) + axes[2].scale(mu[2]);
         Solution {
             qdd,
@@ -836,19 +879,31 @@ impl Pendulum {
     /// Cosine of [`Pendulum::inclination`].
     #[inline]
     fn inclination_cos(&self, q: [f64; 2], st: &StationState) -> f64 {
-        self.inclination_cos_pre([sin_cos(q[0]), sin_cos(q[1])], st)
+        let up = st.up();
+        self.inclination_cos_generic(
+            [sin_cos(q[0]), sin_cos(q[1])],
+            &V3::new(up.x(), up.y(), up.z()),
+        )
     }
 
-    /// [`Pendulum::inclination_cos`] from the sines and cosines of `q`.
-    #[inline]
-    fn inclination_cos_pre(&self, sc: [(f64, f64); 2], st: &StationState) -> f64 {
+    /// Whether the fall check tests the inclination (a `fall_inclination`
+    /// is set), so that callers computing its cosine ahead know to.
+    pub(crate) fn checks_inclination(&self) -> bool {
+        self.fall_inclination.is_some()
+    }
+
+    /// [`Pendulum::inclination_cos`] from the sines and cosines of `q` and
+    /// the upward unit vertical `up` (MO components), over any [`Real`]
+    /// (the batch computes it in lanes, with these operations).
+    #[inline(always)]
+    pub(crate) fn inclination_cos_generic<T: Real>(&self, sc: [(T, T); 2], up: &V3<T>) -> T {
         let n = self.c_norm;
         if n == 0.0 {
-            return 1.0;
+            return T::splat(1.0);
         }
-        let [(si, ci), (sj, cj)] = sc;
-        let r = s_matrix(si, ci, sj, cj) * self.c / n;
-        let cos = r.dot(&st.up().into_raw());
+        let r = lo_to_mo(sc).mul_vec(V3::splat(self.c.into()));
+        let n = T::splat(n);
+        let cos = V3::new(r.x / n, r.y / n, r.z / n).dot(*up);
         if self.c.z >= 0.0 { cos } else { -cos }
     }
 
@@ -885,7 +940,7 @@ impl Pendulum {
             }
         }
         let cos = |q: [f64; 2]| match pre {
-            Some(p) => self.inclination_cos_pre(p.sc, st),
+            Some(p) => p.cos,
             None => self.inclination_cos(q, st),
         };
         if self.fall_inclination.is_some() && cos(q) < self.fall_cos {
@@ -902,11 +957,22 @@ impl Pendulum {
 }
 
 /// Solve `[c0 c1 c2] x = r` by Cramer's rule; NaN when singular (quarantined
-/// by the integrators): `|det| <= 1e-13 |c0| |c1| |c2|`.
+/// by the integrators): `|det| <= 1e-13 |c0| |c1| |c2|`. Without `checked`
+/// the caller knows that the test cannot fire for finite columns
+/// (`Pendulum::regular`), and the solution is returned as computed: the
+/// same bits, since a NaN column makes the solution NaN either way.
 #[inline(always)]
-fn solve3<T: Real>(cols: &[V3<T>; 3], r: &V3<T>) -> [T; 3] {
+fn solve3<T: Real>(cols: &[V3<T>; 3], r: &V3<T>, checked: bool) -> [T; 3] {
     let c12 = cols[1].cross(cols[2]);
     let det = cols[0].dot(c12);
+    if !checked {
+        let inv = T::splat(1.0) / det;
+        return [
+            r.dot(c12) * inv,
+            cols[0].dot(r.cross(cols[2])) * inv,
+            cols[0].dot(cols[1].cross(*r)) * inv,
+        ];
+    }
     // The singularity test without its three square roots when the answer
     // is clear: `det^2 >= 1e-24 |c0|^2 |c1|^2 |c2|^2` puts `|det|` ten
     // times above the threshold, far beyond the rounding of either form, so
@@ -1043,14 +1109,15 @@ impl Model for Pendulum {
 }
 
 /// What [`Pendulum::check_pre`] may take from the caller instead of
-/// recomputing: the vertical angles of the station state and the sines and
-/// cosines of the joint angles.
+/// recomputing: the vertical angles of the station state and the cosine of
+/// the inclination.
 #[derive(Copy, Clone, Debug)]
 pub(crate) struct CheckPre {
     /// [`vertical_angles`] of the station state (any value without a controller).
     pub vert: ([f64; 2], [f64; 2]),
-    /// The sines and cosines of `[qi, qj]` ([`sin_cos`]).
-    pub sc: [(f64, f64); 2],
+    /// [`Pendulum::inclination_cos_generic`] at the state (any value when
+    /// the model does not [check the inclination](Pendulum::checks_inclination)).
+    pub cos: f64,
 }
 
 impl Pendulum {
@@ -1276,5 +1343,84 @@ mod tests {
             },
             "stability.inertia",
         );
+    }
+
+    /// The skipped singularity test of a regular model (`Pendulum::regular`)
+    /// could not have fired: over joint angles through every quadrant and
+    /// inertias down to the bound's ratio, `|det| / (|c0| |c1| |c2|)` of the
+    /// system's columns stays above `(lambda_min / lambda_max)^2` (the
+    /// derivation's bound, hence above the test's 1e-13), and the solution
+    /// has the checked solve's bits.
+    #[test]
+    fn regular_systems_pass_the_singularity_test() {
+        let st = station_state(1.3);
+        let (mut regular, mut not_regular) = (0, 0);
+        for (k, axial) in [1.0f64, 0.1, 1e-2, 1e-3, 4.4e-4, 2e-4]
+            .into_iter()
+            .enumerate()
+        {
+            // A segment whose inertia about its long axis (within 1e-5 rad
+            // of LO z, along the CG offset) is `axial`: the ratio of `I_A`'s
+            // principal moments falls to about `axial / 110`.
+            let rot = rot_x(1e-5 * k as f64) * rot_y(-1e-5);
+            let inertia =
+                rot * Matrix3::from_diagonal(&Vector3::new(47.2, 47.2, axial)) * rot.transpose();
+            let cfg = PendulumConfig {
+                mass: 78.0,
+                cg: LoVec::new(0.0, 0.0, 0.9),
+                inertia: (inertia + inertia.transpose()) * 0.5,
+                ..Default::default()
+            };
+            let model = Pendulum::new(&cfg, "stability").unwrap();
+            let eig = model.inertia_a.symmetric_eigenvalues();
+            let bound = (eig.min() / eig.max()) * (eig.min() / eig.max());
+            assert_eq!(model.regular, bound >= 1e-11, "axial {axial}");
+            if !model.regular {
+                not_regular += 1;
+                continue;
+            }
+            regular += 1;
+            let mut unchecked = model.clone();
+            unchecked.regular = false;
+            for i in 0..400 {
+                let qi = -3.1 + 6.2 * (i as f64 / 399.0);
+                let qj = 1.5 * (0.37 * i as f64).sin();
+                let (sj, cj) = (qj.sin(), qj.cos());
+                let (j1, j2, n) = (
+                    Vector3::new(cj, 0.0, sj),
+                    Vector3::y(),
+                    Vector3::new(-sj, 0.0, cj),
+                );
+                let (c0, c1, c2) = (model.inertia_a * j1, model.inertia_a * j2, -n);
+                let det = c0.dot(&c1.cross(&c2));
+                let rel = det.abs() / (c0.norm() * c1.norm() * c2.norm());
+                assert!(
+                    rel >= bound * (1.0 - 1e-9),
+                    "axial {axial}, q ({qi}, {qj}): {rel} < {bound}"
+                );
+                let q = [qi, qj];
+                let qd = [0.4 - 0.001 * i as f64, -0.3];
+                let link = InVec::new(5.0, -3.0, 2.0);
+                let a = model.solve(q, qd, &st, &link);
+                let b = unchecked.solve(q, qd, &st, &link);
+                let bits = |p: &PendulumSolution| {
+                    [
+                        p.qdd[0],
+                        p.qdd[1],
+                        p.force.x(),
+                        p.force.y(),
+                        p.force.z(),
+                        p.moment.x(),
+                        p.moment.y(),
+                        p.moment.z(),
+                        p.constraint_moment,
+                    ]
+                    .map(f64::to_bits)
+                };
+                assert_eq!(bits(&a), bits(&b));
+            }
+        }
+        // The bound sorts the segments both ways.
+        assert_eq!((regular, not_regular), (5, 1));
     }
 }

@@ -64,13 +64,13 @@
 
 use crate::error::{Error, Result};
 use crate::models::coupled::{CoupledConfig, CoupledRun, FallAction, Integrator, PersonConfig};
-use crate::models::lanes::{LANES, Lanes, Real, V3, build};
+use crate::models::lanes::{LANES, Lanes, M3, Real, V3, build};
 use crate::models::pendulum::{
     CheckPre, Deck, Pendulum, PendulumSolution, Solution, vertical_angles,
 };
 use crate::models::stepper::{Channels, Event, Model, ModelOutput, StopReason};
 use criteria::indices::Reaction;
-use shipmotion::frames::{InVec, MoVec};
+use shipmotion::frames::{MoVec, ShVec};
 use shipmotion::kinematics::{AngleSequence, ShipState, StationFrame, StationState};
 use shipmotion::motion::MotionSource;
 
@@ -119,9 +119,12 @@ struct FrameMotion {
     /// only its attitude is read (the fall check's vertical, `up`).
     st: StationState,
     /// Its attitude and angular motion as the equations read them (the
-    /// acceleration, a zero here, is each case's own: [`deck_lanes`]).
+    /// apparent acceleration, here of a point at rest without gravity, is
+    /// each case's own: [`deck_lanes`]).
     deck: Deck<f64>,
     vert: Vert,
+    /// The upward unit vertical in MO components (`StationState::up`).
+    up: V3<f64>,
 }
 
 impl FrameMotion {
@@ -140,7 +143,13 @@ impl FrameMotion {
         };
         Self {
             st,
-            deck: Deck::of(&st),
+            // Gravity enters with each block's station acceleration
+            // (`deck_lanes`).
+            deck: Deck::of(&st, 0.0),
+            up: {
+                let up = st.up();
+                V3::new(up.x(), up.y(), up.z())
+            },
             vert,
         }
     }
@@ -290,7 +299,7 @@ impl<'m> PendulumBatch<'m> {
                 yi
             });
             let y: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| y0[l][k]));
-            let deck = deck_lanes(&idx, &group, &frame_now, &frames, &ship);
+            let deck = deck_lanes(&idx, &group, &frame_now, &frames, &ship, model.gravity());
             let vert = vert_lanes(&idx, &group, &frame_now);
             let sc = [y[0].sin_cos(), y[1].sin_cos()];
             let sol = model.solve_generic([y[0], y[1]], [y[2], y[3]], sc, &deck, Some(&vert), None);
@@ -419,19 +428,33 @@ impl<'m> PendulumBatch<'m> {
         // operation per case, a block of cases of equal dynamics at a time in
         // the lanes of one solve (`lanes` module docs). Stage 1 is the
         // solution at the start of the step, kept from the previous one.
-        for b in 0..self.blocks.len() {
-            let blk = &self.blocks[b];
+        let Self {
+            models,
+            frames,
+            locked,
+            group,
+            frame_mid,
+            frame_end,
+            status,
+            running: running_cases,
+            events,
+            blocks,
+            on_fall,
+            ..
+        } = self;
+        for blk in blocks.iter_mut() {
             let idx = blk.idx;
-            let running: [bool; LANES] = build(|l| self.status[idx[l]] == CaseStatus::Running);
+            let running: [bool; LANES] = build(|l| status[idx[l]] == CaseStatus::Running);
             if !running[..blk.real].iter().any(|&r| r) {
                 continue;
             }
-            let model = &self.models[idx[0]];
-            let locked = self.locked[idx[0]];
-            let deck_mid = deck_lanes(&idx, &self.group, &self.frame_mid, &self.frames, &mid_ship);
-            let deck_end = deck_lanes(&idx, &self.group, &self.frame_end, &self.frames, &end_ship);
-            let vert_mid = vert_lanes(&idx, &self.group, &self.frame_mid);
-            let vert_end = vert_lanes(&idx, &self.group, &self.frame_end);
+            let model = &models[idx[0]];
+            let locked = locked[idx[0]];
+            let gravity = model.gravity();
+            let deck_mid = deck_lanes(&idx, group, frame_mid, frames, &mid_ship, gravity);
+            let deck_end = deck_lanes(&idx, group, frame_end, frames, &end_ship, gravity);
+            let vert_mid = vert_lanes(&idx, group, frame_mid);
+            let vert_end = vert_lanes(&idx, group, frame_end);
             let y = blk.y;
             let k1 = derivative(&y, blk.sol.qdd, locked);
             let half = Lanes::splat(0.5 * h);
@@ -462,17 +485,16 @@ impl<'m> PendulumBatch<'m> {
                 build(|l| running[l] && yn.iter().all(|v| v.0[l].is_finite()));
             for l in 0..blk.real {
                 if running[l] && !keep[l] {
-                    self.status[idx[l]] = CaseStatus::Failed {
+                    status[idx[l]] = CaseStatus::Failed {
                         quantity: "coupled state (is dt too large for the link, stop or \
                                    controller stiffness? try a smaller dt or the adaptive \
                                    integrator)"
                             .into(),
                         t: t_end,
                     };
-                    self.running -= 1;
+                    *running_cases -= 1;
                 }
             }
-            let blk = &mut self.blocks[b];
             if keep.iter().all(|&k| k) {
                 blk.y = yn;
                 blk.sol = sol;
@@ -480,48 +502,51 @@ impl<'m> PendulumBatch<'m> {
             } else {
                 store_lanes(blk, &yn, &sol, &sc, &keep);
             }
-        }
-        for i in 0..self.len() {
-            if self.status[i] != CaseStatus::Running {
-                continue;
-            }
-            let (b, l) = self.at[i];
-            let blk = &self.blocks[b];
-            let yn: [f64; 4] = blk.y.map(|v| v.0[l]);
-            let fe = &self.frame_end[self.group[i]];
-            self.events.clear();
-            let pre = CheckPre {
-                vert: fe.vert,
-                sc: [
-                    (blk.sc[0].0.0[l], blk.sc[0].1.0[l]),
-                    (blk.sc[1].0.0[l], blk.sc[1].1.0[l]),
-                ],
+            // The end of the step per case: the model's check (stops and
+            // falls), then the row. What the check and the output test need
+            // of the lanes is computed in them: the inclination's cosine
+            // (`Pendulum::inclination_cos_generic`, the check's own
+            // operations) and whether the output is finite.
+            let cos = if model.checks_inclination() {
+                model.inclination_cos_generic(blk.sc, &up_lanes(&idx, group, frame_end))
+            } else {
+                Lanes::splat(1.0)
             };
-            // The check reads only the station's attitude (its `up`) and,
-            // with `pre`, nothing else of the station state.
-            self.models[i].check_pre(t_end, &yn, &fe.st, Some(&pre), &mut self.events);
-            let out = output_of(
-                &lane_solution(&blk.sol, l),
-                &yn,
-                self.models[i].channel_names(),
-            );
-            if !out.is_finite() {
-                self.status[i] = CaseStatus::Failed {
-                    quantity: "person output".into(),
-                    t: t_end,
+            let out_finite = output_finite(&blk.sol);
+            for l in 0..blk.real {
+                let i = idx[l];
+                if status[i] != CaseStatus::Running {
+                    continue;
+                }
+                let yn: [f64; 4] = blk.y.map(|v| v.0[l]);
+                let fe = &frame_end[group[i]];
+                events.clear();
+                let pre = CheckPre {
+                    vert: fe.vert,
+                    cos: cos.0[l],
                 };
-                self.running -= 1;
-                continue;
-            }
-            for e in &self.events {
-                sink.event(i, e)?;
-            }
-            sink.row(i, t_end, &out)?;
-            if let StopReason::Fell(_) = StopReason::from_events(&self.events)
-                && self.on_fall == FallAction::Stop
-            {
-                self.status[i] = CaseStatus::Fell { t: t_end };
-                self.running -= 1;
+                // The check reads only the station's attitude (its `up`) and,
+                // with `pre`, nothing else of the station state.
+                models[i].check_pre(t_end, &yn, &fe.st, Some(&pre), events);
+                if !out_finite[l] {
+                    status[i] = CaseStatus::Failed {
+                        quantity: "person output".into(),
+                        t: t_end,
+                    };
+                    *running_cases -= 1;
+                    continue;
+                }
+                let out = output_of(&lane_solution(&blk.sol, l), &yn, models[i].channel_names());
+                for e in events.iter() {
+                    sink.event(i, e)?;
+                }
+                sink.row(i, t_end, &out)?;
+                if let StopReason::Fell(_) = StopReason::from_events(events)
+                    && *on_fall == FallAction::Stop
+                {
+                    status[i] = CaseStatus::Fell { t: t_end };
+                    *running_cases -= 1;
+                }
             }
         }
         self.ship = end_ship;
@@ -609,13 +634,15 @@ fn stage_lanes(
 
 /// The station kinematics of a block's cases, lane by lane: the attitude
 /// and angular motion of each case's heading group, and the acceleration of
-/// its station point (the same operations as `ShipState::station`).
+/// its station point (the same operations as `ShipState::station`), under
+/// the block's gravity (m/s^2).
 fn deck_lanes(
     idx: &[usize; LANES],
     group: &[usize],
     frames: &[FrameMotion],
     stations: &[StationFrame],
     ship: &ShipState,
+    gravity: f64,
 ) -> Deck<Lanes> {
     let d = |l: usize| &frames[group[idx[l]]].deck;
     let v = |f: fn(&Deck<f64>) -> V3<f64>| {
@@ -626,21 +653,64 @@ fn deck_lanes(
             Lanes::from_fn(|l| e[l].z),
         )
     };
-    let acc: [InVec; LANES] = build(|l| ship.point_acceleration(&stations[idx[l]].position));
-    Deck {
-        q: crate::models::lanes::M3::from_rows([
-            v(|d| d.q.rows[0]),
-            v(|d| d.q.rows[1]),
-            v(|d| d.q.rows[2]),
-        ]),
-        acceleration: V3::new(
-            Lanes::from_fn(|l| acc[l].x()),
-            Lanes::from_fn(|l| acc[l].y()),
-            Lanes::from_fn(|l| acc[l].z()),
-        ),
-        omega: v(|d| d.omega),
-        alpha: v(|d| d.alpha),
-    }
+    Deck::new(
+        M3::from_rows([v(|d| d.q.rows[0]), v(|d| d.q.rows[1]), v(|d| d.q.rows[2])]),
+        point_acceleration(ship, idx.map(|i| &stations[i].position)),
+        v(|d| d.omega),
+        v(|d| d.alpha),
+        gravity,
+    )
+}
+
+/// [`ShipState::point_acceleration`] of the lanes' points (SH, m, from G),
+/// IN, m/s^2: its operations in its order on packed lanes, so each lane has
+/// its bits (test `lane_point_acceleration_has_the_ship_state_bits`).
+#[inline(always)]
+fn point_acceleration(ship: &ShipState, points: [&ShVec; LANES]) -> V3<Lanes> {
+    let splat = |v: &ShVec| V3::splat([v.x(), v.y(), v.z()]);
+    let p = V3::new(
+        Lanes::from_fn(|l| points[l].x()),
+        Lanes::from_fn(|l| points[l].y()),
+        Lanes::from_fn(|l| points[l].z()),
+    );
+    let (w, alpha) = (splat(&ship.omega), splat(&ship.alpha));
+    let acc_sh = alpha.cross(p) + w.cross(w.cross(p));
+    let r = ship.rotation.matrix();
+    let rows = M3::splat([
+        [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+        [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+        [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+    ]);
+    let a = ship.origin.acceleration;
+    V3::splat([a.x(), a.y(), a.z()]) + rows.mul_vec(acc_sh)
+}
+
+/// The upward unit vertical of a block's cases (MO components), lane by
+/// lane.
+fn up_lanes(idx: &[usize; LANES], group: &[usize], frames: &[FrameMotion]) -> V3<Lanes> {
+    let up = |l: usize| &frames[group[idx[l]]].up;
+    V3::new(
+        Lanes::from_fn(|l| up(l).x),
+        Lanes::from_fn(|l| up(l).y),
+        Lanes::from_fn(|l| up(l).z),
+    )
+}
+
+/// Whether each lane's output ([`output_of`]: the reaction and the joint
+/// torques; the state is finite already) is finite, as
+/// `ModelOutput::is_finite` finds it.
+fn output_finite(sol: &Solution<Lanes>) -> [bool; LANES] {
+    let values = [
+        sol.force.x,
+        sol.force.y,
+        sol.force.z,
+        sol.moment.x,
+        sol.moment.y,
+        sol.moment.z,
+        sol.joint_torque[0],
+        sol.joint_torque[1],
+    ];
+    build(|l| values.iter().fold(true, |a, v| a & v.0[l].is_finite()))
 }
 
 /// The vertical angles and rates of a block's cases, lane by lane.
@@ -709,5 +779,56 @@ fn output_of(sol: &PendulumSolution, y: &[f64; 4], names: &'static [&'static str
             moment: sol.moment,
         },
         channels: Channels::new(names, &values),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use shipmotion::frames::InVec;
+    use shipmotion::kinematics::{Euler, ShipMotionSample};
+
+    /// The lanes' point acceleration is `ShipState::point_acceleration`'s,
+    /// bit for bit, lane by lane, for ship states in all their generality
+    /// (every component non-zero, large angles) and points in every octant.
+    #[test]
+    fn lane_point_acceleration_has_the_ship_state_bits() {
+        let mut x: u64 = 7;
+        let mut next = || {
+            // SplitMix64 to a value in (-1, 1).
+            x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) as f64 / u64::MAX as f64) * 2.0 - 1.0
+        };
+        for sequence in [AngleSequence::Xyz, AngleSequence::Zyx] {
+            for _ in 0..200 {
+                let mut v = |s: f64| [next() * s, next() * s, next() * s];
+                let (p, a) = (v(3.0), v(3.0));
+                let (e, ed, edd) = (v(0.6), v(0.5), v(0.8));
+                let sample = ShipMotionSample {
+                    t: 0.0,
+                    position: InVec::new(p[0], p[1], p[2]),
+                    velocity: InVec::new(p[1], p[2], p[0]),
+                    acceleration: InVec::new(a[0], a[1], a[2]),
+                    angles: Euler::new(e[0], e[1], e[2]),
+                    angle_rates: Euler::new(ed[0], ed[1], ed[2]),
+                    angle_accelerations: Euler::new(edd[0], edd[1], edd[2]),
+                };
+                let ship = ShipState::from_sample(&sample, sequence);
+                let points: [ShVec; LANES] = std::array::from_fn(|_| {
+                    let q = v(60.0);
+                    ShVec::new(q[0], q[1], q[2])
+                });
+                let lanes = point_acceleration(&ship, std::array::from_fn(|l| &points[l]));
+                for (l, point) in points.iter().enumerate() {
+                    let want = ship.point_acceleration(point);
+                    let got = [lanes.x.0[l], lanes.y.0[l], lanes.z.0[l]];
+                    let want = [want.x(), want.y(), want.z()];
+                    assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
+                }
+            }
+        }
     }
 }
