@@ -88,27 +88,28 @@ const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 /// the exact range). Beyond it [`sin_cos`] falls back to `f64::sin_cos`.
 pub const SIN_COS_REDUCED_MAX: f64 = 1.0e5;
 
-/// Taylor coefficients `(-1)^n / (2n+1)!`, n = 1..8, for `sin r - r`.
-const SIN_C: [f64; 8] = [
-    -1.0 / 6.0,
-    1.0 / 120.0,
-    -1.0 / 5040.0,
-    1.0 / 362_880.0,
-    -1.0 / 39_916_800.0,
-    1.0 / 6_227_020_800.0,
-    -1.0 / 1_307_674_368_000.0,
-    1.0 / 355_687_428_096_000.0,
+/// Coefficients of `(sin r - r) / r^3` as a polynomial in `z = r^2` on
+/// `|r| <= pi/4`: the minimax fit of fdlibm's `__kernel_sin` (Sun
+/// Microsystems, 1993; as in FreeBSD's `k_sin.c` and the `libm` crate),
+/// whose relative error in `sin r` is below 2^-58 there.
+const SIN_C: [f64; 6] = [
+    -1.666_666_666_666_663_243_48e-1,
+    8.333_333_333_322_489_461_24e-3,
+    -1.984_126_982_985_794_931_34e-4,
+    2.755_731_370_707_006_767_89e-6,
+    -2.505_076_025_340_686_341_95e-8,
+    1.589_690_995_211_550_102_21e-10,
 ];
-/// Taylor coefficients `(-1)^n / (2n)!`, n = 2..9, for `cos r - 1 + r^2/2`.
-const COS_C: [f64; 8] = [
-    1.0 / 24.0,
-    -1.0 / 720.0,
-    1.0 / 40_320.0,
-    -1.0 / 3_628_800.0,
-    1.0 / 479_001_600.0,
-    -1.0 / 87_178_291_200.0,
-    1.0 / 20_922_789_888_000.0,
-    -1.0 / 6_402_373_705_728_000.0,
+/// Coefficients of `(cos r - 1 + r^2/2) / r^4` in `z = r^2` on `|r| <=
+/// pi/4`: fdlibm's `__kernel_cos` fit (`k_cos.c`), absolute error below
+/// 2^-58 there.
+const COS_C: [f64; 6] = [
+    4.166_666_666_666_660_190_37e-2,
+    -1.388_888_888_887_410_957_49e-3,
+    2.480_158_728_947_672_941_78e-5,
+    -2.755_731_435_139_066_330_35e-7,
+    2.087_572_321_298_174_827_90e-9,
+    -1.135_964_755_778_819_482_65e-11,
 ];
 
 /// Sine and cosine of `x` (rad), from plain IEEE-754 arithmetic only, so the
@@ -117,8 +118,9 @@ const COS_C: [f64; 8] = [
 /// Method: `x = k pi/2 + r` with `k` the nearest integer to `x 2/pi` and `r`
 /// by a three-part Cody-Waite reduction (`|r| <= pi/4`), kept as a rounded
 /// value and its error, which enters to first order; `sin r` and `cos r`
-/// by their Taylor series to `r^17` and `r^18` (truncation below 1e-19 on
-/// `|r| <= pi/4`, under a thousandth of an ulp); `cos r` summed as
+/// by fdlibm's minimax polynomials to `r^13` and `r^14` ([`SIN_C`],
+/// [`COS_C`]: approximation error below 2^-58 on `|r| <= pi/4`, a
+/// thirtieth of an ulp); `cos r` summed as
 /// `w + ((1 - w) - r^2/2 + r^4 q)` with `w = 1 - r^2/2`, which keeps the
 /// rounding of the leading terms; the quadrant `k mod 4` swaps and signs
 /// the pair. Within 1 ulp of the correctly rounded values (test
@@ -143,24 +145,18 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// `pi/4 = 0.7854` with a margin, so that `x 2/pi` rounds to `k = 0`.
 pub const SIN_COS_SMALL_MAX: f64 = 0.78;
 
-/// The Taylor polynomials of [`sin_cos`] in `z = r^2`: `(sin r - r) / r^3`
-/// and `(cos r - 1 + r^2/2) / r^4`, by Horner's rule (over any [`Real`]:
-/// each lane the `f64` operations).
+/// The polynomials of [`sin_cos`] in `z = r^2`: `(sin r - r) / r^3` and
+/// `(cos r - 1 + r^2/2) / r^4` ([`SIN_C`], [`COS_C`]), by Horner's rule
+/// (over any [`Real`]: each lane the `f64` operations).
 #[inline(always)]
 fn sin_cos_poly<T: Real>(z: T) -> (T, T) {
     let c = T::splat;
     let ps = c(SIN_C[0])
         + z * (c(SIN_C[1])
-            + z * (c(SIN_C[2])
-                + z * (c(SIN_C[3])
-                    + z * (c(SIN_C[4])
-                        + z * (c(SIN_C[5]) + z * (c(SIN_C[6]) + z * c(SIN_C[7])))))));
+            + z * (c(SIN_C[2]) + z * (c(SIN_C[3]) + z * (c(SIN_C[4]) + z * c(SIN_C[5])))));
     let pc = c(COS_C[0])
         + z * (c(COS_C[1])
-            + z * (c(COS_C[2])
-                + z * (c(COS_C[3])
-                    + z * (c(COS_C[4])
-                        + z * (c(COS_C[5]) + z * (c(COS_C[6]) + z * c(COS_C[7])))))));
+            + z * (c(COS_C[2]) + z * (c(COS_C[3]) + z * (c(COS_C[4]) + z * c(COS_C[5])))));
     (ps, pc)
 }
 
@@ -534,6 +530,30 @@ mod tests {
     /// nearly every case): at most 1 ulp apart over many angles, including
     /// the quadrant boundaries, tiny and large arguments; `sin^2 + cos^2 = 1`
     /// to 2 ulps; exact at 0 and odd in `x`.
+    /// The kernels' coefficients are fdlibm's, bit for bit (its source
+    /// gives each as a decimal and its IEEE-754 words).
+    #[test]
+    fn kernel_coefficients_are_fdlibms() {
+        let sin: [u64; 6] = [
+            0xBFC5_5555_5555_5549,
+            0x3F81_1111_1110_F8A6,
+            0xBF2A_01A0_19C1_61D5,
+            0x3EC7_1DE3_57B1_FE7D,
+            0xBE5A_E5E6_8A2B_9CEB,
+            0x3DE5_D93A_5ACF_D57C,
+        ];
+        let cos: [u64; 6] = [
+            0x3FA5_5555_5555_554C,
+            0xBF56_C16C_16C1_5177,
+            0x3EFA_01A0_19CB_1590,
+            0xBE92_7E4F_809C_52AD,
+            0x3E21_EE9E_BDB4_B1C4,
+            0xBDA8_FAE9_BE88_38D4,
+        ];
+        assert_eq!(SIN_C.map(f64::to_bits), sin);
+        assert_eq!(COS_C.map(f64::to_bits), cos);
+    }
+
     #[test]
     fn sin_cos_within_an_ulp() {
         use rand::{Rng, SeedableRng};
@@ -543,6 +563,8 @@ mod tests {
         let mut xs: Vec<f64> = (0..200_000).map(|_| uniform(8.0)).collect();
         xs.extend((0..50_000).map(|_| uniform(1.0e5)));
         xs.extend((0..20_000).map(|_| uniform(1e-3)));
+        // The pendulum's range (no reduction), densely.
+        xs.extend((0..200_000).map(|_| uniform(SIN_COS_SMALL_MAX)));
         for k in -40..=40 {
             let b = k as f64 * std::f64::consts::FRAC_PI_4;
             xs.extend([b, b.next_up(), b.next_down()]);
