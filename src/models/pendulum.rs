@@ -355,8 +355,9 @@ pub struct Pendulum {
     /// 1e-13 and far above the rounding of the determinant, means it never
     /// fires. Test `regular_systems_pass_the_singularity_test`.
     regular: bool,
-    /// `|c|`, m (the fall check's inclination divides by it).
-    c_norm: f64,
+    /// `c / |c|`, the unit A-to-CG direction (LO), or zero when the CG is
+    /// at A: the fall check's inclination is measured along it.
+    c_unit: Vector3<f64>,
     joint: JointModel,
     stiffness: [f64; 2],
     damping: [f64; 2],
@@ -570,7 +571,11 @@ impl Pendulum {
                 && (eig.min() / eig.max()) * (eig.min() / eig.max()) >= 1e-11,
             mass_moment: c * cfg.mass,
             c,
-            c_norm: c.norm(),
+            c_unit: if c.norm() > 0.0 {
+                c / c.norm()
+            } else {
+                Vector3::zeros()
+            },
             joint: cfg.joint,
             stiffness: cfg.stiffness,
             damping: cfg.damping,
@@ -897,13 +902,10 @@ impl Pendulum {
     /// (the batch computes it in lanes, with these operations).
     #[inline(always)]
     pub(crate) fn inclination_cos_generic<T: Real>(&self, sc: [(T, T); 2], up: &V3<T>) -> T {
-        let n = self.c_norm;
-        if n == 0.0 {
+        if self.c_unit == Vector3::zeros() {
             return T::splat(1.0);
         }
-        let r = lo_to_mo(sc).mul_vec(V3::splat(self.c.into()));
-        let n = T::splat(n);
-        let cos = V3::new(r.x / n, r.y / n, r.z / n).dot(*up);
+        let cos = lo_to_mo(sc).mul_vec(V3::splat(self.c_unit.into())).dot(*up);
         if self.c.z >= 0.0 { cos } else { -cos }
     }
 

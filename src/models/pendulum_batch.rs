@@ -467,17 +467,6 @@ impl<'m> PendulumBatch<'m> {
             let k4 = stage_lanes(model, &t4, &deck_end, &vert_end, locked);
             let (h6, two) = (Lanes::splat(h6), Lanes::splat(2.0));
             let yn: [Lanes; 4] = build(|k| y[k] + h6 * (k1[k] + two * (k2[k] + k3[k]) + k4[k]));
-            // The end of the step: its solution is this row's output and the
-            // next step's first stage.
-            let sc = [yn[0].sin_cos(), yn[1].sin_cos()];
-            let sol = model.solve_generic(
-                [yn[0], yn[1]],
-                [yn[2], yn[3]],
-                sc,
-                &deck_end,
-                Some(&vert_end),
-                None,
-            );
             // A lane takes the new state when its case runs and the state is
             // finite (a repeated lane mirrors its case: same inputs, same
             // bits); a case whose state is not finite fails here.
@@ -495,12 +484,26 @@ impl<'m> PendulumBatch<'m> {
                     *running_cases -= 1;
                 }
             }
+            // The end of the step: its solution is this row's output and the
+            // next step's first stage (solved into the block when every lane
+            // keeps its state, the usual case: no copy).
+            let sc = [yn[0].sin_cos(), yn[1].sin_cos()];
+            let solve = || {
+                model.solve_generic(
+                    [yn[0], yn[1]],
+                    [yn[2], yn[3]],
+                    sc,
+                    &deck_end,
+                    Some(&vert_end),
+                    None,
+                )
+            };
             if keep.iter().all(|&k| k) {
                 blk.y = yn;
-                blk.sol = sol;
                 blk.sc = sc;
+                blk.sol = solve();
             } else {
-                store_lanes(blk, &yn, &sol, &sc, &keep);
+                store_lanes(blk, &yn, &solve(), &sc, &keep);
             }
             // The end of the step per case: the model's check (stops and
             // falls), then the row. What the check and the output test need
