@@ -163,6 +163,10 @@ struct Block {
     idx: [usize; LANES],
     /// How many lanes are distinct cases.
     real: usize,
+    /// The heading group each lane reads its frame motion from.
+    groups: LaneGroups,
+    /// The lanes' station points (SH, m, from G).
+    points: V3<Lanes>,
     /// The state `qi, qj, qi', qj'`.
     y: [Lanes; 4],
     /// The solution at the current time (derivative and output).
@@ -176,10 +180,7 @@ pub struct PendulumBatch<'m> {
     motion: &'m dyn MotionSource,
     sequence: AngleSequence,
     models: Vec<Pendulum>,
-    frames: Vec<StationFrame>,
     locked: Vec<[bool; 2]>,
-    /// Heading group of each case.
-    group: Vec<usize>,
     /// A representative frame of each heading group, and whether any case of
     /// the group has a controller.
     heads: Vec<(StationFrame, bool)>,
@@ -299,8 +300,15 @@ impl<'m> PendulumBatch<'m> {
                 yi
             });
             let y: [Lanes; 4] = std::array::from_fn(|k| Lanes::from_fn(|l| y0[l][k]));
-            let deck = deck_lanes(&idx, &group, &frame_now, &frames, &ship, model.gravity());
-            let vert = vert_lanes(&idx, &group, &frame_now);
+            let groups = LaneGroups::new(&idx, &group);
+            let p = |l: usize| frames[idx[l]].position;
+            let points = V3::new(
+                Lanes::from_fn(|l| p(l).x()),
+                Lanes::from_fn(|l| p(l).y()),
+                Lanes::from_fn(|l| p(l).z()),
+            );
+            let deck = deck_lanes(&groups, &points, &frame_now, &ship, model.gravity());
+            let vert = vert_lanes(&groups, &frame_now);
             let sc = [y[0].sin_cos(), y[1].sin_cos()];
             let sol = model.solve_generic([y[0], y[1]], [y[2], y[3]], sc, &deck, Some(&vert), None);
             for (l, &i) in idx[..real].iter().enumerate() {
@@ -309,6 +317,8 @@ impl<'m> PendulumBatch<'m> {
             blocks.push(Block {
                 idx,
                 real,
+                groups,
+                points,
                 y,
                 sol,
                 sc,
@@ -320,8 +330,6 @@ impl<'m> PendulumBatch<'m> {
             sequence,
             locked: models.iter().map(|m| m.locked()).collect(),
             models,
-            frames,
-            group,
             frame_mid: frame_now.clone(),
             frame_end: frame_now,
             heads,
@@ -430,9 +438,7 @@ impl<'m> PendulumBatch<'m> {
         // solution at the start of the step, kept from the previous one.
         let Self {
             models,
-            frames,
             locked,
-            group,
             frame_mid,
             frame_end,
             status,
@@ -451,10 +457,10 @@ impl<'m> PendulumBatch<'m> {
             let model = &models[idx[0]];
             let locked = locked[idx[0]];
             let gravity = model.gravity();
-            let deck_mid = deck_lanes(&idx, group, frame_mid, frames, &mid_ship, gravity);
-            let deck_end = deck_lanes(&idx, group, frame_end, frames, &end_ship, gravity);
-            let vert_mid = vert_lanes(&idx, group, frame_mid);
-            let vert_end = vert_lanes(&idx, group, frame_end);
+            let deck_mid = deck_lanes(&blk.groups, &blk.points, frame_mid, &mid_ship, gravity);
+            let deck_end = deck_lanes(&blk.groups, &blk.points, frame_end, &end_ship, gravity);
+            let vert_mid = vert_lanes(&blk.groups, frame_mid);
+            let vert_end = vert_lanes(&blk.groups, frame_end);
             let y = blk.y;
             let k1 = derivative(&y, blk.sol.qdd, locked);
             let half = Lanes::splat(0.5 * h);
@@ -488,22 +494,13 @@ impl<'m> PendulumBatch<'m> {
             // next step's first stage (solved into the block when every lane
             // keeps its state, the usual case: no copy).
             let sc = [yn[0].sin_cos(), yn[1].sin_cos()];
-            let solve = || {
-                model.solve_generic(
-                    [yn[0], yn[1]],
-                    [yn[2], yn[3]],
-                    sc,
-                    &deck_end,
-                    Some(&vert_end),
-                    None,
-                )
-            };
             if keep.iter().all(|&k| k) {
                 blk.y = yn;
                 blk.sc = sc;
-                blk.sol = solve();
+                blk.sol = end_solution(model, &yn, sc, &deck_end, &vert_end);
             } else {
-                store_lanes(blk, &yn, &solve(), &sc, &keep);
+                let sol = end_solution(model, &yn, sc, &deck_end, &vert_end);
+                store_lanes(blk, &yn, &sol, &sc, &keep);
             }
             // The end of the step per case: the model's check (stops and
             // falls), then the row. What the check and the output test need
@@ -511,7 +508,7 @@ impl<'m> PendulumBatch<'m> {
             // (`Pendulum::inclination_cos_generic`, the check's own
             // operations) and whether the output is finite.
             let cos = if model.checks_inclination() {
-                model.inclination_cos_generic(blk.sc, &up_lanes(&idx, group, frame_end))
+                model.inclination_cos_generic(blk.sc, &up_lanes(&blk.groups, frame_end))
             } else {
                 Lanes::splat(1.0)
             };
@@ -522,7 +519,7 @@ impl<'m> PendulumBatch<'m> {
                     continue;
                 }
                 let yn: [f64; 4] = blk.y.map(|v| v.0[l]);
-                let fe = &frame_end[group[i]];
+                let fe = &frame_end[blk.groups.of[l]];
                 events.clear();
                 let pre = CheckPre {
                     vert: fe.vert,
@@ -635,30 +632,40 @@ fn stage_lanes(
     derivative(y, sol.qdd, locked)
 }
 
+/// The full solution at the end of a step (the row's output and the next
+/// step's first stage) at the state `y` with the sines and cosines `sc`.
+#[inline(always)]
+fn end_solution(
+    model: &Pendulum,
+    y: &[Lanes; 4],
+    sc: [(Lanes, Lanes); 2],
+    deck: &Deck<Lanes>,
+    vert: &([Lanes; 2], [Lanes; 2]),
+) -> Solution<Lanes> {
+    model.solve_generic([y[0], y[1]], [y[2], y[3]], sc, deck, Some(vert), None)
+}
+
 /// The station kinematics of a block's cases, lane by lane: the attitude
 /// and angular motion of each case's heading group, and the acceleration of
 /// its station point (the same operations as `ShipState::station`), under
 /// the block's gravity (m/s^2).
 fn deck_lanes(
-    idx: &[usize; LANES],
-    group: &[usize],
+    groups: &LaneGroups,
+    points: &V3<Lanes>,
     frames: &[FrameMotion],
-    stations: &[StationFrame],
     ship: &ShipState,
     gravity: f64,
 ) -> Deck<Lanes> {
-    let d = |l: usize| &frames[group[idx[l]]].deck;
     let v = |f: fn(&Deck<f64>) -> V3<f64>| {
-        let e: [V3<f64>; LANES] = build(|l| f(d(l)));
         V3::new(
-            Lanes::from_fn(|l| e[l].x),
-            Lanes::from_fn(|l| e[l].y),
-            Lanes::from_fn(|l| e[l].z),
+            groups.gather(frames, |m| f(&m.deck).x),
+            groups.gather(frames, |m| f(&m.deck).y),
+            groups.gather(frames, |m| f(&m.deck).z),
         )
     };
     Deck::new(
         M3::from_rows([v(|d| d.q.rows[0]), v(|d| d.q.rows[1]), v(|d| d.q.rows[2])]),
-        point_acceleration(ship, idx.map(|i| &stations[i].position)),
+        point_acceleration(ship, points),
         v(|d| d.omega),
         v(|d| d.alpha),
         gravity,
@@ -669,13 +676,9 @@ fn deck_lanes(
 /// IN, m/s^2: its operations in its order on packed lanes, so each lane has
 /// its bits (test `lane_point_acceleration_has_the_ship_state_bits`).
 #[inline(always)]
-fn point_acceleration(ship: &ShipState, points: [&ShVec; LANES]) -> V3<Lanes> {
+fn point_acceleration(ship: &ShipState, p: &V3<Lanes>) -> V3<Lanes> {
     let splat = |v: &ShVec| V3::splat([v.x(), v.y(), v.z()]);
-    let p = V3::new(
-        Lanes::from_fn(|l| points[l].x()),
-        Lanes::from_fn(|l| points[l].y()),
-        Lanes::from_fn(|l| points[l].z()),
-    );
+    let p = *p;
     let (w, alpha) = (splat(&ship.omega), splat(&ship.alpha));
     let acc_sh = alpha.cross(p) + w.cross(w.cross(p));
     let r = ship.rotation.matrix();
@@ -690,12 +693,11 @@ fn point_acceleration(ship: &ShipState, points: [&ShVec; LANES]) -> V3<Lanes> {
 
 /// The upward unit vertical of a block's cases (MO components), lane by
 /// lane.
-fn up_lanes(idx: &[usize; LANES], group: &[usize], frames: &[FrameMotion]) -> V3<Lanes> {
-    let up = |l: usize| &frames[group[idx[l]]].up;
+fn up_lanes(groups: &LaneGroups, frames: &[FrameMotion]) -> V3<Lanes> {
     V3::new(
-        Lanes::from_fn(|l| up(l).x),
-        Lanes::from_fn(|l| up(l).y),
-        Lanes::from_fn(|l| up(l).z),
+        groups.gather(frames, |m| m.up.x),
+        groups.gather(frames, |m| m.up.y),
+        groups.gather(frames, |m| m.up.z),
     )
 }
 
@@ -717,18 +719,37 @@ fn output_finite(sol: &Solution<Lanes>) -> [bool; LANES] {
 }
 
 /// The vertical angles and rates of a block's cases, lane by lane.
-fn vert_lanes(
-    idx: &[usize; LANES],
-    group: &[usize],
-    frames: &[FrameMotion],
-) -> ([Lanes; 2], [Lanes; 2]) {
+fn vert_lanes(groups: &LaneGroups, frames: &[FrameMotion]) -> ([Lanes; 2], [Lanes; 2]) {
     let f = |k: usize, rate: bool| {
-        Lanes::from_fn(|l| {
-            let v = &frames[group[idx[l]]].vert;
-            if rate { v.1[k] } else { v.0[k] }
-        })
+        groups.gather(frames, |m| if rate { m.vert.1[k] } else { m.vert.0[k] })
     };
     ([f(0, false), f(1, false)], [f(0, true), f(1, true)])
+}
+
+/// The heading group whose frame motion each lane of a block reads, and the
+/// one group when every lane reads the same (the usual deck layout: then a
+/// value is read once and splat).
+#[derive(Copy, Clone, Debug)]
+struct LaneGroups {
+    of: [usize; LANES],
+    one: Option<usize>,
+}
+
+impl LaneGroups {
+    fn new(idx: &[usize; LANES], group: &[usize]) -> Self {
+        let of = idx.map(|i| group[i]);
+        let one = of.iter().all(|&g| g == of[0]).then_some(of[0]);
+        Self { of, one }
+    }
+
+    /// `f` of each lane's frame motion.
+    #[inline(always)]
+    fn gather(&self, frames: &[FrameMotion], f: impl Fn(&FrameMotion) -> f64) -> Lanes {
+        match self.one {
+            Some(g) => Lanes::splat(f(&frames[g])),
+            None => Lanes::from_fn(|l| f(&frames[self.of[l]])),
+        }
+    }
 }
 
 /// Lane `l` of a block's solution.
@@ -824,7 +845,12 @@ mod tests {
                     let q = v(60.0);
                     ShVec::new(q[0], q[1], q[2])
                 });
-                let lanes = point_acceleration(&ship, std::array::from_fn(|l| &points[l]));
+                let p = V3::new(
+                    Lanes::from_fn(|l| points[l].x()),
+                    Lanes::from_fn(|l| points[l].y()),
+                    Lanes::from_fn(|l| points[l].z()),
+                );
+                let lanes = point_acceleration(&ship, &p);
                 for (l, point) in points.iter().enumerate() {
                     let want = ship.point_acceleration(point);
                     let got = [lanes.x.0[l], lanes.y.0[l], lanes.z.0[l]];
