@@ -315,17 +315,73 @@ pub fn vertical_angles(st: &StationState) -> ([f64; 2], [f64; 2]) {
     (qv, qvd)
 }
 
-/// `S = Rx(qi) Ry(qj)` (LO to MO) by rows, from the sines and cosines
-/// `[(sin qi, cos qi), (sin qj, cos qj)]`, over any [`Real`].
-#[inline(always)]
-fn lo_to_mo<T: Real>(sc: [(T, T); 2]) -> M3<T> {
-    let [(si, ci), (sj, cj)] = sc;
-    let zero = T::splat(0.0);
-    M3::from_rows([
-        V3::new(cj, zero, sj),
-        V3::new(si * sj, ci, -si * cj),
-        V3::new(-ci * sj, si, ci * cj),
-    ])
+/// `S = Rx(qi) Ry(qj)`, LO to MO, over any [`Real`]:
+///
+/// ```text
+/// S = [[cos qj, 0, sin qj], [sin qi sin qj, cos qi, -sin qi cos qj],
+///      [-cos qi sin qj, sin qi, cos qi cos qj]]
+/// ```
+///
+/// Its products skip the structural zero `S[0][1]` (a `0 x v` term adds
+/// nothing but a signed zero), which the equations evaluate a dozen times
+/// per step.
+#[derive(Copy, Clone, Debug)]
+struct LoToMo<T> {
+    cj: T,
+    sj: T,
+    si_sj: T,
+    ci: T,
+    m_si_cj: T,
+    m_ci_sj: T,
+    si: T,
+    ci_cj: T,
+}
+
+impl<T: Real> LoToMo<T> {
+    /// From `[(sin qi, cos qi), (sin qj, cos qj)]`.
+    #[inline(always)]
+    fn new(sc: [(T, T); 2]) -> Self {
+        let [(si, ci), (sj, cj)] = sc;
+        Self {
+            cj,
+            sj,
+            si_sj: si * sj,
+            ci,
+            m_si_cj: -si * cj,
+            m_ci_sj: -ci * sj,
+            si,
+            ci_cj: ci * cj,
+        }
+    }
+
+    /// `S v`: LO components to MO.
+    #[inline(always)]
+    fn apply(&self, v: V3<T>) -> V3<T> {
+        V3::new(
+            self.cj * v.x + self.sj * v.z,
+            self.si_sj * v.x + self.ci * v.y + self.m_si_cj * v.z,
+            self.m_ci_sj * v.x + self.si * v.y + self.ci_cj * v.z,
+        )
+    }
+
+    /// `S^T v`: MO components to LO.
+    #[inline(always)]
+    fn inverse_apply(&self, v: V3<T>) -> V3<T> {
+        V3::new(
+            self.cj * v.x + self.si_sj * v.y + self.m_ci_sj * v.z,
+            self.ci * v.y + self.si * v.z,
+            self.sj * v.x + self.m_si_cj * v.y + self.ci_cj * v.z,
+        )
+    }
+
+    /// The rows 1 and 2 of `S` (the seed joint's moment axes, LO).
+    #[inline(always)]
+    fn rows_1_2(&self) -> [V3<T>; 2] {
+        [
+            V3::new(self.si_sj, self.ci, self.m_si_cj),
+            V3::new(self.m_ci_sj, self.si, self.ci_cj),
+        ]
+    }
 }
 
 /// `S = Rx(qi) Ry(qj)` from the sines and cosines.
@@ -757,7 +813,7 @@ impl Pendulum {
         let zero = T::splat(0.0);
         let cmd = self.command(&q, &qd, vert);
         let [_, (sj, cj)] = sc;
-        let s = lo_to_mo(sc);
+        let s = LoToMo::new(sc);
         let c = V3::splat(self.c.into());
         let m = T::splat(self.mass);
         let j1 = V3::new(cj, zero, sj);
@@ -803,25 +859,27 @@ impl Pendulum {
         }
 
         // Deck kinematics in LO.
-        let a_a = s.tr_mul_vec(deck.apparent);
-        let wm = s.tr_mul_vec(deck.omega);
-        let am = s.tr_mul_vec(deck.alpha);
+        let a_a = s.inverse_apply(deck.apparent);
+        let wm = s.inverse_apply(deck.omega);
+        let am = s.inverse_apply(deck.alpha);
 
-        let w_r = j1.scale(qd[0]) + j2.scale(qd[1]);
-        let jdq = V3::new(-qd[0] * qd[1] * sj, zero, qd[0] * qd[1] * cj);
+        // J q' and J' q' (module docs), without their structural zeros.
+        let w_r = V3::new(cj * qd[0], qd[1], sj * qd[0]);
+        let jdq = (-qd[0] * qd[1] * sj, qd[0] * qd[1] * cj);
         let w = wm + w_r;
-        let alpha0 = am + wm.cross(w_r) + jdq;
+        let alpha0 = am + wm.cross(w_r);
+        let alpha0 = V3::new(alpha0.x + jdq.0, alpha0.y, alpha0.z + jdq.1);
 
         // External forces in LO and their moments about A.
         let mut f_ext = V3::zeros();
         let mut m_ext = V3::zeros();
         if let Some(link) = link {
-            let link_lo = s.tr_mul_vec(deck.q.tr_mul_vec(*link));
+            let link_lo = s.inverse_apply(deck.q.tr_mul_vec(*link));
             f_ext = f_ext + link_lo;
             m_ext = m_ext + V3::splat(self.link_point.into()).cross(link_lo);
         }
         if let Some((fe, pe)) = &self.external {
-            let fl = s.tr_mul_vec(deck.q.tr_mul_vec(V3::splat((*fe).into())));
+            let fl = s.inverse_apply(deck.q.tr_mul_vec(V3::splat((*fe).into())));
             f_ext = f_ext + fl;
             m_ext = m_ext + V3::splat((*pe).into()).cross(fl);
         }
@@ -829,14 +887,25 @@ impl Pendulum {
         // The three moment axes (LO).
         let axes = match self.joint {
             JointModel::Ideal => [j1, j2, V3::new(-sj, zero, cj)],
-            JointModel::Seed => [j1, s.rows[1], s.rows[2]],
-        };
-        let mut m_known = V3::zeros();
-        for k in 0..2 {
-            if !self.locked[k] {
-                m_known = m_known + axes[k].scale(tau[k]);
+            JointModel::Seed => {
+                let [a1, a2] = s.rows_1_2();
+                [j1, a1, a2]
             }
-        }
+        };
+        // The known moment: the free DOFs' torques on their axes (for the
+        // ideal joint `tau_i j1 + tau_j e_y`, written without its zeros).
+        let m_known = match (self.joint, self.locked) {
+            (JointModel::Ideal, [false, false]) => V3::new(cj * tau[0], tau[1], sj * tau[0]),
+            _ => {
+                let mut m_known = V3::zeros();
+                for k in 0..2 {
+                    if !self.locked[k] {
+                        m_known = m_known + axes[k].scale(tau[k]);
+                    }
+                }
+                m_known
+            }
+        };
         // Euler about A (module docs): the known moments less those of the
         // apparent acceleration of A and of the motion at `q'' = 0`.
         let inertia_a = M3::splat(self.inertia_a.transpose().into());
@@ -859,14 +928,14 @@ impl Pendulum {
             }
         }
         // Newton: the deck force from the CG acceleration (module docs).
-        let alpha = alpha0 + j1.scale(qdd[0]) + j2.scale(qdd[1]);
+        let alpha = alpha0 + V3::new(cj * qdd[0], qdd[1], sj * qdd[0]);
         let a_b = a_a + alpha.cross(c) + w.cross(w.cross(c));
         let f_lo = a_b.scale(m) - f_ext;
         let m_lo = axes[0].scale(mu[0]) + axes[1].scale(mu[1]) + axes[2].scale(mu[2]);
         Solution {
             qdd,
-            force: s.mul_vec(f_lo),
-            moment: s.mul_vec(m_lo),
+            force: s.apply(f_lo),
+            moment: s.apply(m_lo),
             joint_torque: [mu[0], mu[1]],
             constraint_moment: mu[2],
             ankle_command: cmd,
@@ -905,7 +974,9 @@ impl Pendulum {
         if self.c_unit == Vector3::zeros() {
             return T::splat(1.0);
         }
-        let cos = lo_to_mo(sc).mul_vec(V3::splat(self.c_unit.into())).dot(*up);
+        let cos = LoToMo::new(sc)
+            .apply(V3::splat(self.c_unit.into()))
+            .dot(*up);
         if self.c.z >= 0.0 { cos } else { -cos }
     }
 
