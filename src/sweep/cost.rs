@@ -34,13 +34,11 @@ pub mod constants {
     pub const SPECTRAL_PENDULUM_CASE_S: f64 = 5.6e-5;
     /// Time domain, per pendulum person without a load and RK4 step, the
     /// cases of a condition stepped together in batches, the MII detector's
-    /// per-step indices included: fitted to the pendulum default study run
-    /// idle at the end of 2026-12-18 (82.0 s wall for 518 M pendulum steps,
-    /// where 3.3e-7 estimated 90.4 s), scaled by 0.95 for the `sin_cos`
-    /// without range reduction (the mean ratio of user CPU, new over old
-    /// binary run alternately, of the reduced pendulum study on 1 thread
-    /// under load, `docs/performance.md`; not yet an idle refit), s.
-    pub const DYNAMIC_BATCHED_STEP_S: f64 = 2.8e-7;
+    /// per-step indices included: fitted to the pendulum default study on 2
+    /// threads, 2026-12-18 (52.1 s wall for 518 M pendulum steps, of which
+    /// about 5 s are the Graham cases, records and outputs; 2.8e-7 before
+    /// that day's faster step estimated 77.5 s), s.
+    pub const DYNAMIC_BATCHED_STEP_S: f64 = 1.8e-7;
     /// Time domain, per dynamic case with a load (its link and the person)
     /// and RK4 step, one case at a time (`pendulum_step` bench), s.
     pub const DYNAMIC_LOAD_STEP_S: f64 = 3.3e-6;
