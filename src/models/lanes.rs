@@ -93,23 +93,23 @@ pub const SIN_COS_REDUCED_MAX: f64 = 1.0e5;
 /// Microsystems, 1993; as in FreeBSD's `k_sin.c` and the `libm` crate),
 /// whose relative error in `sin r` is below 2^-58 there.
 const SIN_C: [f64; 6] = [
-    -1.666_666_666_666_663_243_48e-1,
-    8.333_333_333_322_489_461_24e-3,
-    -1.984_126_982_985_794_931_34e-4,
-    2.755_731_370_707_006_767_89e-6,
-    -2.505_076_025_340_686_341_95e-8,
-    1.589_690_995_211_550_102_21e-10,
+    f64::from_bits(0xBFC5_5555_5555_5549), // -1.66666666666666324348e-01
+    f64::from_bits(0x3F81_1111_1110_F8A6), // 8.33333333332248946124e-03
+    f64::from_bits(0xBF2A_01A0_19C1_61D5), // -1.98412698298579493134e-04
+    f64::from_bits(0x3EC7_1DE3_57B1_FE7D), // 2.75573137070700676789e-06
+    f64::from_bits(0xBE5A_E5E6_8A2B_9CEB), // -2.50507602534068634195e-08
+    f64::from_bits(0x3DE5_D93A_5ACF_D57C), // 1.58969099521155010221e-10
 ];
 /// Coefficients of `(cos r - 1 + r^2/2) / r^4` in `z = r^2` on `|r| <=
 /// pi/4`: fdlibm's `__kernel_cos` fit (`k_cos.c`), absolute error below
 /// 2^-58 there.
 const COS_C: [f64; 6] = [
-    4.166_666_666_666_660_190_37e-2,
-    -1.388_888_888_887_410_957_49e-3,
-    2.480_158_728_947_672_941_78e-5,
-    -2.755_731_435_139_066_330_35e-7,
-    2.087_572_321_298_174_827_90e-9,
-    -1.135_964_755_778_819_482_65e-11,
+    f64::from_bits(0x3FA5_5555_5555_554C), // 4.16666666666666019037e-02
+    f64::from_bits(0xBF56_C16C_16C1_5177), // -1.38888888888741095749e-03
+    f64::from_bits(0x3EFA_01A0_19CB_1590), // 2.48015872894767294178e-05
+    f64::from_bits(0xBE92_7E4F_809C_52AD), // -2.75573143513906633035e-07
+    f64::from_bits(0x3E21_EE9E_BDB4_B1C4), // 2.08757232129817482790e-09
+    f64::from_bits(0xBDA8_FAE9_BE88_38D4), // -1.13596475577881948265e-11
 ];
 
 /// Sine and cosine of `x` (rad), from plain IEEE-754 arithmetic only, so the
@@ -530,28 +530,30 @@ mod tests {
     /// nearly every case): at most 1 ulp apart over many angles, including
     /// the quadrant boundaries, tiny and large arguments; `sin^2 + cos^2 = 1`
     /// to 2 ulps; exact at 0 and odd in `x`.
-    /// The kernels' coefficients are fdlibm's, bit for bit (its source
-    /// gives each as a decimal and its IEEE-754 words).
+    /// The kernels' coefficients are fdlibm's: its source gives each as a
+    /// decimal and as its IEEE-754 words (the constants are the words), and
+    /// the two agree.
     #[test]
+    #[allow(clippy::excessive_precision)]
     fn kernel_coefficients_are_fdlibms() {
-        let sin: [u64; 6] = [
-            0xBFC5_5555_5555_5549,
-            0x3F81_1111_1110_F8A6,
-            0xBF2A_01A0_19C1_61D5,
-            0x3EC7_1DE3_57B1_FE7D,
-            0xBE5A_E5E6_8A2B_9CEB,
-            0x3DE5_D93A_5ACF_D57C,
+        let sin = [
+            -1.66666666666666324348e-01,
+            8.33333333332248946124e-03,
+            -1.98412698298579493134e-04,
+            2.75573137070700676789e-06,
+            -2.50507602534068634195e-08,
+            1.58969099521155010221e-10,
         ];
-        let cos: [u64; 6] = [
-            0x3FA5_5555_5555_554C,
-            0xBF56_C16C_16C1_5177,
-            0x3EFA_01A0_19CB_1590,
-            0xBE92_7E4F_809C_52AD,
-            0x3E21_EE9E_BDB4_B1C4,
-            0xBDA8_FAE9_BE88_38D4,
+        let cos = [
+            4.16666666666666019037e-02,
+            -1.38888888888741095749e-03,
+            2.48015872894767294178e-05,
+            -2.75573143513906633035e-07,
+            2.08757232129817482790e-09,
+            -1.13596475577881948265e-11,
         ];
-        assert_eq!(SIN_C.map(f64::to_bits), sin);
-        assert_eq!(COS_C.map(f64::to_bits), cos);
+        assert_eq!(SIN_C.map(f64::to_bits), sin.map(f64::to_bits));
+        assert_eq!(COS_C.map(f64::to_bits), cos.map(f64::to_bits));
     }
 
     #[test]

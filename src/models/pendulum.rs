@@ -35,7 +35,12 @@
 //! ```
 //!
 //! with `I_A = I + m (|c|^2 1 - c c^T)` the inertia about A and `F_0`,
-//! `alpha_0` the values at `q'' = 0`. The moment the deck exerts at A is
+//! `alpha_0` the values at `q'' = 0`. The right-hand side is evaluated
+//! about A, without the CG acceleration: by `I alpha_0 + m c x (alpha_0 x
+//! c) = I_A alpha_0` and `w x (I w) + m c x (w x (w x c)) = w x (I_A w)` it
+//! equals `M_known + sum e x F_ext - m c x a_A - I_A alpha_0 - w x (I_A w)`
+//! (there `a_A` stands for A's apparent acceleration in LO, `S^T Q^T (a_A +
+//! g Z)`). The moment the deck exerts at A is
 //! `M = mu_1 a_1 + mu_2 a_2 + mu_3 a_3` on three axes:
 //!
 //! * `joint = ideal` (default): `a_1` = MO x, `a_2` = LO y (the joint axes,
@@ -52,7 +57,8 @@
 //! locked DOF (`locked[k]`) `q''_k = 0` and `mu_k` is the unknown reaction;
 //! `mu_3` is always unknown. So every evaluation solves one 3 x 3 linear
 //! system (the seed's six equations with Newton's three eliminated
-//! explicitly), then `F = F_0 + m (J q'') x c`, and reports `(F, M)` in MO.
+//! explicitly), then `F = m a_B - F_ext` (the same as `F_0 + m (J q'') x
+//! c`), and reports `(F, M)` in MO.
 //! With both DOFs locked the model is the Graham block (GRM3D) exactly.
 //!
 //! # Ankle torque
