@@ -118,8 +118,8 @@ const COS_C: [f64; 6] = [
 /// Method: `x = k pi/2 + r` with `k` the nearest integer to `x 2/pi` and `r`
 /// by a three-part Cody-Waite reduction (`|r| <= pi/4`), kept as a rounded
 /// value and its error, which enters to first order; `sin r` and `cos r`
-/// by fdlibm's minimax polynomials to `r^13` and `r^14` ([`SIN_C`],
-/// [`COS_C`]: approximation error below 2^-58 on `|r| <= pi/4`, a
+/// by fdlibm's minimax polynomials to `r^13` and `r^14` (`SIN_C`,
+/// `COS_C`: approximation error below 2^-58 on `|r| <= pi/4`, a
 /// thirtieth of an ulp); `cos r` summed as
 /// `w + ((1 - w) - r^2/2 + r^4 q)` with `w = 1 - r^2/2`, which keeps the
 /// rounding of the leading terms; the quadrant `k mod 4` swaps and signs

@@ -817,15 +817,9 @@ mod tests {
     /// (every component non-zero, large angles) and points in every octant.
     #[test]
     fn lane_point_acceleration_has_the_ship_state_bits() {
-        let mut x: u64 = 7;
-        let mut next = || {
-            // SplitMix64 to a value in (-1, 1).
-            x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = x;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) as f64 / u64::MAX as f64) * 2.0 - 1.0
-        };
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut next = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
         for sequence in [AngleSequence::Xyz, AngleSequence::Zyx] {
             for _ in 0..200 {
                 let mut v = |s: f64| [next() * s, next() * s, next() * s];
