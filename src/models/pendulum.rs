@@ -1424,6 +1424,81 @@ mod tests {
         );
     }
 
+    /// The equations as solved (Euler about A, `LoToMo`, the sparse joint
+    /// vectors) equal their first form, Euler about the CG with the CG
+    /// acceleration written out term by term (module docs: `a_B`, and the
+    /// right-hand side `M_known - c x F_0 + sum (e - c) x F_ext -
+    /// I alpha_0 - w x (I w)`), here in plain nalgebra and solved by LU, to
+    /// 1e-12 of the terms' scale, at random states of a segment with an
+    /// off-axis CG and a tilted inertia, with a link force.
+    #[test]
+    fn euler_about_a_is_euler_about_the_cg() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut u = |a: f64| ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * a;
+        let rot = rot_x(0.2) * rot_y(-0.1);
+        let cfg = PendulumConfig {
+            mass: 78.0,
+            cg: LoVec::new(0.04, -0.03, 0.9),
+            inertia: rot * Matrix3::from_diagonal(&Vector3::new(47.2, 40.0, 9.0)) * rot.transpose(),
+            link_point: LoVec::new(0.1, 0.2, 1.3),
+            ..Default::default()
+        };
+        let model = Pendulum::new(&cfg, "stability").unwrap();
+        let (m, c, inertia) = (model.mass, model.c, model.inertia);
+        for k in 0..300 {
+            let st = station_state(0.37 * k as f64);
+            let q = [u(1.0), u(1.0)];
+            let qd = [u(2.0), u(2.0)];
+            let link = InVec::new(u(300.0), u(300.0), u(300.0));
+            let sol = model.solve(q, qd, &st, &link);
+            // The first form.
+            let s = rot_x(q[0]) * rot_y(q[1]);
+            let qm = st.q.matrix();
+            let g_acc = st.origin.acceleration.into_raw() + Vector3::z() * model.gravity;
+            let a_a = s.transpose() * qm.transpose() * g_acc;
+            let wm = s.transpose() * st.omega.into_raw();
+            let am = s.transpose() * st.alpha.into_raw();
+            let (sj, cj) = (q[1].sin(), q[1].cos());
+            let (j1, j2, n) = (
+                Vector3::new(cj, 0.0, sj),
+                Vector3::y(),
+                Vector3::new(-sj, 0.0, cj),
+            );
+            let w_r = j1 * qd[0] + j2 * qd[1];
+            let jdq = Vector3::new(-qd[0] * qd[1] * sj, 0.0, qd[0] * qd[1] * cj);
+            let w = wm + w_r;
+            let alpha0 = am + wm.cross(&w_r) + jdq;
+            let a0 = a_a
+                + am.cross(&c)
+                + wm.cross(&wm.cross(&c))
+                + 2.0 * wm.cross(&w_r.cross(&c))
+                + jdq.cross(&c)
+                + w_r.cross(&w_r.cross(&c));
+            let f_ext = s.transpose() * qm.transpose() * link.into_raw();
+            let m_ext = (model.link_point - c).cross(&f_ext);
+            let f0 = m * a0 - f_ext;
+            let tau = sol.joint_torque;
+            let rhs = j1 * tau[0] + j2 * tau[1] - c.cross(&f0) + m_ext
+                - inertia * alpha0
+                - w.cross(&(inertia * w));
+            let a = Matrix3::from_columns(&[model.inertia_a * j1, model.inertia_a * j2, -n]);
+            let x = a.lu().solve(&rhs).unwrap();
+            let f = s * (f0 + m * (j1 * x[0] + j2 * x[1]).cross(&c));
+            let mo = s * (j1 * tau[0] + j2 * tau[1] + n * x[2]);
+            let scale = 1.0 + rhs.norm() + f0.norm();
+            for (got, want) in [
+                (sol.qdd[0], x[0]),
+                (sol.qdd[1], x[1]),
+                (sol.constraint_moment, x[2]),
+            ] {
+                assert_relative_eq!(got, want, epsilon = 1e-12 * scale);
+            }
+            assert_relative_eq!(sol.force.into_raw(), f, epsilon = 1e-12 * scale);
+            assert_relative_eq!(sol.moment.into_raw(), mo, epsilon = 1e-12 * scale);
+        }
+    }
+
     /// The skipped singularity test of a regular model (`Pendulum::regular`)
     /// could not have fired: over joint angles through every quadrant and
     /// inertias down to the bound's ratio, `|det| / (|c0| |c1| |c2|)` of the
