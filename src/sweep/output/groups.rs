@@ -320,10 +320,7 @@ impl GroupRow {
         let per_tp = tps
             .iter()
             .map(|&tp| {
-                let at_tp = |sea: usize| {
-                    let t = study.conditions[sea].tp;
-                    (t - tp).abs() <= 1e-9 * tp.abs().max(1.0)
-                };
+                let at_tp = at_period(study, tp);
                 let (mut present, mut estimates) = (vec![], vec![]);
                 for (i, c) in per_criterion.iter().enumerate() {
                     if c.is_some()
@@ -344,7 +341,7 @@ impl GroupRow {
         let mut estimates = vec![];
         for (i, c) in per_criterion.iter_mut().enumerate() {
             if let Some(c) = c {
-                let est = limiting_hs_of(study, entries, i as u16);
+                let est = criterion_limit(study, entries, i as u16, tps);
                 c.limit = est.map(|e| e.limit);
                 if let Some(e) = est {
                     present.push(i as u16);
@@ -403,6 +400,43 @@ pub(crate) fn limiting_hs_of(
     criterion: u16,
 ) -> Option<HsLimitEstimate> {
     limiting_hs_where(study, entries, criterion, &|_| true)
+}
+
+/// Whether a sea condition (index into `Study::conditions`) has the peak
+/// period `tp` (s) of a scatter diagram's column ([`tp_grid`]'s tolerance).
+fn at_period(study: &Study, tp: f64) -> impl Fn(usize) -> bool + '_ {
+    move |sea: usize| {
+        let t = study.conditions[sea].tp;
+        (t - tp).abs() <= 1e-9 * tp.abs().max(1.0)
+    }
+}
+
+/// The limiting Hs of one criterion in a group (`operability.csv`,
+/// `limiting.csv`). For an area's table (`tps` empty) from all its sea
+/// states: their periods follow from Hs. For a scatter diagram, whose Hs
+/// axis holds every period, the worst of its limits at each peak period
+/// `tps` (the `envelope.csv` rows; [`limiting_hs_worst`]): the lowest Hs at
+/// which the cells of some period reach the limit, or fail from their
+/// calmest; else not reached up to the highest cell. Interpolating across
+/// cells of different periods would mix spectra.
+fn criterion_limit(
+    study: &Study,
+    entries: &[(usize, Vec<(u16, f64)>)],
+    criterion: u16,
+    tps: &[f64],
+) -> Option<HsLimitEstimate> {
+    if tps.is_empty() {
+        return limiting_hs_of(study, entries, criterion);
+    }
+    let per_tp: Vec<HsLimitEstimate> = tps
+        .iter()
+        .filter_map(|&tp| limiting_hs_where(study, entries, criterion, &at_period(study, tp)))
+        .collect();
+    let (limit, _) = limiting_hs_worst(&per_tp)?;
+    Some(HsLimitEstimate {
+        limit,
+        monotone: per_tp.iter().all(|e| e.monotone),
+    })
 }
 
 /// [`limiting_hs_of`] over the sea conditions `keep` accepts (index into

@@ -968,8 +968,18 @@ mod tests {
         assert_eq!(rows.len(), reference.len() * 3);
         let tp_of = |label: &str| s.conditions.iter().find(|c| c.label == label).unwrap().tp;
         let (mut finite, mut above, mut below) = (0, 0, 0);
+        // operability.csv's limit of each group is the worst of its periods'.
+        let op = std::fs::read_to_string(dir.path().join("operability.csv")).unwrap();
+        let mut op_lines = op.lines();
+        let header: Vec<&str> = op_lines.next().unwrap().split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let (hs_col, status_col) = (col("limiting_hs_m"), col("limiting_hs_status"));
+        let op_rows: Vec<Vec<&str>> = op_lines.map(|l| l.split(',').collect()).collect();
+        assert_eq!(op_rows.len(), reference.len());
+        let mut overall = std::collections::BTreeMap::new();
         // Rows in operability.csv order: case, speed, heading, then Tp.
         for (g, ((k, speed, heading), o)) in reference.iter().enumerate() {
+            let mut per_period = vec![];
             for (i, tp) in [8.0, 11.0, 14.0].into_iter().enumerate() {
                 let r = &rows[3 * g + i];
                 assert_eq!(r[0], s.stations[k.station].name);
@@ -997,6 +1007,12 @@ mod tests {
                         monotone: true,
                     })
                     .collect();
+                if let Some((limit, _)) = limiting_hs_worst(&est) {
+                    per_period.push(HsLimitEstimate {
+                        limit,
+                        monotone: true,
+                    });
+                }
                 match limiting_hs_worst(&est) {
                     None => assert_eq!(&r[6..], ["", "", ""], "{r:?}"),
                     Some((HsLimit::Finite(h), Some(c))) => {
@@ -1022,11 +1038,33 @@ mod tests {
                     Some(w) => panic!("{w:?}"),
                 }
             }
+            let r = &op_rows[g];
+            let (hs, status) = (r[hs_col], r[status_col]);
+            match limiting_hs_worst(&per_period).map(|w| w.0) {
+                Some(HsLimit::Finite(h)) => {
+                    approx::assert_relative_eq!(
+                        hs.parse::<f64>().unwrap(),
+                        h,
+                        max_relative = 1e-12
+                    );
+                    assert_eq!(status, "within_studied");
+                }
+                Some(HsLimit::FailsFrom { .. }) => {
+                    assert_eq!((hs, status), ("", "below_lowest_studied"))
+                }
+                Some(HsLimit::NotReached { .. }) => {
+                    assert_eq!((hs, status), ("", "above_highest_studied"))
+                }
+                None => assert_eq!((hs, status), ("", "")),
+            }
+            *overall.entry(status).or_insert(0) += 1;
         }
         assert!(
             finite > 0 && above > 0 && below > 0,
             "{finite} {above} {below}"
         );
+        // The overall limits of the groups take every form.
+        assert_eq!(overall.len(), 3, "{overall:?}");
         // The plot of the first case at speed 0 draws the table's values:
         // one line per heading with at least two drawn periods.
         let keys: Vec<CaseKey> = reference
