@@ -310,3 +310,31 @@ fn unsupported_cases_are_refused_with_a_reason() {
     let e = PendulumBatch::new(&[&stiff], &m).unwrap_err().to_string();
     assert!(e.contains("stop.frequency"), "{e}");
 }
+
+/// Cases of equal dynamics share a block whatever their fall angles: a
+/// case with a fall angle in the lane of one without still falls as its
+/// single-case run does (the block's first case does not decide for the
+/// others whether the inclination is checked).
+#[test]
+fn fall_angles_are_each_cases_own_in_a_block() {
+    let weak = persons().remove(9);
+    assert!(weak.fall_inclination.is_some());
+    let cases: Vec<CoupledConfig> = (0..3)
+        .map(|k| {
+            let p = PendulumConfig {
+                station: station(k, 0.0),
+                fall_inclination: [None, Some(0.04), Some(0.03)][k],
+                ..weak.clone()
+            };
+            run_cfg(p, FallAction::Stop, 40.0)
+        })
+        .collect();
+    let status = compare(&cases, 2.5);
+    assert_eq!(status[0], CaseStatus::Running, "no fall angle: {status:?}");
+    assert!(
+        status[1..]
+            .iter()
+            .all(|s| matches!(s, CaseStatus::Fell { .. })),
+        "the cases with a fall angle fall: {status:?}"
+    );
+}

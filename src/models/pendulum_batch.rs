@@ -506,8 +506,12 @@ impl<'m> PendulumBatch<'m> {
             // falls), then the row. What the check and the output test need
             // of the lanes is computed in them: the inclination's cosine
             // (`Pendulum::inclination_cos_generic`, the check's own
-            // operations) and whether the output is finite.
-            let cos = if model.checks_inclination() {
+            // operations; the fall angle is each case's own, not part of the
+            // block's dynamics) and whether the output is finite.
+            let cos = if idx[..blk.real]
+                .iter()
+                .any(|&i| models[i].checks_inclination())
+            {
                 model.inclination_cos_generic(blk.sc, &up_lanes(&blk.groups, frame_end))
             } else {
                 Lanes::splat(1.0)
