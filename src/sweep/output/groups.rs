@@ -317,19 +317,29 @@ impl GroupRow {
                 c.max_ratio = c.max_ratio.max(r);
             }
         }
-        let per_tp = tps
+        // Each criterion's limit at each peak period of a scatter diagram
+        // (rows: `tps`; none for an area's table), computed once for both
+        // the envelope and the criteria's limits.
+        let at_tps: Vec<Vec<Option<HsLimitEstimate>>> = tps
             .iter()
             .map(|&tp| {
                 let at_tp = at_period(study, tp);
-                let (mut present, mut estimates) = (vec![], vec![]);
-                for (i, c) in per_criterion.iter().enumerate() {
-                    if c.is_some()
-                        && let Some(e) = limiting_hs_where(study, entries, i as u16, &at_tp)
-                    {
-                        present.push(i as u16);
-                        estimates.push(e);
-                    }
-                }
+                (0..n)
+                    .map(|i| {
+                        per_criterion[i]
+                            .and_then(|_| limiting_hs_where(study, entries, i as u16, &at_tp))
+                    })
+                    .collect()
+            })
+            .collect();
+        let per_tp = at_tps
+            .iter()
+            .map(|row| {
+                let (present, estimates): (Vec<u16>, Vec<HsLimitEstimate>) = row
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, e)| e.map(|e| (i as u16, e)))
+                    .unzip();
                 let worst = limiting_hs_worst(&estimates);
                 TpLimit {
                     limit: worst.map(|w| w.0),
@@ -341,7 +351,11 @@ impl GroupRow {
         let mut estimates = vec![];
         for (i, c) in per_criterion.iter_mut().enumerate() {
             if let Some(c) = c {
-                let est = criterion_limit(study, entries, i as u16, tps);
+                let est = if tps.is_empty() {
+                    limiting_hs_of(study, entries, i as u16)
+                } else {
+                    worst_over_periods(at_tps.iter().filter_map(|row| row[i]))
+                };
                 c.limit = est.map(|e| e.limit);
                 if let Some(e) = est {
                     present.push(i as u16);
@@ -411,27 +425,16 @@ fn at_period(study: &Study, tp: f64) -> impl Fn(usize) -> bool + '_ {
     }
 }
 
-/// The limiting Hs of one criterion in a group (`operability.csv`,
-/// `limiting.csv`). For an area's table (`tps` empty) from all its sea
-/// states: their periods follow from Hs. For a scatter diagram, whose Hs
-/// axis holds every period, the worst of its limits at each peak period
-/// `tps` (the `envelope.csv` rows; [`limiting_hs_worst`]): the lowest Hs at
-/// which the cells of some period reach the limit, or fail from their
-/// calmest; else not reached up to the highest cell. Interpolating across
-/// cells of different periods would mix spectra.
-fn criterion_limit(
-    study: &Study,
-    entries: &[(usize, Vec<(u16, f64)>)],
-    criterion: u16,
-    tps: &[f64],
-) -> Option<HsLimitEstimate> {
-    if tps.is_empty() {
-        return limiting_hs_of(study, entries, criterion);
-    }
-    let per_tp: Vec<HsLimitEstimate> = tps
-        .iter()
-        .filter_map(|&tp| limiting_hs_where(study, entries, criterion, &at_period(study, tp)))
-        .collect();
+/// One criterion's limiting Hs in a group of a scatter diagram
+/// (`operability.csv`, `limiting.csv`) from its limits at each peak period
+/// (the `envelope.csv` rows): the worst of them ([`limiting_hs_worst`]),
+/// the lowest Hs at which the cells of some period reach the limit, or
+/// fail from their calmest; else not reached up to the highest cell. The
+/// diagram's Hs axis holds every period, and interpolating across cells of
+/// different periods would mix spectra; an area's table interpolates over
+/// all its sea states ([`limiting_hs_of`]), whose periods follow from Hs.
+fn worst_over_periods(per_tp: impl Iterator<Item = HsLimitEstimate>) -> Option<HsLimitEstimate> {
+    let per_tp: Vec<HsLimitEstimate> = per_tp.collect();
     let (limit, _) = limiting_hs_worst(&per_tp)?;
     Some(HsLimitEstimate {
         limit,
